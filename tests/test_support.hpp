@@ -1,0 +1,42 @@
+// Shared test helpers: paths to the repository and ../shared, and a fixture that fails any test
+// during which MuJoCo printed a warning.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace kinefit::test {
+
+// Absolute path of a file inside the repository (e.g. "mjcf/humanoid.xml").
+std::string repoPath(const std::string& relative);
+
+// Absolute path inside ../shared; empty if the shared folder is absent (a user's fresh clone).
+std::string sharedPath(const std::string& relative);
+
+// A fresh, empty temporary directory that is removed when the test binary exits.
+std::string makeTempDir();
+
+// Runs a shell command, returns its exit status and fills output with stdout+stderr.
+int runCommand(const std::string& command, std::string* output);
+
+// Path of the built kinefit executable.
+std::string cliPath();
+
+class MujocoFixture : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+ private:
+  int warnings_at_start_ = 0;
+};
+
+}  // namespace kinefit::test
+
+// Skips the current test when ../shared (or the named file in it) is not there.
+#define KINEFIT_REQUIRE_SHARED(relative)                                        \
+  do {                                                                          \
+    if (::kinefit::test::sharedPath(relative).empty())                          \
+      GTEST_SKIP() << "../shared/" << (relative) << " is absent";               \
+  } while (0)
