@@ -1,0 +1,107 @@
+#include "fit_output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "error.hpp"
+#include "npy.hpp"
+
+namespace kinefit {
+namespace fs = std::filesystem;
+
+std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps) {
+  std::string text = "frame,time";
+  for (const std::string& name : model.qposNames()) text += "," + name;
+  text += "\n";
+  char number[40];
+  for (Eigen::Index f = 0; f < qpos.rows(); ++f) {
+    std::snprintf(number, sizeof number, "%lld,%.6f", static_cast<long long>(f), f / fps);
+    text += number;
+    for (Eigen::Index k = 0; k < qpos.cols(); ++k) {
+      std::snprintf(number, sizeof number, ",%.17g", qpos(f, k));
+      text += number;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+namespace {
+
+double degrees(double radians) { return radians * 180.0 / M_PI; }
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
+nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const SequenceFit& fit,
+                         const nlohmann::json& options) {
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<double> angles;
+  double loss_sum = 0;
+  long evaluations = 0;
+  for (size_t f = 0; f < fit.frames.size(); ++f) {
+    const FrameReport& r = fit.frames[f];
+    frames.push_back({{"frame", f},
+                      {"loss", r.fit.loss},
+                      {"mean_link_angle_deg", degrees(r.fit.mean_angle)},
+                      {"links", r.links},
+                      {"evaluations", r.fit.evaluations},
+                      {"status", r.fit.status}});
+    evaluations += r.fit.evaluations;
+    if (r.fit.status != "empty") {
+      angles.push_back(degrees(r.fit.mean_angle));
+      loss_sum += r.fit.loss;
+    }
+  }
+  double mean_angle = 0;
+  for (double a : angles) mean_angle += a;
+  if (!angles.empty()) mean_angle /= angles.size();
+  const int n = static_cast<int>(fit.frames.size());
+  nlohmann::json totals = {
+      {"frames", n},
+      {"fitted_frames", angles.size()},
+      {"empty_frames", fit.empty_frames},
+      {"mean_link_angle_deg", mean_angle},
+      {"median_link_angle_deg", median(angles)},
+      {"max_link_angle_deg", angles.empty() ? 0.0 : *std::max_element(angles.begin(), angles.end())},
+      {"mean_loss", angles.empty() ? 0.0 : loss_sum / angles.size()},
+      {"evaluations", evaluations},
+      {"seconds", fit.seconds},
+      {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
+      {"root_scale", fit.scale},
+  };
+  return {{"kinefit_version", KINEFIT_VERSION},
+          {"input", keypoints.source},
+          {"model", model.mjcf_path},
+          {"model_name", model.name},
+          {"layout", model.layout.name},
+          {"algorithm", "1b"},
+          {"fps", keypoints.fps},
+          {"options", options},
+          {"totals", totals},
+          {"frames", frames}};
+}
+
+void writeFitOutputs(const std::string& dir, const Model& model, const KeypointSequence& keypoints,
+                     const SequenceFit& fit, const nlohmann::json& options) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw Error(dir + ": cannot create the output folder");
+  const fs::path base(dir);
+  writeFileAtomically((base / "qpos.csv").string(), qposCsv(model, fit.qpos, keypoints.fps));
+  std::vector<double> data(fit.qpos.data(), fit.qpos.data() + fit.qpos.size());
+  writeNpy((base / "qpos.npy").string(), {static_cast<size_t>(fit.qpos.rows()), static_cast<size_t>(fit.qpos.cols())},
+           data);
+  writeFileAtomically((base / "fit.json").string(), fitReport(model, keypoints, fit, options).dump(1) + "\n");
+}
+
+}  // namespace kinefit

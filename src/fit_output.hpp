@@ -1,0 +1,26 @@
+// Writing a fitted trajectory: qpos.csv, qpos.npy and fit.json in an output folder. Each file is
+// written to a temporary name and renamed, so a failure leaves no half-written file.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "keypoints.hpp"
+#include "model.hpp"
+#include "sequence_fit.hpp"
+
+namespace kinefit {
+
+// qpos.csv text: header "frame,time,<qpos names>", one row per frame, time = frame / fps.
+std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps);
+
+// fit.json content: per-frame loss, mean link angle [deg], evaluations, status; totals; the
+// options given (copied verbatim) and the kinefit version.
+nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const SequenceFit& fit,
+                         const nlohmann::json& options);
+
+// Creates dir if needed and writes the three files into it.
+void writeFitOutputs(const std::string& dir, const Model& model, const KeypointSequence& keypoints,
+                     const SequenceFit& fit, const nlohmann::json& options);
+
+}  // namespace kinefit

@@ -1,0 +1,86 @@
+#include "link_loss.hpp"
+
+#include <cmath>
+
+namespace kinefit {
+namespace {
+
+void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& keypoints, int frame,
+                 std::vector<Eigen::Vector3d>* directions, std::vector<char>* present, int* count) {
+  directions->assign(links.size(), Eigen::Vector3d::Zero());
+  present->assign(links.size(), 0);
+  *count = 0;
+  for (size_t i = 0; i < links.size(); ++i) {
+    const SiteLink& link = links[i];
+    if (!keypoints.present(frame, link.keypoint_from) || !keypoints.present(frame, link.keypoint_to)) continue;
+    const Eigen::Vector3d v = keypoints.point(frame, link.keypoint_to) - keypoints.point(frame, link.keypoint_from);
+    const double length = v.norm();
+    if (!(length > 1e-9)) continue;  // coincident keypoints carry no direction
+    (*directions)[i] = v / length;
+    (*present)[i] = 1;
+    ++*count;
+  }
+}
+
+Eigen::Map<const Eigen::Vector3d> sitePosition(const Workspace& ws, int site) {
+  return Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
+}
+
+// Sum of link angles over present links; with grad, adds weight * d(angle)/dv.
+double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
+                     const std::vector<char>& present, double weight, const Workspace& ws,
+                     Eigen::VectorXd* grad) {
+  double sum = 0;
+  for (size_t i = 0; i < links.size(); ++i) {
+    if (!present[i]) continue;
+    const SiteLink& link = links[i];
+    const Eigen::Vector3d m = sitePosition(ws, link.site_to) - sitePosition(ws, link.site_from);
+    const double length = m.norm();
+    if (!(length > 1e-12)) continue;
+    const Eigen::Vector3d u = m / length;
+    const Eigen::Vector3d& v = targets[i];
+    const double c = u.dot(v);
+    const double s = u.cross(v).norm();
+    sum += std::atan2(s, c);
+    if (grad && s > 1e-12) {
+      const Eigen::Vector3d dangle_dm = -(v - c * u) / (s * length);
+      grad->noalias() += weight * (ws.site_jac[link.site_to] - ws.site_jac[link.site_from]).transpose() * dangle_dm;
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame,
+                     FrameTargets* targets) {
+  fillTargets(model.local_links, keypoints, frame, &targets->local, &targets->local_present,
+              &targets->local_count);
+  fillTargets(model.global_links, keypoints, frame, &targets->global, &targets->global_present,
+              &targets->global_count);
+}
+
+double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets,
+                         Eigen::VectorXd* grad_dof) {
+  double loss = 0;
+  if (targets.local_count > 0) {
+    const double w = 1.0 / targets.local_count;
+    loss += w * sumLinkAngles(model.local_links, targets.local, targets.local_present, w, ws, grad_dof);
+  }
+  if (targets.global_count > 0) {
+    const double w = 1.0 / targets.global_count;
+    loss += w * sumLinkAngles(model.global_links, targets.global, targets.global_present, w, ws, grad_dof);
+  }
+  return loss;
+}
+
+double meanLinkAngle(const Model& model, const Workspace& ws, const FrameTargets& targets) {
+  const int count = targets.local_count + targets.global_count;
+  if (count == 0) return 0;
+  const double sum =
+      sumLinkAngles(model.local_links, targets.local, targets.local_present, 0, ws, nullptr) +
+      sumLinkAngles(model.global_links, targets.global, targets.global_present, 0, ws, nullptr);
+  return sum / count;
+}
+
+}  // namespace kinefit

@@ -1,0 +1,145 @@
+#include "synthetic.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "so3.hpp"
+#include "workspace.hpp"
+
+namespace kinefit {
+
+void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos, double* xyz) {
+  ws.qpos = qpos;
+  updateKinematics(model, ws);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t k = 0; k < model.keypoint_site.size(); ++k) {
+    const int site = model.keypoint_site[k];
+    for (int c = 0; c < 3; ++c) xyz[3 * k + c] = site >= 0 ? ws.data->site_xpos[3 * site + c] : nan;
+  }
+}
+
+namespace {
+
+// Link directions of the current kinematics, concatenated (local then global).
+Eigen::VectorXd linkDirections(const Model& model, const Workspace& ws) {
+  Eigen::VectorXd out(3 * (model.local_links.size() + model.global_links.size()));
+  int i = 0;
+  for (const auto* links : {&model.local_links, &model.global_links}) {
+    for (const SiteLink& link : *links) {
+      const Eigen::Map<const Eigen::Vector3d> a(ws.data->site_xpos + 3 * link.site_from);
+      const Eigen::Map<const Eigen::Vector3d> b(ws.data->site_xpos + 3 * link.site_to);
+      out.segment<3>(3 * i++) = (b - a).normalized();
+    }
+  }
+  return out;
+}
+
+// A pose with every one-sided joint (knee, elbow) bent halfway, so that twists become visible.
+Eigen::VectorXd bentReferencePose(const Model& model) {
+  const mjModel* m = model.mj.get();
+  Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  for (const ScalarJoint& sj : model.scalar_joints) {
+    if (std::isfinite(sj.lower) && std::isfinite(sj.upper) && (sj.lower >= 0 || sj.upper <= 0)) {
+      qpos[sj.qpos] = 0.5 * (sj.lower + sj.upper);
+    }
+  }
+  return qpos;
+}
+
+}  // namespace
+
+std::vector<int> observableJoints(const Model& model) {
+  const mjModel* m = model.mj.get();
+  Workspace ws(model);
+  std::vector<int> observable;
+  const Eigen::VectorXd rest = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  const Eigen::VectorXd bent = bentReferencePose(model);
+  const double step = 1e-4;
+  for (size_t j = 0; j < model.scalar_joints.size(); ++j) {
+    const ScalarJoint& sj = model.scalar_joints[j];
+    if (!(sj.upper > sj.lower)) continue;
+    bool seen = false;
+    for (const Eigen::VectorXd* reference : {&rest, &bent}) {
+      ws.qpos = *reference;
+      updateKinematics(model, ws);
+      const Eigen::VectorXd before = linkDirections(model, ws);
+      ws.qpos[sj.qpos] += step;
+      updateKinematics(model, ws);
+      if ((linkDirections(model, ws) - before).norm() > 1e-3 * step) seen = true;
+    }
+    if (seen) observable.push_back(static_cast<int>(j));
+  }
+  return observable;
+}
+
+SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& options) {
+  const mjModel* m = model.mj.get();
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  SyntheticMotion motion;
+  motion.moving_joints = observableJoints(model);
+  const int frames = options.frames;
+  const double dt = 1.0 / options.fps;
+
+  // Each moving joint: centre + a1 sin(w1 t + p1) + a2 sin(w2 t + p2), kept inside
+  // [lo, hi] (shrunk to range_share of the range and, for one-sided joints, away from zero).
+  struct JointMotion { double centre, a1, w1, p1, a2, w2, p2; };
+  std::vector<JointMotion> joint_motion;
+  for (int j : motion.moving_joints) {
+    const ScalarJoint& sj = model.scalar_joints[j];
+    double lo = std::isfinite(sj.lower) ? sj.lower : -M_PI;
+    double hi = std::isfinite(sj.upper) ? sj.upper : M_PI;
+    if (lo >= 0) lo = std::max(lo, options.min_bend);
+    if (hi <= 0) hi = std::min(hi, -options.min_bend);
+    const double centre = 0.5 * (lo + hi);
+    const double half = 0.5 * (hi - lo) * options.range_share;
+    JointMotion jm;
+    jm.centre = centre + (unit(rng) - 0.5) * 0.2 * half;
+    jm.a1 = half * (0.4 + 0.3 * unit(rng));
+    jm.a2 = half - jm.a1 - 0.1 * half;
+    // Angular frequencies chosen so that the largest per-frame change stays below max_step.
+    const double rate = options.max_step / dt / 2.0;  // split between the two sinusoids
+    jm.w1 = rate / std::max(jm.a1, 1e-6) * (0.5 + 0.5 * unit(rng));
+    jm.w2 = rate / std::max(jm.a2, 1e-6) * (0.5 + 0.5 * unit(rng));
+    jm.p1 = 2 * M_PI * unit(rng);
+    jm.p2 = 2 * M_PI * unit(rng);
+    joint_motion.push_back(jm);
+  }
+  const double yaw0 = 2 * M_PI * unit(rng);
+  const double yaw_rate = (unit(rng) - 0.5) * options.max_step / dt;
+  const double tilt_phase = 2 * M_PI * unit(rng);
+
+  KeypointSequence& kp = motion.keypoints;
+  kp.frames = frames;
+  kp.keypoints = static_cast<int>(model.layout.keypoints.size());
+  kp.fps = options.fps;
+  kp.source = "synthetic(seed=" + std::to_string(options.seed) + ")";
+  kp.xyz.resize(static_cast<size_t>(frames) * kp.keypoints * 3);
+  motion.qpos.resize(frames, m->nq);
+
+  Workspace ws(model);
+  Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f * dt;
+    for (size_t i = 0; i < motion.moving_joints.size(); ++i) {
+      const JointMotion& jm = joint_motion[i];
+      const ScalarJoint& sj = model.scalar_joints[motion.moving_joints[i]];
+      qpos[sj.qpos] = jm.centre + jm.a1 * std::sin(jm.w1 * t + jm.p1) + jm.a2 * std::sin(jm.w2 * t + jm.p2);
+    }
+    // The root turns about the vertical, sways a little and walks slowly forward.
+    const double yaw = yaw0 + yaw_rate * t;
+    const double tilt = 0.1 * std::sin(0.5 * t + tilt_phase);
+    const Eigen::Quaterniond q = expQuaternion(Eigen::Vector3d(0, 0, yaw)) * expQuaternion(Eigen::Vector3d(tilt, 0.5 * tilt, 0));
+    quaternionToWxyz(q, qpos.data() + model.root_qpos + 3);
+    qpos[model.root_qpos + 0] = m->qpos0[model.root_qpos + 0] + 0.3 * t;
+    qpos[model.root_qpos + 1] = m->qpos0[model.root_qpos + 1] + 0.1 * std::sin(t);
+    qpos[model.root_qpos + 2] = m->qpos0[model.root_qpos + 2];
+    motion.qpos.row(f) = qpos.transpose();
+    keypointsAt(model, ws, qpos, &kp.xyz[static_cast<size_t>(f) * kp.keypoints * 3]);
+  }
+  return motion;
+}
+
+}  // namespace kinefit

@@ -1,0 +1,34 @@
+// Mutable per-thread scratch for fitting one model: MuJoCo's mjData and preallocated buffers, so
+// that objective evaluations never allocate.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "model.hpp"
+
+namespace kinefit {
+
+using RowJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct Workspace {
+  explicit Workspace(const Model& model);
+
+  std::unique_ptr<mjData, void (*)(mjData*)> data;
+  Eigen::VectorXd qpos;        // (nq) the configuration being evaluated
+  Eigen::VectorXd qpos_start;  // (nq) the configuration the variables are measured from
+  Eigen::VectorXd grad_dof;    // (nv) gradient with respect to MuJoCo's tangent coordinates
+  std::vector<RowJacobian> site_jac;  // per site id used by links: (3 x nv), else empty
+};
+
+// Runs the minimal pipeline needed for site positions and Jacobians at ws.qpos
+// (mj_kinematics, then mj_comPos, which mj_jac* depend on).
+void updateKinematics(const Model& model, Workspace& ws);
+
+// Fills ws.site_jac for every link site; requires updateKinematics first.
+void updateLinkJacobians(const Model& model, Workspace& ws);
+
+}  // namespace kinefit
