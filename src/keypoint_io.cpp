@@ -1,0 +1,458 @@
+#include "keypoint_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+
+#include "error.hpp"
+#include "npy.hpp"
+
+namespace kinefit {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string trim(const std::string& text) {
+  const char* space = " \t\r\n\v\f";
+  const size_t first = text.find_first_not_of(space);
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(space) - first + 1);
+}
+
+// Tokens are echoed in messages, which must stay on one readable line.
+std::string quoted(const std::string& token) {
+  std::string out;
+  for (char c : token.substr(0, 40)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  return "'" + out + (token.size() > 40 ? "...'" : "'");
+}
+
+std::string where(const std::string& path, size_t line) { return path + ":" + std::to_string(line); }
+
+void requireRegularFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw Error(path + ": no such file");
+  if (fs::is_directory(status)) throw Error(path + ": is a directory, expected a keypoint file");
+}
+
+std::string readWholeFile(const std::string& path) {
+  requireRegularFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading (permissions?)");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(path + ": read error");
+  if (bytes.empty()) throw Error(path + ": file is empty, expected keypoints");
+  return bytes;
+}
+
+struct Line {
+  size_t number;  // 1-based, as an editor shows it
+  std::string text;
+};
+
+// The non-blank, non-comment lines of a text file, trimmed; tolerates CRLF and a UTF-8 BOM
+// (spreadsheet exports).
+std::vector<Line> contentLines(const std::string& path) {
+  std::string bytes = readWholeFile(path);
+  if (bytes.compare(0, 6, "\x93NUMPY") == 0)
+    throw Error(path + ": is an .npy file but is being read as text; name it *.npy or pass the npy format");
+  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
+  std::vector<Line> lines;
+  size_t start = 0;
+  for (size_t number = 1; start <= bytes.size(); ++number) {
+    size_t end = bytes.find('\n', start);
+    if (end == std::string::npos) end = bytes.size();
+    const std::string text = trim(bytes.substr(start, end - start));
+    if (!text.empty() && text[0] != '#') lines.push_back({number, text});
+    start = end + 1;
+  }
+  return lines;
+}
+
+// strtod with a whole-token check, so "1.2abc" is an error rather than 1.2. NaN (any case) is a
+// missing value; infinities (and overflowing literals such as 1e999) are errors because they
+// are never coordinates. strtod follows LC_NUMERIC, so this relies on the program never calling
+// setlocale (a ',' decimal locale would reject "0.5").
+double parseNumber(const std::string& token, const std::string& location) {
+  if (token.empty()) return kNaN;
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  if (end == token.c_str() || *end != '\0')
+    throw Error(location + ": expected a number, found " + quoted(token));
+  if (std::isnan(value)) return kNaN;
+  if (std::isinf(value)) throw Error(location + ": expected a finite number, found " + quoted(token));
+  return value;
+}
+
+std::vector<std::string> splitTextRow(const std::string& text) {
+  std::vector<std::string> tokens;
+  std::string current;
+  for (char c : text) {
+    if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+      if (!current.empty()) tokens.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  if (!current.empty()) tokens.push_back(current);
+  return tokens;
+}
+
+// CSV cells keep their position (an empty cell is a missing value), minus spaces and quotes.
+std::vector<std::string> splitCsvRow(const std::string& text) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    std::string cell =
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
+      cell = trim(cell.substr(1, cell.size() - 2));
+    cells.push_back(cell);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+KeypointSequence emptySequence(const std::string& path, const KeypointReadOptions& options, int frames) {
+  KeypointSequence sequence;
+  sequence.frames = frames;
+  sequence.keypoints = options.keypoints;
+  sequence.fps = options.fps;
+  sequence.source = path;
+  sequence.xyz.assign(static_cast<size_t>(frames) * options.keypoints * 3, kNaN);
+  return sequence;
+}
+
+// Applies one confidence value: NaN (an empty cell) makes the keypoint missing, like a NaN
+// coordinate; a negative or infinite confidence is a broken file, not a weight.
+void setConfidence(KeypointSequence& sequence, int frame, int keypoint, double value,
+                   const std::string& location) {
+  if (std::isinf(value) || value < 0)
+    throw Error(location + ": confidence " + std::to_string(value) + " of keypoint " +
+                std::to_string(keypoint) + " in frame " + std::to_string(frame) +
+                " is invalid; expected a finite value >= 0");
+  const size_t index = static_cast<size_t>(frame) * sequence.keypoints + keypoint;
+  if (std::isnan(value)) {
+    sequence.point(frame, keypoint).setConstant(kNaN);
+    value = 0.0;
+  }
+  sequence.confidence[index] = value;
+}
+
+KeypointSequence readText(const std::string& path, const KeypointReadOptions& options) {
+  const std::vector<Line> lines = contentLines(path);
+  std::vector<double> values;
+  values.reserve(lines.size() * 3);
+  for (const Line& line : lines) {
+    const std::vector<std::string> tokens = splitTextRow(line.text);
+    if (tokens.size() != 3)
+      throw Error(where(path, line.number) + ": expected 3 numbers (x y z), found " +
+                  std::to_string(tokens.size()) + " in " + quoted(line.text));
+    for (const std::string& token : tokens) values.push_back(parseNumber(token, where(path, line.number)));
+  }
+  const size_t rows = lines.size();
+  if (rows == 0) throw Error(path + ": no keypoint rows found, only blank lines and comments");
+  const size_t j = static_cast<size_t>(options.keypoints);
+  if (rows % j != 0)
+    throw Error(path + ": " + std::to_string(rows) + " rows is not a multiple of " + std::to_string(j) +
+                " keypoints per frame (wrong layout, or a truncated file?)");
+  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(rows / j));
+  sequence.xyz = std::move(values);
+  return sequence;
+}
+
+KeypointSequence readNpyKeypoints(const std::string& path, const KeypointReadOptions& options) {
+  const NpyArray array = readNpy(path);
+  const size_t j = static_cast<size_t>(options.keypoints);
+  const std::vector<size_t>& shape = array.shape;
+  if (shape.size() != 3 || shape[1] != j || (shape[2] != 3 && shape[2] != 4)) {
+    std::string found = "(";
+    for (size_t i = 0; i < shape.size(); ++i) found += (i ? ", " : "") + std::to_string(shape[i]);
+    found += shape.size() == 1 ? ",)" : ")";
+    throw Error(path + ": array shape " + found + " is not supported; expected (frames, " +
+                std::to_string(j) + ", 3), or (frames, " + std::to_string(j) + ", 4) with confidence last");
+  }
+  if (shape[0] == 0) throw Error(path + ": array has 0 frames; expected at least one");
+  if (shape[0] > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw Error(path + ": array has too many frames (" + std::to_string(shape[0]) + ")");
+
+  const int frames = static_cast<int>(shape[0]);
+  KeypointSequence sequence = emptySequence(path, options, frames);
+  const size_t stride = shape[2];
+  if (stride == 4) sequence.confidence.assign(static_cast<size_t>(frames) * j, 1.0);
+  for (int f = 0; f < frames; ++f) {
+    for (size_t k = 0; k < j; ++k) {
+      const double* source = &array.data[(f * j + k) * stride];
+      sequence.point(f, static_cast<int>(k)) = Eigen::Vector3d(source[0], source[1], source[2]);
+      if (stride == 4) setConfidence(sequence, f, static_cast<int>(k), source[3], path);
+    }
+  }
+  return sequence;
+}
+
+enum class CsvRole { Ignored, X, Y, Z, Confidence };
+
+struct CsvColumn {
+  CsvRole role = CsvRole::Ignored;
+  int keypoint = -1;
+};
+
+bool isIndexColumn(const std::string& lower) {
+  return lower.empty() || lower == "frame" || lower == "time" || lower == "timestamp" || lower == "index";
+}
+
+// Splits "<name>_<suffix>" into a layout keypoint and role; returns false for any other name.
+bool matchNamedColumn(const std::string& lower, const std::map<std::string, int>& names, CsvColumn* column,
+                      std::string* prefix) {
+  static const std::vector<std::pair<std::string, CsvRole>> suffixes = {{"_confidence", CsvRole::Confidence},
+                                                                        {"_conf", CsvRole::Confidence},
+                                                                        {"_c", CsvRole::Confidence},
+                                                                        {"_x", CsvRole::X},
+                                                                        {"_y", CsvRole::Y},
+                                                                        {"_z", CsvRole::Z}};
+  for (const auto& [suffix, role] : suffixes) {
+    if (lower.size() <= suffix.size() ||
+        lower.compare(lower.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    *prefix = lower.substr(0, lower.size() - suffix.size());
+    const auto it = names.find(*prefix);
+    if (it == names.end()) return false;
+    column->role = role;
+    column->keypoint = it->second;
+    return true;
+  }
+  return false;
+}
+
+const char* roleSuffix(CsvRole role) {
+  switch (role) {
+    case CsvRole::X:
+      return "_x";
+    case CsvRole::Y:
+      return "_y";
+    case CsvRole::Z:
+      return "_z";
+    default:
+      return "_c";
+  }
+}
+
+// Maps header cells to roles by name; returns false when no cell names a layout keypoint, so the
+// caller falls back to positional columns.
+bool mapNamedHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
+                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+  std::map<std::string, int> names;
+  for (size_t k = 0; k < options.names.size(); ++k) names[lowercase(options.names[k])] = static_cast<int>(k);
+  std::vector<std::string> unmatched;
+  bool any = false;
+  columns->assign(cells.size(), CsvColumn());
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const std::string lower = lowercase(cells[c]);
+    std::string prefix;
+    if (matchNamedColumn(lower, names, &(*columns)[c], &prefix)) {
+      any = true;
+    } else if (!prefix.empty()) {
+      unmatched.push_back(cells[c]);
+    }
+  }
+  if (!any) return false;
+
+  // Every coordinate of every layout keypoint must have exactly one column; confidence is optional.
+  std::map<std::pair<int, CsvRole>, size_t> seen;
+  for (size_t c = 0; c < columns->size(); ++c) {
+    const CsvColumn& column = (*columns)[c];
+    if (column.role == CsvRole::Ignored) continue;
+    const auto [it, inserted] = seen.emplace(std::make_pair(column.keypoint, column.role), c);
+    if (!inserted)
+      throw Error(where(path, header.number) + ": CSV header names " + options.names[column.keypoint] +
+                  roleSuffix(column.role) + " twice (columns " + std::to_string(it->second + 1) + " and " +
+                  std::to_string(c + 1) + ")");
+  }
+  std::string missing;
+  for (int k = 0; k < options.keypoints; ++k) {
+    for (CsvRole role : {CsvRole::X, CsvRole::Y, CsvRole::Z}) {
+      if (!seen.count({k, role}))
+        missing += (missing.empty() ? "" : ", ") + options.names[k] + roleSuffix(role);
+    }
+  }
+  if (!missing.empty()) {
+    std::string message =
+        where(path, header.number) + ": CSV header lacks columns for layout keypoints: " + missing;
+    if (!unmatched.empty()) {
+      message += " (columns not in the layout:";
+      for (const std::string& name : unmatched) message += " " + name;
+      message += ")";
+    }
+    throw Error(message);
+  }
+  return true;
+}
+
+// Positional header: optional leading frame/time columns, then x, y, z per keypoint in layout
+// order.
+void mapPositionalHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
+                         const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+  size_t first = 0;
+  while (first < cells.size() && isIndexColumn(lowercase(cells[first]))) ++first;
+  const size_t expected = static_cast<size_t>(options.keypoints) * 3;
+  if (cells.size() - first != expected) {
+    std::string hint = options.names.empty() ? "" : ", or named columns such as " + options.names[0] + "_x";
+    throw Error(where(path, header.number) + ": CSV header has " + std::to_string(cells.size() - first) +
+                " value columns; expected " + std::to_string(expected) + " (x, y, z for each of " +
+                std::to_string(options.keypoints) + " keypoints in layout order" + hint + ")");
+  }
+  columns->assign(cells.size(), CsvColumn());
+  for (size_t i = 0; i < expected; ++i) {
+    CsvColumn& column = (*columns)[first + i];
+    column.keypoint = static_cast<int>(i / 3);
+    column.role = i % 3 == 0 ? CsvRole::X : i % 3 == 1 ? CsvRole::Y : CsvRole::Z;
+  }
+}
+
+KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& options) {
+  if (!options.names.empty() && options.names.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": the layout has " + std::to_string(options.names.size()) + " names for " +
+                std::to_string(options.keypoints) + " keypoints");
+  const std::vector<Line> lines = contentLines(path);
+  if (lines.empty()) throw Error(path + ": no CSV header found, only blank lines and comments");
+  const std::vector<std::string> header = splitCsvRow(lines[0].text);
+  std::vector<CsvColumn> columns;
+  if (!mapNamedHeader(path, lines[0], header, options, &columns))
+    mapPositionalHeader(path, lines[0], header, options, &columns);
+  if (lines.size() == 1) throw Error(path + ": CSV has a header but no data rows");
+  if (lines.size() - 1 > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw Error(path + ": too many rows");
+
+  const int frames = static_cast<int>(lines.size() - 1);
+  KeypointSequence sequence = emptySequence(path, options, frames);
+  const bool has_confidence = std::any_of(columns.begin(), columns.end(),
+                                          [](const CsvColumn& c) { return c.role == CsvRole::Confidence; });
+  if (has_confidence) sequence.confidence.assign(static_cast<size_t>(frames) * options.keypoints, 1.0);
+
+  for (int f = 0; f < frames; ++f) {
+    const Line& line = lines[f + 1];
+    const std::string location = where(path, line.number);
+    const std::vector<std::string> cells = splitCsvRow(line.text);
+    if (cells.size() != columns.size())
+      throw Error(location + ": expected " + std::to_string(columns.size()) +
+                  " cells as in the header, found " + std::to_string(cells.size()));
+    std::vector<std::pair<int, double>> confidences;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      const CsvColumn& column = columns[c];
+      if (column.role == CsvRole::Ignored) continue;
+      const double value = parseNumber(cells[c], location);
+      if (column.role == CsvRole::Confidence) {
+        confidences.emplace_back(column.keypoint, value);
+      } else {
+        sequence.point(f, column.keypoint)[static_cast<int>(column.role) - static_cast<int>(CsvRole::X)] =
+            value;
+      }
+    }
+    // After the coordinates, so a NaN confidence can still mark its keypoint missing.
+    for (const auto& [keypoint, value] : confidences) setConfidence(sequence, f, keypoint, value, location);
+  }
+  return sequence;
+}
+
+KeypointFormat formatFromExtension(const std::string& path) {
+  const std::string extension = lowercase(fs::path(path).extension().string());
+  if (extension == ".npy") return KeypointFormat::Npy;
+  if (extension == ".csv") return KeypointFormat::Csv;
+  return KeypointFormat::Text;
+}
+
+// Each output axis (x, y, z) as a signed input axis; see toWorldFrame.
+struct AxisMap {
+  int source[3];
+  double sign[3];
+};
+
+AxisMap worldAxisMap(int up_axis, int up_sign) {
+  // Up +a: the cyclic permutation (a+1, a+2, a), so +y gives (z, x, y). Up -a: the quarter turn
+  // about the horizontal axis that brings -a to +z (-x: (z, y, -x), -y: (x, z, -y)), and for -z
+  // the half turn about x, (x, -y, -z), which keeps x as the camera-style "right".
+  static const AxisMap positive[3] = {{{1, 2, 0}, {1, 1, 1}}, {{2, 0, 1}, {1, 1, 1}}, {{0, 1, 2}, {1, 1, 1}}};
+  static const AxisMap negative[3] = {
+      {{2, 1, 0}, {1, 1, -1}}, {{0, 2, 1}, {1, 1, -1}}, {{0, 1, 2}, {1, -1, -1}}};
+  return up_sign > 0 ? positive[up_axis] : negative[up_axis];
+}
+
+}  // namespace
+
+KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options) {
+  if (options.keypoints <= 0)
+    throw Error(path + ": cannot read keypoints: the layout's keypoint count is " +
+                std::to_string(options.keypoints) + "; expected a positive number");
+  const KeypointFormat format =
+      options.format == KeypointFormat::Auto ? formatFromExtension(path) : options.format;
+  requireRegularFile(path);
+  switch (format) {
+    case KeypointFormat::Npy:
+      return readNpyKeypoints(path, options);
+    case KeypointFormat::Csv:
+      return readCsv(path, options);
+    default:
+      return readText(path, options);
+  }
+}
+
+void parseUpAxis(const std::string& text, int* axis, int* sign) {
+  const std::string lower = lowercase(trim(text));
+  std::string name = lower;
+  int parsed_sign = 1;
+  if (!name.empty() && (name[0] == '+' || name[0] == '-')) {
+    parsed_sign = name[0] == '-' ? -1 : 1;
+    name.erase(0, 1);
+  }
+  if (name.size() != 1 || name[0] < 'x' || name[0] > 'z')
+    throw Error("up axis " + quoted(text) +
+                " is not supported; expected x, y or z with an optional sign (+z, -y, ...)");
+  if (axis) *axis = name[0] - 'x';
+  if (sign) *sign = parsed_sign;
+}
+
+double parseUnits(const std::string& text) {
+  const std::string lower = lowercase(trim(text));
+  if (lower == "m") return 1.0;
+  if (lower == "cm") return 0.01;
+  if (lower == "mm") return 0.001;
+  if (lower == "auto") return 0.0;
+  throw Error("units " + quoted(text) + " are not supported; expected m, cm, mm or auto");
+}
+
+void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double metres_per_unit) {
+  if (up_axis < 0 || up_axis > 2 || (up_sign != 1 && up_sign != -1))
+    throw Error(sequence.source + ": up axis " + std::to_string(up_axis) + " with sign " +
+                std::to_string(up_sign) + " is invalid; expected axis 0..2 and sign +-1");
+  // 0 is parseUnits' "auto": the caller must settle the units before converting.
+  if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit))
+    throw Error(sequence.source + ": metres per unit is " + std::to_string(metres_per_unit) +
+                "; expected a positive number (resolve 'auto' units first)");
+  if (sequence.xyz.size() != static_cast<size_t>(sequence.frames) * sequence.keypoints * 3)
+    throw Error(sequence.source + ": keypoint data holds " + std::to_string(sequence.xyz.size()) +
+                " values; expected frames x keypoints x 3 = " +
+                std::to_string(static_cast<size_t>(sequence.frames) * sequence.keypoints * 3));
+  const AxisMap map = worldAxisMap(up_axis, up_sign);
+  for (size_t i = 0; i < sequence.xyz.size(); i += 3) {
+    const double in[3] = {sequence.xyz[i], sequence.xyz[i + 1], sequence.xyz[i + 2]};
+    for (int k = 0; k < 3; ++k) sequence.xyz[i + k] = map.sign[k] * in[map.source[k]] * metres_per_unit;
+  }
+}
+
+}  // namespace kinefit
