@@ -16,7 +16,7 @@ double frameObjective(const Model& model, Workspace& ws, const FrameTargets& tar
     updateLinkJacobians(model, ws);
     ws.grad_dof.setZero();
   }
-  double f = linkDirectionLoss(model, ws, targets, grad ? &ws.grad_dof : nullptr);
+  double f = linkDirectionLoss(model, ws, targets, options.angle_smoothing, grad ? &ws.grad_dof : nullptr);
 
   const mjModel* m = model.mj.get();
   const size_t n_joints = model.scalar_joints.size();

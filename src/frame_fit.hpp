@@ -20,6 +20,8 @@ struct FrameFitOptions {
   // keypoint, how a bend splits between pelvis and lumbar spine); the angle loss's slope
   // outweighs it wherever keypoints constrain a joint.
   double neutral_weight = 1e-3;
+  // Smoothing of each link angle where it vanishes (see linkDirectionLoss) [rad].
+  double angle_smoothing = 1e-3;
 };
 
 struct FrameFitResult {

@@ -26,9 +26,10 @@ Eigen::Map<const Eigen::Vector3d> sitePosition(const Workspace& ws, int site) {
   return Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
 }
 
-// Sum of link angles over present links; with grad, adds weight * d(angle)/dv.
+// Sum over present links of the link angle a, or with smoothing e > 0 of sqrt(a^2 + e^2) - e;
+// with grad, adds weight * d/dv of the summand.
 double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
-                     const std::vector<char>& present, double weight, const Workspace& ws,
+                     const std::vector<char>& present, double smoothing, double weight, const Workspace& ws,
                      Eigen::VectorXd* grad) {
   double sum = 0;
   for (size_t i = 0; i < links.size(); ++i) {
@@ -41,11 +42,16 @@ double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen
     const Eigen::Vector3d& v = targets[i];
     const double c = u.dot(v);
     const double s = u.cross(v).norm();
-    sum += std::atan2(s, c);
-    if (grad && s > 1e-12) {
-      const Eigen::Vector3d dangle_dm = -(v - c * u) / (s * length);
-      grad->noalias() += weight * (ws.site_jac[link.site_to] - ws.site_jac[link.site_from]).transpose() * dangle_dm;
-    }
+    const double angle = std::atan2(s, c);
+    const double hyp = std::sqrt(angle * angle + smoothing * smoothing);
+    sum += smoothing > 0 ? hyp - smoothing : angle;
+    if (!grad || !(hyp > 0)) continue;
+    // d(angle)/dm = -(v - c u) / (s |m|); the smoothed summand scales it by angle / hyp, and
+    // angle / s -> 1 as both vanish, which keeps the product finite at perfect alignment.
+    const double angle_over_s = s > 1e-12 ? angle / s : (c > 0 ? 1.0 : 0.0);
+    const double scale = smoothing > 0 ? angle_over_s / hyp : (s > 1e-12 ? 1.0 / s : 0.0);
+    const Eigen::Vector3d dsummand_dm = -(v - c * u) * (scale / length);
+    grad->noalias() += weight * (ws.site_jac[link.site_to] - ws.site_jac[link.site_from]).transpose() * dsummand_dm;
   }
   return sum;
 }
@@ -60,16 +66,16 @@ void observedTargets(const Model& model, const KeypointSequence& keypoints, int 
               &targets->global_count);
 }
 
-double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets,
+double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets, double smoothing,
                          Eigen::VectorXd* grad_dof) {
   double loss = 0;
   if (targets.local_count > 0) {
     const double w = 1.0 / targets.local_count;
-    loss += w * sumLinkAngles(model.local_links, targets.local, targets.local_present, w, ws, grad_dof);
+    loss += w * sumLinkAngles(model.local_links, targets.local, targets.local_present, smoothing, w, ws, grad_dof);
   }
   if (targets.global_count > 0) {
     const double w = 1.0 / targets.global_count;
-    loss += w * sumLinkAngles(model.global_links, targets.global, targets.global_present, w, ws, grad_dof);
+    loss += w * sumLinkAngles(model.global_links, targets.global, targets.global_present, smoothing, w, ws, grad_dof);
   }
   return loss;
 }
@@ -78,8 +84,8 @@ double meanLinkAngle(const Model& model, const Workspace& ws, const FrameTargets
   const int count = targets.local_count + targets.global_count;
   if (count == 0) return 0;
   const double sum =
-      sumLinkAngles(model.local_links, targets.local, targets.local_present, 0, ws, nullptr) +
-      sumLinkAngles(model.global_links, targets.global, targets.global_present, 0, ws, nullptr);
+      sumLinkAngles(model.local_links, targets.local, targets.local_present, 0, 0, ws, nullptr) +
+      sumLinkAngles(model.global_links, targets.global, targets.global_present, 0, 0, ws, nullptr);
   return sum / count;
 }
 

@@ -30,9 +30,12 @@ void observedTargets(const Model& model, const KeypointSequence& keypoints, int 
 // L_frame = mean local angle + mean global angle [rad], at ws's current kinematics. With
 // grad_dof non-null, adds dL/dv (nv, MuJoCo tangent coordinates) into it; needs
 // updateLinkJacobians. The angle's gradient is -(v - cos(a) u) / (sin(a) |m|) with u the model's
-// unit link vector, v the observed one and m the model link; where the angle is zero it is not
-// differentiable and the zero subgradient is used.
-double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets,
+// unit link vector, v the observed one and m the model link. The angle is not differentiable
+// where it vanishes, which stalls quasi-Newton solvers on exact data; smoothing e > 0 [rad]
+// replaces each angle a by sqrt(a^2 + e^2) - e, close to a - e for a >> e and to a^2 / 2e
+// near zero, with the same minimiser when the data are consistent. With e = 0 the exact angle
+// and a zero subgradient at a = 0 are used.
+double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets, double smoothing,
                          Eigen::VectorXd* grad_dof);
 
 // Mean angle over every present link (local and global together) [rad].

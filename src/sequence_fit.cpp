@@ -4,6 +4,7 @@
 
 #include "error.hpp"
 #include "progress.hpp"
+#include "root_alignment.hpp"
 #include "workspace.hpp"
 
 namespace kinefit {
@@ -57,12 +58,20 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   Eigen::VectorXd previous = options.initial_qpos.size() == m->nq
                                  ? options.initial_qpos
                                  : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
+  const bool from_rest = options.initial_qpos.size() != m->nq;
+  bool aligned = false;
   Eigen::VectorXd solved(m->nq);
   Progress progress("fit", keypoints.frames, options.quiet, log);
   for (int f = 0; f < keypoints.frames; ++f) {
     observedTargets(model, keypoints, f, &targets);
     FrameReport& report = fit.frames[f];
     report.links = targets.local_count + targets.global_count;
+    // Starting from the rest pose, the root may face any way: turn it towards the keypoints
+    // first, or the fit can settle in a local minimum facing the wrong way.
+    if (from_rest && !aligned && !targets.empty()) {
+      alignRootOrientation(model, ws, keypoints, f, &previous);
+      aligned = true;
+    }
     report.fit = fitFrame(model, ws, targets, previous, options.frame, &solved);
     if (targets.empty()) fit.empty_frames.push_back(f);
     if (keypoints.present(f, model.root_keypoint)) {
