@@ -16,6 +16,12 @@ double estimateKeypointScale(const Model& model, const KeypointSequence& keypoin
   double model_sum = 0, keypoint_sum = 0;
   std::vector<double> lengths;
   for (const SiteLink& link : model.local_links) {
+    // A link that points a model site at another keypoint's site (a layout override) has no
+    // length in common with its keypoints.
+    if (link.site_from != model.keypoint_site[link.keypoint_from] ||
+        link.site_to != model.keypoint_site[link.keypoint_to]) {
+      continue;
+    }
     lengths.clear();
     for (int f = 0; f < keypoints.frames; ++f) {
       if (keypoints.present(f, link.keypoint_from) && keypoints.present(f, link.keypoint_to)) {

@@ -36,7 +36,8 @@ struct SequenceFit {
 };
 
 // Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by
-// the sum of the keypoints' median link lengths over frames (missing keypoints ignored).
+// the sum of the keypoints' median link lengths over frames (missing keypoints ignored), over
+// the local links whose model sites are their keypoints' own sites.
 // Returns 1 when no link has data.
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
 
