@@ -11,6 +11,7 @@ target_compile_definitions(kinefit_test_support PUBLIC
 function(kinefit_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE kinefit_test_support)
+  add_dependencies(${name} kinefit)  # end-to-end tests run the executable
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
