@@ -2,6 +2,7 @@
 // orientations come back, missing keypoints drop out, empty frames keep the previous pose.
 #include <cmath>
 #include <limits>
+#include <iostream>
 #include <sstream>
 
 #include "error.hpp"
@@ -43,6 +44,18 @@ TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheImvip22ChainBelowOneDegre
     double link_deg = 0;
     const double error = recoveredError(*model, seed, &link_deg);
     RecordProperty("mpjas_deg_seed" + std::to_string(seed), std::to_string(error * 180 / M_PI));
+    EXPECT_LT(error * 180 / M_PI, 1.0) << "seed " << seed;
+    EXPECT_LT(link_deg, 0.2) << "seed " << seed;
+  }
+}
+
+TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
+  const auto model = load("mjcf/humanoid.xml");
+  for (uint64_t seed : {1, 2, 3}) {
+    double link_deg = 0;
+    const double error = recoveredError(*model, seed, &link_deg);
+    std::cout << "humanoid seed " << seed << ": MPJAS " << error * 180 / M_PI << " deg over "
+              << rotatingBodies(*model).size() << " bodies, link error " << link_deg << " deg\n";
     EXPECT_LT(error * 180 / M_PI, 1.0) << "seed " << seed;
     EXPECT_LT(link_deg, 0.2) << "seed " << seed;
   }
