@@ -15,7 +15,15 @@ std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path) {
   }
   char message[1024] = "";
   mjModel* m = mj_loadXML(mjcf_path.c_str(), nullptr, message, sizeof message);
-  if (!m) throw Error(mjcf_path + ": MuJoCo rejected the model: " + message);
+  if (!m) {
+    // MuJoCo's message spans lines ("Error: ...\nElement 'joint', line 3"); keep it to one.
+    std::string text = message;
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    for (char& c : text) {
+      if (c == '\n') c = ';';
+    }
+    throw Error(mjcf_path + ": MuJoCo rejected the model: " + text);
+  }
   return std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
 }
 
