@@ -19,6 +19,34 @@ void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos,
   }
 }
 
+bool isBendJoint(const Model& model, const ScalarJoint& joint) {
+  if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper) || !(joint.upper > joint.lower)) return false;
+  if (joint.lower > 0 || joint.upper < 0) return false;  // zero outside the range: never straight
+  const double width = joint.upper - joint.lower;
+  if (-joint.lower > 0.1 * width && joint.upper > 0.1 * width) return false;
+  const mjModel* m = model.mj.get();
+  if (m->jnt_type[joint.joint] != mjJNT_HINGE) return false;
+  const int body = m->jnt_bodyid[joint.joint];
+  int child = -1;
+  for (int b = body + 1; b < m->nbody && child < 0; ++b) {
+    if (m->body_parentid[b] == body) child = b;
+  }
+  if (child < 0) return false;
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  using V = Eigen::Map<const Eigen::Vector3d>;
+  const Eigen::Vector3d a = V(d->xpos + 3 * m->body_parentid[body]);
+  const Eigen::Vector3d p = V(d->xpos + 3 * body);
+  const Eigen::Vector3d c = V(d->xpos + 3 * child);
+  const Eigen::Vector3d axis = V(d->xaxis + 3 * joint.joint);
+  mj_deleteData(d);
+  const Eigen::Vector3d upper = p - a, lower = c - p;
+  if (upper.norm() < 1e-6 || lower.norm() < 1e-6) return false;
+  const bool collinear = upper.normalized().dot(lower.normalized()) > std::cos(10 * M_PI / 180);
+  const bool perpendicular = std::abs(axis.normalized().dot((c - a).normalized())) < std::sin(10 * M_PI / 180);
+  return collinear && perpendicular;
+}
+
 namespace {
 
 // Link directions of the current kinematics, concatenated (local then global).
@@ -40,9 +68,7 @@ Eigen::VectorXd bentReferencePose(const Model& model) {
   const mjModel* m = model.mj.get();
   Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (std::isfinite(sj.lower) && std::isfinite(sj.upper) && (sj.lower >= 0 || sj.upper <= 0)) {
-      qpos[sj.qpos] = 0.5 * (sj.lower + sj.upper);
-    }
+    if (isBendJoint(model, sj)) qpos[sj.qpos] = 0.5 * (sj.lower + sj.upper);
   }
   return qpos;
 }
@@ -91,8 +117,11 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
     const ScalarJoint& sj = model.scalar_joints[j];
     double lo = std::isfinite(sj.lower) ? sj.lower : -M_PI;
     double hi = std::isfinite(sj.upper) ? sj.upper : M_PI;
-    if (lo >= 0) lo = std::max(lo, options.min_bend);
-    if (hi <= 0) hi = std::min(hi, -options.min_bend);
+    if (isBendJoint(model, sj)) {
+      // Bend towards the wide side of the range, at least min_bend.
+      if (hi > -lo) lo = std::max(lo, options.min_bend);
+      else hi = std::min(hi, -options.min_bend);
+    }
     const double centre = 0.5 * (lo + hi);
     const double half = 0.5 * (hi - lo) * options.range_share;
     JointMotion jm;
