@@ -1,5 +1,6 @@
 #include "keypoint_write.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,8 +26,14 @@ void appendNumber(std::string* text, double value) {
 
 void writeKeypoints(const std::string& path, const KeypointSequence& keypoints,
                     const std::vector<std::string>& names) {
-  const std::string extension = std::filesystem::path(path).extension().string();
+  // Lower-cased, as readKeypoints decides by the same rule.
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const size_t n = static_cast<size_t>(keypoints.frames) * keypoints.keypoints;
+  if (keypoints.xyz.size() != 3 * n) {
+    throw Error(path + ": the sequence holds " + std::to_string(keypoints.xyz.size()) + " values, expected " +
+                std::to_string(keypoints.frames) + " frames x " + std::to_string(keypoints.keypoints) + " keypoints x 3");
+  }
   if (extension == ".npy") {
     writeNpy(path, {static_cast<size_t>(keypoints.frames), static_cast<size_t>(keypoints.keypoints), 3},
              keypoints.xyz);

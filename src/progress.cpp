@@ -3,11 +3,15 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <iostream>
 
 namespace kinefit {
 
 Progress::Progress(std::string label, int total, bool quiet, std::ostream& out)
-    : label_(std::move(label)), total_(total), quiet_(quiet), terminal_(isatty(STDERR_FILENO)), out_(out),
+    // Only the real stderr can be a terminal; any other stream (a log, a test's buffer) gets
+    // plain lines.
+    : label_(std::move(label)), total_(total), quiet_(quiet), terminal_(&out == &std::cerr && isatty(STDERR_FILENO)),
+      out_(out),
       start_(std::chrono::steady_clock::now()), last_print_(start_) {}
 
 double Progress::elapsedSeconds() const {

@@ -9,7 +9,7 @@ namespace kinefit {
 
 class Progress {
  public:
-  // Reports nothing when quiet. label names the work ("fit"), unit the items ("frames").
+  // Reports nothing when quiet; label names the work ("fit"); the items are frames.
   Progress(std::string label, int total, bool quiet, std::ostream& out);
   // Called after each item; prints when enough time has passed since the last line.
   void update(int done);
