@@ -25,6 +25,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_app->add_option("--units", fit.units, "Input units: m, cm, mm, auto")->capture_default_str();
   fit_app->add_option("--fps", fit.fps, "Frames per second of the input")->capture_default_str();
+  fit_app->add_option("--algorithm", fit.algorithm,
+                      "1a (each frame from the initial pose), 1b (from the previous frame), 2_M (patches of M frames)")
+      ->capture_default_str();
+  fit_app->add_option("--lambda", fit.lambda,
+                      "Temporal weight of 2_M (paper: 0.7 slow, 0.5 medium, 0.3 fast motion)")
+      ->capture_default_str();
   fit_app->add_option("--neutral-weight", fit.neutral_weight, "Pull of unseen joints towards the rest pose")
       ->capture_default_str();
   fit_app->add_option("--max-evaluations", fit.max_evaluations, "Objective evaluations per frame at most")

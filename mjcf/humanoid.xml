@@ -53,7 +53,10 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
 -->
 <mujoco model="kinefit_humanoid">
   <compiler angle="radian" autolimits="true" inertiafromgeom="auto"/>
-  <size nconmax="500" njmax="2500"/>
+  <!-- njmax sizes MuJoCo's constraint arrays, one of them njmax^2 doubles: 2500 made mj_makeData
+       zero 50 MB (0.1 s). kinefit runs kinematics and collision only, never the constraint
+       solver, so a small njmax costs nothing and nconmax keeps room for many contacts. -->
+  <size nconmax="500" njmax="500"/>
 
   <default>
     <joint type="hinge" limited="true" armature="0.01" damping="1"/>

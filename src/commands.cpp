@@ -65,9 +65,32 @@ std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, c
 
 }  // namespace
 
+void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
+  if (text == "1a") {
+    options->algorithm = Algorithm::FromInitialPose;
+    return;
+  }
+  if (text == "1b") {
+    options->algorithm = Algorithm::FromPreviousFrame;
+    return;
+  }
+  if (text.size() > 2 && text.compare(0, 2, "2_") == 0 &&
+      text.find_first_not_of("0123456789", 2) == std::string::npos && text.size() < 8) {
+    const int m = std::stoi(text.substr(2));
+    if (m >= 2) {
+      options->algorithm = Algorithm::Patches;
+      options->patch_frames = m;
+      return;
+    }
+  }
+  throw Error("unknown algorithm '" + text + "'; expected 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
+}
+
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (command.out.empty()) throw Error("fit: --out DIR is required");
   if (!(command.fps > 0)) throw Error("fit: --fps must be positive");
+  SequenceFitOptions parsed;
+  parseAlgorithm(command.algorithm, &parsed);  // fail on a bad name before any work
   const auto model = loadModelAndLayout(command.model, command.layout);
 
   KeypointReadOptions read;
@@ -84,6 +107,9 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (metres != 1) toWorldFrame(keypoints, 2, 1, metres);
 
   SequenceFitOptions options;
+  parseAlgorithm(command.algorithm, &options);
+  if (!(command.lambda >= 0)) throw Error("fit: --lambda must be zero or positive");
+  options.patch.lambda = command.lambda;
   options.quiet = command.quiet;
   options.frame.neutral_weight = command.neutral_weight;
   options.frame.max_evaluations = command.max_evaluations;
@@ -97,7 +123,8 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       {"layout", command.layout},       {"format", command.format}, {"up", command.up},
       {"units", command.units},         {"units_used", unitName(metres)}, {"fps", command.fps},
       {"neutral_weight", command.neutral_weight}, {"max_evaluations", command.max_evaluations},
-      {"algorithm", "1b"},              {"solver", "nlopt_slsqp"}};
+      {"algorithm", command.algorithm}, {"lambda", command.lambda}, {"init", command.init},
+      {"solver", "nlopt_slsqp"}};
   writeFitOutputs(command.out, *model, keypoints, fit, options_json);
 
   const nlohmann::json report = fitReport(*model, keypoints, fit, options_json);

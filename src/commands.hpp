@@ -18,10 +18,16 @@ struct FitCommand {
   std::string up = "z";                   // the input's up axis, e.g. -y for camera coordinates
   std::string units = "auto";             // m | cm | mm | auto (guessed from link lengths)
   double fps = 30;
+  std::string algorithm = "1b";           // 1a | 1b | 2_M (M >= 2)
+  double lambda = 0.5;                    // temporal weight of 2_M
+  std::string init;                       // initial pose: qpos file or keyframe name
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool quiet = false;
 };
+
+// Parses "1a", "1b" or "2_M" into options.algorithm / patch_frames; throws kinefit::Error.
+void parseAlgorithm(const std::string& text, struct SequenceFitOptions* options);
 
 struct InspectCommand {
   std::string model = "mjcf/humanoid.xml";

@@ -26,6 +26,17 @@ void qposToVariables(const Model& model, const Eigen::VectorXd& qpos, double* x)
   }
 }
 
+void qposToVariablesAround(const Model& model, const Eigen::VectorXd& qpos, const Eigen::VectorXd& reference,
+                           double* x) {
+  qposToVariables(model, qpos, x);
+  const Eigen::Quaterniond ref = quaternionFromWxyz(reference.data() + model.root_qpos + 3);
+  const Eigen::Quaterniond q = quaternionFromWxyz(qpos.data() + model.root_qpos + 3);
+  const Eigen::Vector3d phi = logQuaternion(ref.conjugate() * q);
+  x[0] = phi.x();
+  x[1] = phi.y();
+  x[2] = phi.z();
+}
+
 void tangentToVariableGradient(const Model& model, const double* x, const Eigen::VectorXd& grad_dof,
                                double* grad_x) {
   const Eigen::Matrix3d jr = rightJacobian(Eigen::Vector3d(x[0], x[1], x[2]));

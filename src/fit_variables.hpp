@@ -18,6 +18,12 @@ void variablesToQpos(const Model& model, const Eigen::VectorXd& qpos_start, cons
 // clamped into their ranges so that the solver starts feasible.
 void qposToVariables(const Model& model, const Eigen::VectorXd& qpos, double* x);
 
+// Variables of qpos measured from reference: the root rotation vector Log(q_ref^-1 q) (so that
+// several frames share one reference orientation, as a patch of frames does) and the scalar
+// joint values clamped into their ranges.
+void qposToVariablesAround(const Model& model, const Eigen::VectorXd& qpos, const Eigen::VectorXd& reference,
+                           double* x);
+
 // Chain rule from the gradient in MuJoCo's tangent coordinates (nv) at variables x to the
 // gradient with respect to the variables.
 void tangentToVariableGradient(const Model& model, const double* x, const Eigen::VectorXd& grad_dof,

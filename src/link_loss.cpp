@@ -44,7 +44,7 @@ double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen
     const double s = u.cross(v).norm();
     const double angle = std::atan2(s, c);
     const double hyp = std::sqrt(angle * angle + smoothing * smoothing);
-    sum += smoothing > 0 ? hyp - smoothing : angle;
+    sum += smoothing > 0 ? angle * angle / (hyp + smoothing) : angle;  // = hyp - e, without cancellation
     if (!grad || !(hyp > 0)) continue;
     // d(angle)/dm = -(v - c u) / (s |m|); the smoothed summand scales it by angle / hyp, and
     // angle / s -> 1 as both vanish, which keeps the product finite at perfect alignment.

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 
+#include <chrono>
+
 #include "error.hpp"
+#include "patch_fit.hpp"
 #include "progress.hpp"
 #include "root_alignment.hpp"
 #include "workspace.hpp"
@@ -46,6 +49,85 @@ void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target,
   qpos->segment<3>(model.root_qpos) += target - site;
 }
 
+namespace {
+
+// Frame-by-frame fits (1a: every frame from the initial pose; 1b: from the previous result).
+void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
+                     Workspace& ws, SequenceFit* fit, std::ostream& log) {
+  const mjModel* m = model.mj.get();
+  const Eigen::VectorXd initial = options.initial_qpos.size() == m->nq
+                                      ? options.initial_qpos
+                                      : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
+  const bool from_rest = options.initial_qpos.size() != m->nq;
+  const bool restart_every_frame = options.algorithm == Algorithm::FromInitialPose;
+  FrameTargets targets;
+  Eigen::VectorXd previous = initial;
+  Eigen::VectorXd solved(m->nq);
+  bool aligned = false;
+  Progress progress(restart_every_frame ? "fit 1a" : "fit 1b", keypoints.frames, options.quiet, log);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    FrameReport& report = fit->frames[f];
+    report.links = targets.local_count + targets.global_count;
+    Eigen::VectorXd start = restart_every_frame ? initial : previous;
+    // Starting from the rest pose, the root may face any way: turn it towards the keypoints
+    // first, or the fit can settle in a local minimum facing the wrong way.
+    if (from_rest && (restart_every_frame || !aligned) && !targets.empty()) {
+      alignRootOrientation(model, ws, keypoints, f, &start);
+      aligned = true;
+    }
+    report.fit = fitFrame(model, ws, targets, start, options.frame, &solved);
+    if (targets.empty()) fit->empty_frames.push_back(f);
+    fit->qpos.row(f) = solved.transpose();
+    previous = solved;
+    progress.update(f + 1);
+  }
+  progress.finish();
+}
+
+// Algorithm 2_M: consecutive patches of M frames, each started from the frame-by-frame result and
+// stitched to the previous patch's last frame.
+void refineInPatches(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
+                     Workspace& ws, SequenceFit* fit, std::ostream& log) {
+  const int frames = keypoints.frames;
+  std::vector<FrameTargets> targets;
+  QposTrajectory solved;
+  Eigen::VectorXd previous;
+  Progress progress("fit 2_" + std::to_string(options.patch_frames), frames, options.quiet, log);
+  for (int first = 0; first < frames; first += options.patch_frames) {
+    const int count = std::min(options.patch_frames, frames - first);
+    targets.resize(count);
+    for (int k = 0; k < count; ++k) observedTargets(model, keypoints, first + k, &targets[k]);
+    const QposTrajectory start = fit->qpos.middleRows(first, count);
+    const PatchFitResult result =
+        fitPatch(model, ws, targets, start, first > 0 ? &previous : nullptr, options.patch, &solved);
+    for (int k = 0; k < count; ++k) {
+      FrameReport& report = fit->frames[first + k];
+      ws.qpos = solved.row(k).transpose();
+      updateKinematics(model, ws);
+      report.fit.mean_angle = meanLinkAngle(model, ws, targets[k]);
+      report.fit.loss = linkDirectionLoss(model, ws, targets[k], options.frame.angle_smoothing, nullptr);
+      report.fit.evaluations += result.evaluations / count;  // the patch's share
+      report.fit.status = targets[k].empty() ? "empty" : result.status;
+    }
+    fit->qpos.middleRows(first, count) = solved;
+    previous = solved.row(count - 1).transpose();
+    progress.update(first + count);
+  }
+  progress.finish();
+}
+
+}  // namespace
+
+std::string algorithmName(const SequenceFitOptions& options) {
+  switch (options.algorithm) {
+    case Algorithm::FromInitialPose: return "1a";
+    case Algorithm::FromPreviousFrame: return "1b";
+    case Algorithm::Patches: return "2_" + std::to_string(options.patch_frames);
+  }
+  return "?";
+}
+
 SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
                         const SequenceFitOptions& options, std::ostream& log) {
   const mjModel* m = model.mj.get();
@@ -54,45 +136,36 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
                 " keypoints per frame, layout '" + model.layout.name + "' has " +
                 std::to_string(model.layout.keypoints.size()));
   }
+  if (options.algorithm == Algorithm::Patches && options.patch_frames < 2) {
+    throw Error("algorithm 2_M needs a patch of M >= 2 frames, got " + std::to_string(options.patch_frames));
+  }
   SequenceFit fit;
   fit.qpos.resize(keypoints.frames, m->nq);
   fit.frames.resize(keypoints.frames);
   fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, keypoints);
+  const auto started = std::chrono::steady_clock::now();
 
   Workspace ws(model);
-  FrameTargets targets;
-  Eigen::VectorXd previous = options.initial_qpos.size() == m->nq
-                                 ? options.initial_qpos
-                                 : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
-  const bool from_rest = options.initial_qpos.size() != m->nq;
-  bool aligned = false;
-  Eigen::VectorXd solved(m->nq);
-  Progress progress("fit", keypoints.frames, options.quiet, log);
-  for (int f = 0; f < keypoints.frames; ++f) {
-    observedTargets(model, keypoints, f, &targets);
-    FrameReport& report = fit.frames[f];
-    report.links = targets.local_count + targets.global_count;
-    // Starting from the rest pose, the root may face any way: turn it towards the keypoints
-    // first, or the fit can settle in a local minimum facing the wrong way.
-    if (from_rest && !aligned && !targets.empty()) {
-      alignRootOrientation(model, ws, keypoints, f, &previous);
-      aligned = true;
-    }
-    report.fit = fitFrame(model, ws, targets, previous, options.frame, &solved);
-    if (targets.empty()) fit.empty_frames.push_back(f);
-    if (keypoints.present(f, model.root_keypoint)) {
-      placeRoot(model, ws, fit.scale * Eigen::Vector3d(keypoints.point(f, model.root_keypoint)), &solved);
-    }
-    fit.qpos.row(f) = solved.transpose();
-    previous = solved;
-    progress.update(f + 1);
-  }
+  fitFrameByFrame(model, keypoints, options, ws, &fit, log);
   if (static_cast<int>(fit.empty_frames.size()) == keypoints.frames) {
     throw Error(keypoints.source + ": no frame has enough keypoints to fit (every frame lacks the pairs of layout '" +
                 model.layout.name + "' that make its link vectors)");
   }
-  progress.finish();
-  fit.seconds = progress.elapsedSeconds();
+  if (options.algorithm == Algorithm::Patches) refineInPatches(model, keypoints, options, ws, &fit, log);
+
+  // Place the root where the keypoints are; a frame without the root keypoint keeps the
+  // previous frame's offset from the start.
+  Eigen::VectorXd qpos(m->nq);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    qpos = fit.qpos.row(f).transpose();
+    if (keypoints.present(f, model.root_keypoint)) {
+      placeRoot(model, ws, fit.scale * Eigen::Vector3d(keypoints.point(f, model.root_keypoint)), &qpos);
+    } else if (f > 0) {
+      qpos.segment<3>(model.root_qpos) = fit.qpos.row(f - 1).segment<3>(model.root_qpos).transpose();
+    }
+    fit.qpos.row(f) = qpos.transpose();
+  }
+  fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return fit;
 }
 

@@ -1,5 +1,5 @@
-// Fitting a whole keypoint sequence frame by frame, each frame started from the previous result
-// (KinePose algorithm 1b), and placing the root where the keypoints are.
+// Fitting a whole keypoint sequence with one of KinePose's algorithms (1a, 1b, 2_M), and placing
+// the root where the keypoints are.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,15 +8,25 @@
 #include <vector>
 
 #include "frame_fit.hpp"
+#include "patch_fit.hpp"
 #include "keypoints.hpp"
 #include "model.hpp"
+#include "trajectory.hpp"
 
 namespace kinefit {
 
-using QposTrajectory = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// The paper's algorithms (SPEC.md, "Algorithms").
+enum class Algorithm {
+  FromInitialPose,    // 1a: every frame started from the initial pose
+  FromPreviousFrame,  // 1b: frame f started from the result of frame f-1
+  Patches,            // 2_M: patches of M frames solved jointly with the temporal term, from 1b
+};
 
 struct SequenceFitOptions {
+  Algorithm algorithm = Algorithm::FromPreviousFrame;
+  int patch_frames = 5;          // M of 2_M
   FrameFitOptions frame;
+  PatchFitOptions patch;         // lambda and limits of the 2_M patches
   Eigen::VectorXd initial_qpos;  // (nq) starting pose of the first frame; empty = qpos0
   double scale = 0;              // model metres per keypoint metre for the root; 0 = estimate
   bool quiet = false;            // no progress on stderr
@@ -41,8 +51,12 @@ struct SequenceFit {
 // Returns 1 when no link has data.
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
 
-// Fits every frame (algorithm 1b). Progress goes to log unless options.quiet. Throws
-// kinefit::Error when no frame has any link vector to fit.
+// "1a", "1b" or "2_M".
+std::string algorithmName(const SequenceFitOptions& options);
+
+// Fits every frame with options.algorithm; the root translation then follows the root keypoint,
+// scaled. Progress goes to log unless options.quiet. Throws kinefit::Error when no frame has any
+// link vector to fit.
 SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
                         const SequenceFitOptions& options, std::ostream& log);
 

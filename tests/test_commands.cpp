@@ -62,7 +62,7 @@ TEST(CommandsTest, SynthThenFitWritesTheThreeFilesAndASummary) {
   ASSERT_EQ(synth.status, 0) << synth.output;
   const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit"));
   ASSERT_EQ(fit.status, 0) << fit.output;
-  EXPECT_NE(fit.output.find("fit: 20/20 frames"), std::string::npos) << fit.output;  // progress
+  EXPECT_NE(fit.output.find("fit 1b: 20/20 frames"), std::string::npos) << fit.output;  // progress
   EXPECT_NE(fit.output.find("mean link-direction error"), std::string::npos) << fit.output;
   for (const char* file : {"qpos.csv", "qpos.npy", "fit.json"}) EXPECT_TRUE(fs::exists(dir + "/fit/" + file)) << file;
   const NpyArray qpos = readNpy(dir + "/fit/qpos.npy");

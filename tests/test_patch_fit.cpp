@@ -1,0 +1,87 @@
+// Patches of frames (algorithm 2_M): the patch objective's gradient against finite differences,
+// and a jointly fitted patch that stays on the keypoints and moves less than frame by frame.
+#include <random>
+#include <sstream>
+
+#include "fit_variables.hpp"
+#include "layout.hpp"
+#include "patch_fit.hpp"
+#include "synthetic.hpp"
+#include "temporal_term.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+class PatchFitTest : public test::MujocoFixture {
+ protected:
+  void SetUp() override {
+    test::MujocoFixture::SetUp();
+    model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    SyntheticOptions synth;
+    synth.frames = 4;
+    synth.max_step = 0.05;
+    motion = synthesizeMotion(*model, synth);
+    targets.resize(4);
+    for (int f = 0; f < 4; ++f) observedTargets(*model, motion.keypoints, f, &targets[f]);
+  }
+  std::shared_ptr<const Model> model;
+  SyntheticMotion motion;
+  std::vector<FrameTargets> targets;
+};
+
+TEST_F(PatchFitTest, PatchObjectiveGradientMatchesFiniteDifferences) {
+  Workspace ws(*model);
+  const int n = model->variableCount();
+  const Eigen::VectorXd reference = motion.qpos.row(0).transpose();
+  std::vector<double> x(4 * n), previous(n);
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0, 0.05);
+  for (int f = 0; f < 4; ++f) qposToVariablesAround(*model, motion.qpos.row(f).transpose(), reference, x.data() + f * n);
+  qposToVariablesAround(*model, motion.qpos.row(0).transpose(), reference, previous.data());
+  for (double& v : x) v += noise(rng);  // away from the solution and from every kink
+  PatchFitOptions options;
+  options.lambda = 0.5;
+  options.temporal_smoothing = 1e-2;
+  std::vector<double> grad(x.size(), 0.0);
+  patchObjective(*model, ws, targets, reference, options, x.data(), previous.data(), grad.data());
+  const double h = 1e-6;
+  for (size_t i = 0; i < x.size(); ++i) {
+    std::vector<double> xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    const double numeric = (patchObjective(*model, ws, targets, reference, options, xp.data(), previous.data(), nullptr) -
+                            patchObjective(*model, ws, targets, reference, options, xm.data(), previous.data(), nullptr)) /
+                           (2 * h);
+    EXPECT_NEAR(grad[i], numeric, 1e-6) << "variable " << i;
+  }
+}
+
+TEST_F(PatchFitTest, LargerLambdaTradesLinkErrorForLessMotion) {
+  Workspace ws(*model);
+  const int n = model->variableCount();
+  auto motionAndError = [&](double lambda, double* mean_angle) {
+    PatchFitOptions options;
+    options.lambda = lambda;
+    QposTrajectory solved;
+    fitPatch(*model, ws, targets, motion.qpos, nullptr, options, &solved);
+    std::vector<double> x(4 * n);
+    for (int f = 0; f < 4; ++f) qposToVariablesAround(*model, solved.row(f).transpose(), solved.row(0).transpose(), x.data() + f * n);
+    *mean_angle = 0;
+    for (int f = 0; f < 4; ++f) {
+      ws.qpos = solved.row(f).transpose();
+      updateKinematics(*model, ws);
+      *mean_angle += meanLinkAngle(*model, ws, targets[f]) / 4;
+    }
+    return temporalTerm(x.data(), 4, n, nullptr, 0.0, 0.0, nullptr);
+  };
+  double error_small = 0, error_large = 0;
+  const double motion_small = motionAndError(0.001, &error_small);
+  const double motion_large = motionAndError(2.0, &error_large);
+  EXPECT_LT(error_small, 0.1 * M_PI / 180);  // nearly on the keypoints
+  EXPECT_LT(motion_large, motion_small);
+  EXPECT_GT(error_large, error_small);
+}
+
+}  // namespace
+}  // namespace kinefit
