@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "error.hpp"
 #include "mujoco_errors.hpp"
+#include "validate.hpp"
 
 int main(int argc, char** argv) {
   kinefit::installMujocoErrorHandlers();
@@ -54,6 +55,34 @@ int main(int argc, char** argv) {
   synth_app->add_option("--max-step", synth.max_step_deg, "Largest joint change per frame [deg]")->capture_default_str();
   synth_app->add_flag("--quiet", synth.quiet, "No progress on stderr");
 
+  kinefit::ValidateCommand validate;
+  CLI::App* validate_app = app.add_subcommand(
+      "validate", "Headless physical checks of a qpos trajectory (exit 0 all pass, 1 a check fails, 2 bad input)");
+  validate_app->add_option("--model", validate.model, "MJCF model or scene")->capture_default_str();
+  validate_app->add_option("--qpos", validate.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
+  validate_app->add_option("--keypoints", validate.keypoints, "Keypoints to add the link-direction check");
+  validate_app->add_option("--layout", validate.layout, "Keypoint layout")->capture_default_str();
+  validate_app->add_option("--format", validate.format, "Keypoint format")->capture_default_str();
+  validate_app->add_option("--up", validate.up, "The keypoints' up axis")->capture_default_str();
+  validate_app->add_option("--out", validate.out, "Folder (or .json file) for validation.json");
+  validate_app->add_option("--ground", validate.ground, "auto (the model's floor, else z = 0), none, or a height [m]")
+      ->capture_default_str();
+  validate_app->add_option("--fps", validate.fps, "Frames per second")->capture_default_str();
+  validate_app->add_option("--foot-contact-tolerance", validate.foot_contact_tolerance, "[m]")->capture_default_str();
+  auto& t = validate.thresholds;
+  validate_app->add_option("--max-floor-penetration", t.max_floor_penetration, "[m]")->capture_default_str();
+  validate_app->add_option("--max-self-penetration", t.max_self_penetration, "[m]")->capture_default_str();
+  validate_app->add_option("--max-float", t.max_mean_float, "Mean height of the lowest geom [m]")->capture_default_str();
+  validate_app->add_option("--skating-speed", t.skating_speed, "A planted foot faster than this skates [m/s]")
+      ->capture_default_str();
+  validate_app->add_option("--max-skating-ratio", t.max_skating_ratio, "Share of frame pairs with skating")
+      ->capture_default_str();
+  validate_app->add_option("--max-jitter", t.max_mean_jitter, "Mean site acceleration [m/s^2]")->capture_default_str();
+  validate_app->add_option("--joint-range-tolerance", t.joint_range_tolerance, "[rad]")->capture_default_str();
+  validate_app->add_option("--max-link-angle", t.max_mean_link_angle, "Mean link-direction error [rad]")
+      ->capture_default_str();
+  validate_app->add_flag("--quiet", validate.quiet, "Only the verdict line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +92,7 @@ int main(int argc, char** argv) {
     if (*fit_app) return kinefit::runFit(fit, std::cout, std::cerr);
     if (*inspect_app) return kinefit::runInspect(inspect, std::cout);
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
+    if (*validate_app) return kinefit::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";
     return 2;
