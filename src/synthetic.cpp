@@ -130,8 +130,11 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
     jm.a2 = half - jm.a1 - 0.1 * half;
     // Angular frequencies chosen so that the largest per-frame change stays below max_step.
     const double rate = options.max_step / dt / 2.0;  // split between the two sinusoids
-    jm.w1 = rate / std::max(jm.a1, 1e-6) * (0.5 + 0.5 * unit(rng));
-    jm.w2 = rate / std::max(jm.a2, 1e-6) * (0.5 + 0.5 * unit(rng));
+    // A joint with a narrow range (the paper's spine: +-0.05 rad) would otherwise need a high
+    // frequency to reach max_step and reverse every few frames, like noise; it moves slower.
+    const double w_max = 2 * M_PI / (options.min_period_frames * dt);
+    jm.w1 = std::min(rate / std::max(jm.a1, 1e-6), w_max) * (0.5 + 0.5 * unit(rng));
+    jm.w2 = std::min(rate / std::max(jm.a2, 1e-6), w_max) * (0.5 + 0.5 * unit(rng));
     jm.p1 = 2 * M_PI * unit(rng);
     jm.p2 = 2 * M_PI * unit(rng);
     joint_motion.push_back(jm);

@@ -20,6 +20,8 @@ struct SyntheticOptions {
   // Bend joints (isBendJoint: knees, elbows) stay at least this far from zero, so limbs are
   // bent and every limb's twist is visible in the keypoints [rad].
   double min_bend = 0.35;
+  // No joint oscillates faster than one period in this many frames [frames].
+  double min_period_frames = 20;
   // Share of each range the motion may use, centred in the range (keeps clear of the limits).
   double range_share = 0.6;
 };
