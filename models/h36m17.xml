@@ -4,25 +4,28 @@
      model and which keypoint pairs make the link vectors of the fit's loss (SPEC.md):
      <local> vectors join neighbouring keypoints along the chain; <global> vectors run from the
      root to upper-body keypoints and pin joints that have no keypoint of their own (clavicles,
-     lower spine). site_from/site_to override the keypoint's own site for that one vector. -->
+     lower spine). site_from/site_to override the keypoint's own site for that one vector.
+     Aliases (other names a CSV header or TRC marker may use) are OpenPose's and Pose2Sim's, and
+     VideoPose3D's RFoot/LFoot for the ankles. The thorax has none: OpenPose's "Neck" lies
+     between the shoulders, but Human3.6M's own "Neck/Nose" is keypoint 9. -->
 <layout name="h36m17">
-  <keypoint name="pelvis"/>
-  <keypoint name="hip_r"/>
-  <keypoint name="knee_r"/>
-  <keypoint name="ankle_r"/>
-  <keypoint name="hip_l"/>
-  <keypoint name="knee_l"/>
-  <keypoint name="ankle_l"/>
+  <keypoint name="pelvis" alias="Hip MidHip"/>
+  <keypoint name="hip_r" alias="RHip"/>
+  <keypoint name="knee_r" alias="RKnee"/>
+  <keypoint name="ankle_r" alias="RAnkle RFoot"/>
+  <keypoint name="hip_l" alias="LHip"/>
+  <keypoint name="knee_l" alias="LKnee"/>
+  <keypoint name="ankle_l" alias="LAnkle LFoot"/>
   <keypoint name="spine"/>
   <keypoint name="thorax"/>
   <keypoint name="nose"/>       <!-- "neck/nose" in Human3.6M -->
   <keypoint name="head"/>       <!-- top of the head -->
-  <keypoint name="shoulder_l"/>
-  <keypoint name="elbow_l"/>
-  <keypoint name="wrist_l"/>
-  <keypoint name="shoulder_r"/>
-  <keypoint name="elbow_r"/>
-  <keypoint name="wrist_r"/>
+  <keypoint name="shoulder_l" alias="LShoulder"/>
+  <keypoint name="elbow_l" alias="LElbow"/>
+  <keypoint name="wrist_l" alias="LWrist"/>
+  <keypoint name="shoulder_r" alias="RShoulder"/>
+  <keypoint name="elbow_r" alias="RElbow"/>
+  <keypoint name="wrist_r" alias="RWrist"/>
 
   <mapping model="kinefit_humanoid" root="pelvis">
     <site keypoint="pelvis" site="pelvis"/>

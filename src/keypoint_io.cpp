@@ -155,6 +155,33 @@ void setConfidence(KeypointSequence& sequence, int frame, int keypoint, double v
   sequence.confidence[index] = value;
 }
 
+bool isOptional(const KeypointReadOptions& options, int keypoint) {
+  return !options.optional.empty() && options.optional[keypoint];
+}
+
+// Lowercased name or alias -> keypoint index, for matching file headers case-insensitively.
+std::map<std::string, int> nameLookup(const KeypointReadOptions& options) {
+  std::map<std::string, int> lookup;
+  for (size_t k = 0; k < options.names.size(); ++k) {
+    lookup[lowercase(options.names[k])] = static_cast<int>(k);
+    if (k < options.aliases.size()) {
+      for (const std::string& alias : options.aliases[k]) lookup.emplace(lowercase(alias), static_cast<int>(k));
+    }
+  }
+  return lookup;
+}
+
+// The keypoint's name with its aliases, as a message shows what a file could have called it.
+std::string nameWithAliases(const KeypointReadOptions& options, int keypoint) {
+  std::string text = options.names[keypoint];
+  if (static_cast<size_t>(keypoint) < options.aliases.size() && !options.aliases[keypoint].empty()) {
+    std::string list;
+    for (const std::string& alias : options.aliases[keypoint]) list += (list.empty() ? "" : "/") + alias;
+    text += " (" + list + ")";
+  }
+  return text;
+}
+
 KeypointSequence readText(const std::string& path, const KeypointReadOptions& options) {
   const std::vector<Line> lines = contentLines(path);
   std::vector<double> values;
@@ -257,8 +284,7 @@ const char* roleSuffix(CsvRole role) {
 // caller falls back to positional columns.
 bool mapNamedHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
                     const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
-  std::map<std::string, int> names;
-  for (size_t k = 0; k < options.names.size(); ++k) names[lowercase(options.names[k])] = static_cast<int>(k);
+  const std::map<std::string, int> names = nameLookup(options);
   std::vector<std::string> unmatched;
   bool any = false;
   columns->assign(cells.size(), CsvColumn());
@@ -286,6 +312,8 @@ bool mapNamedHeader(const std::string& path, const Line& header, const std::vect
   }
   std::string missing;
   for (int k = 0; k < options.keypoints; ++k) {
+    const bool any_column = seen.count({k, CsvRole::X}) || seen.count({k, CsvRole::Y}) || seen.count({k, CsvRole::Z});
+    if (isOptional(options, k) && !any_column) continue;
     for (CsvRole role : {CsvRole::X, CsvRole::Y, CsvRole::Z}) {
       if (!seen.count({k, role}))
         missing += (missing.empty() ? "" : ", ") + options.names[k] + roleSuffix(role);
@@ -370,10 +398,199 @@ KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& opt
   return sequence;
 }
 
+// The non-blank lines of a TRC file, with tabs kept: an empty cell between two tabs is a missing
+// value, so a row must not be trimmed before it is split.
+std::vector<Line> trcLines(const std::string& path) {
+  std::string bytes = readWholeFile(path);
+  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
+  std::vector<Line> lines;
+  size_t start = 0;
+  for (size_t number = 1; start <= bytes.size(); ++number) {
+    size_t end = bytes.find('\n', start);
+    if (end == std::string::npos) end = bytes.size();
+    std::string text = bytes.substr(start, end - start);
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (!trim(text).empty()) lines.push_back({number, text});
+    start = end + 1;
+  }
+  return lines;
+}
+
+// Tab-separated cells, trimmed; a row without any tab is split at whitespace instead (some tools
+// write spaces), where no cell can be empty.
+std::vector<std::string> splitTrcRow(const std::string& text) {
+  std::vector<std::string> cells;
+  if (text.find('\t') == std::string::npos) {
+    size_t start = 0;
+    while ((start = text.find_first_not_of(" \r\v\f", start)) != std::string::npos) {
+      const size_t end = text.find_first_of(" \r\v\f", start);
+      cells.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+      start = end;
+    }
+    return cells;
+  }
+  size_t start = 0;
+  while (true) {
+    const size_t tab = text.find('\t', start);
+    cells.push_back(trim(text.substr(start, tab == std::string::npos ? std::string::npos : tab - start)));
+    if (tab == std::string::npos) break;
+    start = tab + 1;
+  }
+  return cells;
+}
+
+// A whole-token non-negative integer, or -1.
+long long parseCount(const std::string& token) {
+  if (token.empty() || token.size() > 12 || token.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stoll(token);
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
+}
+
+KeypointSequence readTrc(const std::string& path, const KeypointReadOptions& options) {
+  if (options.names.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": reading a TRC file needs the layout's " + std::to_string(options.keypoints) +
+                " keypoint names to match its markers; " + std::to_string(options.names.size()) + " given");
+  const std::vector<Line> lines = trcLines(path);
+  if (lines.empty() || lowercase(trim(lines[0].text)).compare(0, 12, "pathfiletype") != 0)
+    throw Error(where(path, lines.empty() ? 1 : lines[0].number) +
+                ": expected a TRC header starting with PathFileType");
+  if (lines.size() < 4)
+    throw Error(path + ": the TRC header is incomplete; expected the PathFileType row, a row of keys (DataRate "
+                       "... NumMarkers Units ...), a row of values and the Frame# Time marker-name row");
+
+  // Header keys and values, matched by position.
+  const Line& key_line = lines[1];
+  const Line& value_line = lines[2];
+  const std::vector<std::string> keys = splitTrcRow(key_line.text);
+  const std::vector<std::string> values = splitTrcRow(value_line.text);
+  std::map<std::string, std::string> header;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (!keys[i].empty()) header[lowercase(keys[i])] = i < values.size() ? values[i] : "";
+  }
+  if (!header.count("nummarkers") && !header.count("datarate"))
+    throw Error(where(path, key_line.number) + ": expected the TRC header keys DataRate CameraRate NumFrames "
+                "NumMarkers Units ..., found " + quoted(trim(key_line.text)));
+  const std::string value_location = where(path, value_line.number);
+  const auto value = [&](const std::string& key) {
+    const auto it = header.find(key);
+    return it == header.end() ? std::string() : it->second;
+  };
+  double data_rate = 0;
+  if (!value("datarate").empty()) {
+    data_rate = parseNumber(value("datarate"), value_location);
+    if (!(data_rate > 0))
+      throw Error(value_location + ": DataRate " + quoted(value("datarate")) + " is not a positive frame rate");
+  }
+  long long declared_frames = -1, declared_markers = -1;
+  for (const auto& [key, target] : {std::make_pair("numframes", &declared_frames),
+                                    std::make_pair("nummarkers", &declared_markers)}) {
+    if (value(key).empty()) continue;
+    *target = parseCount(value(key));
+    if (*target < 0)
+      throw Error(value_location + ": " + (target == &declared_frames ? "NumFrames " : "NumMarkers ") +
+                  quoted(value(key)) + " is not a whole number");
+  }
+  const std::string units = lowercase(value("units"));
+  if (!units.empty() && units != "m" && units != "cm" && units != "mm")
+    throw Error(value_location + ": TRC units " + quoted(value("units")) + " are not supported; expected m, cm or mm");
+
+  // Marker names: one cell each, followed by two empty cells under which Y and Z sit.
+  const Line& marker_line = lines[3];
+  const std::vector<std::string> marker_cells = splitTrcRow(marker_line.text);
+  if (marker_cells.size() < 2 || lowercase(marker_cells[0]).compare(0, 5, "frame") != 0)
+    throw Error(where(path, marker_line.number) + ": expected the TRC marker row 'Frame# Time <marker names>', found " +
+                quoted(trim(marker_line.text)));
+  const std::vector<std::string> markers = [&] {
+    std::vector<std::string> names;
+    for (size_t i = 2; i < marker_cells.size(); ++i) {
+      if (!marker_cells[i].empty()) names.push_back(marker_cells[i]);
+    }
+    return names;
+  }();
+  if (markers.empty()) throw Error(where(path, marker_line.number) + ": the TRC marker row names no markers");
+  if (declared_markers >= 0 && static_cast<size_t>(declared_markers) != markers.size())
+    throw Error(where(path, marker_line.number) + ": the marker row names " + std::to_string(markers.size()) +
+                " markers but the header says NumMarkers " + std::to_string(declared_markers) + " (line " +
+                std::to_string(value_line.number) + ")");
+  size_t first_data = 4;
+  if (lines.size() > 4) {
+    std::vector<std::string> labels;
+    for (const std::string& cell : splitTrcRow(lines[4].text)) {
+      if (!cell.empty()) labels.push_back(cell);
+    }
+    if (!labels.empty() && lowercase(labels[0]) == "x1") {
+      if (labels.size() != 3 * markers.size())
+        throw Error(where(path, lines[4].number) + ": " + std::to_string(labels.size()) +
+                    " coordinate labels (X1 Y1 Z1 ...) for " + std::to_string(markers.size()) +
+                    " markers; expected " + std::to_string(3 * markers.size()));
+      first_data = 5;
+    }
+  }
+
+  const std::map<std::string, int> lookup = nameLookup(options);
+  std::vector<int> marker_keypoint(markers.size(), -1);
+  std::vector<int> keypoint_marker(options.keypoints, -1);
+  for (size_t m = 0; m < markers.size(); ++m) {
+    const auto it = lookup.find(lowercase(markers[m]));
+    if (it == lookup.end()) continue;  // markers the layout does not use
+    if (keypoint_marker[it->second] >= 0)
+      throw Error(where(path, marker_line.number) + ": markers " + quoted(markers[keypoint_marker[it->second]]) +
+                  " and " + quoted(markers[m]) + " both name layout keypoint " + options.names[it->second]);
+    keypoint_marker[it->second] = static_cast<int>(m);
+    marker_keypoint[m] = it->second;
+  }
+  std::vector<std::string> absent;
+  for (int k = 0; k < options.keypoints; ++k) {
+    if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
+  }
+  if (!absent.empty())
+    throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
+                "; its markers are: " + joined(markers));
+
+  const size_t frames = lines.size() - first_data;
+  if (frames == 0) throw Error(path + ": the TRC file has a header but no data rows");
+  if (declared_frames >= 0 && static_cast<size_t>(declared_frames) != frames)
+    throw Error(value_location + ": the header says NumFrames " + std::to_string(declared_frames) +
+                " but the file has " + std::to_string(frames) + " data rows (truncated, or edited?)");
+  if (frames > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
+
+  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(frames));
+  const size_t expected = 2 + 3 * markers.size();
+  for (size_t f = 0; f < frames; ++f) {
+    const Line& line = lines[first_data + f];
+    const std::string location = where(path, line.number);
+    std::vector<std::string> cells = splitTrcRow(line.text);
+    // Writers differ in whether a row ends with a tab.
+    while (cells.size() > expected && cells.back().empty()) cells.pop_back();
+    if (cells.size() != expected)
+      throw Error(location + ": expected " + std::to_string(expected) + " values (Frame#, Time, then X Y Z of " +
+                  std::to_string(markers.size()) + " markers), found " + std::to_string(cells.size()));
+    parseNumber(cells[0], location);
+    parseNumber(cells[1], location);
+    for (size_t m = 0; m < markers.size(); ++m) {
+      if (marker_keypoint[m] < 0) continue;
+      auto point = sequence.point(static_cast<int>(f), marker_keypoint[m]);
+      for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
+    }
+  }
+  sequence.units = units;
+  if (data_rate > 0) {
+    sequence.fps = data_rate;
+    sequence.fps_from_file = true;
+  }
+  return sequence;
+}
+
 KeypointFormat formatFromExtension(const std::string& path) {
   const std::string extension = lowercase(fs::path(path).extension().string());
   if (extension == ".npy") return KeypointFormat::Npy;
   if (extension == ".csv") return KeypointFormat::Csv;
+  if (extension == ".trc") return KeypointFormat::Trc;
   return KeypointFormat::Text;
 }
 
@@ -395,10 +612,25 @@ AxisMap worldAxisMap(int up_axis, int up_sign) {
 
 }  // namespace
 
+KeypointReadOptions keypointReadOptions(const Layout& layout) {
+  KeypointReadOptions options;
+  options.keypoints = layout.input_keypoints;
+  options.names = layout.inputNames();
+  options.aliases = layout.aliases;
+  options.optional = layout.optional;
+  return options;
+}
+
 KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options) {
   if (options.keypoints <= 0)
     throw Error(path + ": cannot read keypoints: the layout's keypoint count is " +
                 std::to_string(options.keypoints) + "; expected a positive number");
+  if (!options.aliases.empty() && options.aliases.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": " + std::to_string(options.aliases.size()) + " alias lists for " +
+                std::to_string(options.keypoints) + " keypoints; expected one per keypoint or none");
+  if (!options.optional.empty() && options.optional.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": " + std::to_string(options.optional.size()) + " optional flags for " +
+                std::to_string(options.keypoints) + " keypoints; expected one per keypoint or none");
   const KeypointFormat format =
       options.format == KeypointFormat::Auto ? formatFromExtension(path) : options.format;
   requireRegularFile(path);
@@ -407,6 +639,8 @@ KeypointSequence readKeypoints(const std::string& path, const KeypointReadOption
       return readNpyKeypoints(path, options);
     case KeypointFormat::Csv:
       return readCsv(path, options);
+    case KeypointFormat::Trc:
+      return readTrc(path, options);
     default:
       return readText(path, options);
   }
@@ -453,6 +687,70 @@ void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double m
     const double in[3] = {sequence.xyz[i], sequence.xyz[i + 1], sequence.xyz[i + 2]};
     for (int k = 0; k < 3; ++k) sequence.xyz[i + k] = map.sign[k] * in[map.source[k]] * metres_per_unit;
   }
+}
+
+int dropLowConfidence(KeypointSequence& sequence, double threshold) {
+  if (!(threshold >= 0) || std::isinf(threshold))
+    throw Error(sequence.source + ": minimum confidence " + std::to_string(threshold) +
+                " is invalid; expected a finite number >= 0");
+  if (sequence.confidence.empty()) return 0;
+  if (sequence.confidence.size() != static_cast<size_t>(sequence.frames) * sequence.keypoints)
+    throw Error(sequence.source + ": holds " + std::to_string(sequence.confidence.size()) +
+                " confidences; expected frames x keypoints = " +
+                std::to_string(static_cast<size_t>(sequence.frames) * sequence.keypoints));
+  int dropped = 0;
+  for (int f = 0; f < sequence.frames; ++f) {
+    for (int k = 0; k < sequence.keypoints; ++k) {
+      if (sequence.confidence[static_cast<size_t>(f) * sequence.keypoints + k] < threshold && sequence.present(f, k)) {
+        sequence.point(f, k).setConstant(kNaN);
+        ++dropped;
+      }
+    }
+  }
+  return dropped;
+}
+
+namespace {
+
+// An optional sign and digits, nothing else; false for anything else or a value beyond int.
+bool parseFrameIndex(const std::string& text, long long* value) {
+  const size_t digits = text.find_first_not_of("+-") == 1 ? 1 : 0;
+  if (text.size() <= digits || text.size() - digits > 10 ||
+      text.find_first_not_of("0123456789", digits) != std::string::npos)
+    return false;
+  *value = std::stoll(text.substr(digits)) * (text[0] == '-' ? -1 : 1);
+  return true;
+}
+
+}  // namespace
+
+void selectFrames(KeypointSequence& sequence, const std::string& spec) {
+  const std::string text = trim(spec);
+  const size_t colon = text.find(':');
+  long long start = 0, stop = sequence.frames;
+  const bool well_formed = colon != std::string::npos && text.find(':', colon + 1) == std::string::npos &&
+                           (trim(text.substr(0, colon)).empty() || parseFrameIndex(trim(text.substr(0, colon)), &start)) &&
+                           (trim(text.substr(colon + 1)).empty() || parseFrameIndex(trim(text.substr(colon + 1)), &stop));
+  if (!well_formed)
+    throw Error("frames " + quoted(spec) +
+                " is not a frame range; expected A:B (0-based, B excluded), A: to the end, :B from the start, "
+                "negative numbers counting from the end");
+  if (start < 0) start += sequence.frames;
+  if (stop < 0) stop += sequence.frames;
+  if (start < 0 || start >= sequence.frames || stop < 0 || stop > sequence.frames)
+    throw Error("frames " + text + " is outside the " + std::to_string(sequence.frames) + " frames of " +
+                sequence.source + " (0-based, end excluded: 0:" + std::to_string(sequence.frames) +
+                " is all of them)");
+  if (start >= stop)
+    throw Error("frames " + text + " selects no frame of " + sequence.source + " (frame " + std::to_string(start) +
+                " up to, not including, " + std::to_string(stop) + ")");
+  const size_t j = static_cast<size_t>(sequence.keypoints);
+  sequence.xyz = std::vector<double>(sequence.xyz.begin() + start * j * 3, sequence.xyz.begin() + stop * j * 3);
+  if (!sequence.confidence.empty())
+    sequence.confidence =
+        std::vector<double>(sequence.confidence.begin() + start * j, sequence.confidence.begin() + stop * j);
+  sequence.frames = static_cast<int>(stop - start);
+  sequence.first_frame += static_cast<int>(start);
 }
 
 }  // namespace kinefit

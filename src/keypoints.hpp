@@ -13,6 +13,9 @@ struct KeypointSequence {
   int frames = 0;
   int keypoints = 0;
   double fps = 30.0;
+  bool fps_from_file = false;  // fps is the file's own frame rate (TRC DataRate), not the caller's
+  std::string units;           // "m", "cm" or "mm" as the file declares them (TRC); empty: unknown
+  int first_frame = 0;         // index in the file of frame 0 (after selectFrames)
   std::string source;  // file the sequence was read from, for messages
   // frames x keypoints x 3, row-major; a keypoint with any NaN coordinate is missing.
   std::vector<double> xyz;

@@ -3,7 +3,12 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "error.hpp"
 
@@ -13,6 +18,10 @@ namespace fs = std::filesystem;
 int Layout::keypointIndex(const std::string& name) const {
   auto it = std::find(keypoints.begin(), keypoints.end(), name);
   return it == keypoints.end() ? -1 : static_cast<int>(it - keypoints.begin());
+}
+
+std::vector<std::string> Layout::inputNames() const {
+  return std::vector<std::string>(keypoints.begin(), keypoints.begin() + input_keypoints);
 }
 
 namespace {
@@ -101,6 +110,108 @@ LayoutMapping readMapping(const Layout& layout, const tinyxml2::XMLElement* elem
   return mapping;
 }
 
+std::vector<std::string> splitWords(const char* text) {
+  std::vector<std::string> words;
+  std::istringstream in(text ? text : "");
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// Aliases are matched case-insensitively against file headers, so a name or alias that differs
+// from another keypoint's only by case would make a file ambiguous.
+void readInputKeypoint(Layout& layout, const tinyxml2::XMLElement* element,
+                       std::map<std::string, int>* file_names) {
+  const std::string& path = layout.path;
+  const std::string name = requiredAttribute(path, element, "name");
+  if (layout.keypointIndex(name) >= 0) {
+    throw Error(where(path, element) + ": keypoint '" + name + "' is declared twice");
+  }
+  const int index = static_cast<int>(layout.keypoints.size());
+  std::vector<std::string> aliases;
+  std::vector<std::string> names = {name};
+  for (const std::string& alias : splitWords(element->Attribute("alias"))) names.push_back(alias);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto [it, inserted] = file_names->emplace(lowercase(names[i]), index);
+    if (!inserted && it->second != index) {
+      throw Error(where(path, element) + ": " + (i == 0 ? "name" : "alias") + " '" + names[i] + "' of keypoint '" +
+                  name + "' is also a name or alias of keypoint '" + layout.keypoints[it->second] +
+                  "' (names and aliases are matched case-insensitively)");
+    }
+    if (i > 0 && inserted) aliases.push_back(names[i]);
+  }
+  bool optional = false;
+  if (element->QueryBoolAttribute("optional", &optional) == tinyxml2::XML_WRONG_ATTRIBUTE_TYPE) {
+    throw Error(where(path, element) + ": optional=\"" + element->Attribute("optional") +
+                "\" of keypoint '" + name + "'; expected true or false");
+  }
+  layout.keypoints.push_back(name);
+  layout.aliases.push_back(aliases);
+  layout.optional.push_back(optional);
+}
+
+VirtualKeypoint readVirtualKeypoint(Layout& layout, const tinyxml2::XMLElement* element) {
+  const std::string& path = layout.path;
+  const std::string name = requiredAttribute(path, element, "name");
+  if (layout.keypointIndex(name) >= 0) {
+    throw Error(where(path, element) + ": keypoint '" + name + "' is declared twice");
+  }
+  VirtualKeypoint result;
+  result.line = element->GetLineNum();
+  result.keypoint = static_cast<int>(layout.keypoints.size());
+  const std::vector<std::string> sources = splitWords(requiredAttribute(path, element, "mean").c_str());
+  if (sources.empty()) {
+    throw Error(where(path, element) + ": virtual keypoint '" + name + "' needs keypoint names in 'mean'");
+  }
+  for (const std::string& source : sources) {
+    const int index = layout.keypointIndex(source);
+    if (index < 0) {
+      std::string known;
+      for (const auto& k : layout.keypoints) known += (known.empty() ? "" : ", ") + k;
+      throw Error(where(path, element) + ": virtual keypoint '" + name + "' is the mean of unknown keypoint '" +
+                  source + "'; it can use the keypoints declared before it: " + known);
+    }
+    if (std::find(result.sources.begin(), result.sources.end(), index) != result.sources.end()) {
+      throw Error(where(path, element) + ": virtual keypoint '" + name + "' lists '" + source +
+                  "' twice (use weights to count it more)");
+    }
+    result.sources.push_back(index);
+  }
+  const char* weights = element->Attribute("weights");
+  if (!weights) {
+    result.weights.assign(sources.size(), 1.0 / static_cast<double>(sources.size()));
+  } else {
+    const std::vector<std::string> words = splitWords(weights);
+    if (words.size() != sources.size()) {
+      throw Error(where(path, element) + ": virtual keypoint '" + name + "' has " + std::to_string(words.size()) +
+                  " weights for " + std::to_string(sources.size()) + " keypoints in 'mean'");
+    }
+    double sum = 0;
+    for (const std::string& word : words) {
+      char* end = nullptr;
+      const double w = std::strtod(word.c_str(), &end);
+      if (end == word.c_str() || *end != '\0' || !std::isfinite(w)) {
+        throw Error(where(path, element) + ": weight '" + word + "' of virtual keypoint '" + name +
+                    "' is not a finite number");
+      }
+      result.weights.push_back(w);
+      sum += w;
+    }
+    // A sum near zero would scale the point towards infinity rather than average it.
+    if (!(std::abs(sum) > 1e-9)) {
+      throw Error(where(path, element) + ": the weights of virtual keypoint '" + name +
+                  "' sum to zero; they are divided by their sum");
+    }
+    for (double& w : result.weights) w /= sum;
+  }
+  layout.keypoints.push_back(name);
+  return result;
+}
+
 }  // namespace
 
 Layout readLayout(const std::string& path) {
@@ -117,14 +228,22 @@ Layout readLayout(const std::string& path) {
   Layout layout;
   layout.path = path;
   layout.name = requiredAttribute(path, root, "name");
-  for (auto* k = root->FirstChildElement("keypoint"); k; k = k->NextSiblingElement("keypoint")) {
-    const std::string name = requiredAttribute(path, k, "name");
-    if (layout.keypointIndex(name) >= 0) {
-      throw Error(where(path, k) + ": keypoint '" + name + "' is declared twice");
+  for (auto* child = root->FirstChildElement(); child; child = child->NextSiblingElement()) {
+    const std::string tag = child->Name();
+    if (tag != "keypoint" && tag != "virtual" && tag != "mapping") {
+      throw Error(where(path, child) + ": unexpected <" + tag +
+                  "> in <layout>; expected <keypoint>, <virtual> or <mapping>");
     }
-    layout.keypoints.push_back(name);
+  }
+  std::map<std::string, int> file_names;
+  for (auto* k = root->FirstChildElement("keypoint"); k; k = k->NextSiblingElement("keypoint")) {
+    readInputKeypoint(layout, k, &file_names);
   }
   if (layout.keypoints.empty()) throw Error(path + ": the layout declares no <keypoint>");
+  layout.input_keypoints = static_cast<int>(layout.keypoints.size());
+  for (auto* v = root->FirstChildElement("virtual"); v; v = v->NextSiblingElement("virtual")) {
+    layout.virtual_keypoints.push_back(readVirtualKeypoint(layout, v));
+  }
   for (auto* m = root->FirstChildElement("mapping"); m; m = m->NextSiblingElement("mapping")) {
     layout.mappings.push_back(readMapping(layout, m));
   }

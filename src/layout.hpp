@@ -2,14 +2,26 @@
 // the sites of an MJCF model, read from models/<name>.xml with tinyxml2.
 //
 // Schema (see README "Layout files"):
-//   <layout name="h36m17">
-//     <keypoint name="pelvis"/> ...                      order = index in the input
+//   <layout name="coco17">
+//     <keypoint name="hip_l"/> ...                       order = index in the input
+//     <keypoint name="hip_r" alias="right_hip RHip"/>    alias: other names (space-separated)
+//                                                        accepted, case-insensitively, for this
+//                                                        keypoint in CSV headers and TRC markers
+//     <keypoint name="ear_l" optional="true"/>           a CSV or TRC file may lack it altogether;
+//                                                        it is then missing in every frame
+//     <virtual name="pelvis" mean="hip_l hip_r"/>        computed, not read: the mean of earlier
+//     <virtual name="x" mean="a b" weights="2 1"/>       keypoints, or sum(w_i p_i) / sum(w_i)
 //     <mapping model="kinefit_humanoid" root="pelvis">   model = the MJCF <mujoco model=...>
 //       <site keypoint="pelvis" site="pelvis"/> ...       keypoint -> model site
 //       <local from="pelvis" to="hip_r"/> ...             link vectors of the local term
 //       <global from="pelvis" to="thorax" site_to="neck"/> root-to-limb vectors; site_from /
 //     </mapping>                                          site_to override the keypoint's site
 //   </layout>
+// Virtual keypoints come after every <keypoint> in Layout::keypoints (in the order they are
+// declared, wherever they appear in the file), so mappings, links and keypointIndex treat them
+// like any other keypoint; files hold only the first input_keypoints. Weights are normalised by
+// their sum, which keeps a virtual keypoint an affine combination: it moves with its sources
+// under any rotation, translation or change of units.
 #pragma once
 
 #include <string>
@@ -35,18 +47,36 @@ struct LayoutMapping {
   std::vector<LayoutLink> global_links;
 };
 
+// A keypoint computed from others: position sum(weights[i] * p(sources[i])), weights summing
+// to 1; missing when any source is missing.
+struct VirtualKeypoint {
+  int keypoint = 0;            // index in Layout::keypoints, >= Layout::input_keypoints
+  std::vector<int> sources;    // indices of input keypoints or earlier virtual ones
+  std::vector<double> weights; // one per source, normalised to sum 1
+  int line = 0;                // line in the layout file, for messages
+};
+
 struct Layout {
   std::string name;
   std::string path;  // file it was read from
+  // Input keypoints (file order) first, then the virtual ones.
   std::vector<std::string> keypoints;
+  int input_keypoints = 0;                        // how many keypoints a file holds per frame
+  std::vector<std::vector<std::string>> aliases;  // per input keypoint: other accepted names
+  std::vector<bool> optional;                     // per input keypoint: files may lack it
+  std::vector<VirtualKeypoint> virtual_keypoints; // in keypoint order
   std::vector<LayoutMapping> mappings;
 
   // Index of the keypoint called name, or -1.
   int keypointIndex(const std::string& name) const;
+
+  // The names of the keypoints a file holds, in file order (the first input_keypoints).
+  std::vector<std::string> inputNames() const;
 };
 
 // Reads a layout file; throws kinefit::Error naming the file and line for malformed content
-// (unknown keypoint names in a mapping, duplicates, missing attributes).
+// (unknown keypoint names in a mapping or a virtual keypoint, duplicates, clashing aliases,
+// missing attributes, bad weights).
 Layout readLayout(const std::string& path);
 
 // Resolves "h36m17" (a shipped layout name) or a path to an XML file. Shipped layouts are looked

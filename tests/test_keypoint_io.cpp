@@ -13,8 +13,10 @@
 
 #include "error.hpp"
 #include "keypoint_io.hpp"
+#include "layout.hpp"
 #include "npy.hpp"
 #include "test_support.hpp"
+#include "virtual_keypoints.hpp"
 
 namespace kinefit {
 namespace {
@@ -539,6 +541,349 @@ TEST(WorldFrame, RejectsUnresolvedUnitsAndBadAxes) {
   EXPECT_THROW(toWorldFrame(sequence, 0, 0, 1.0), Error);
   EXPECT_THROW(toWorldFrame(sequence, 0, 1, -1.0), Error);
   EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(1, 2, 3)) << "a rejected call leaves the data alone";
+}
+
+// ---- trc ---------------------------------------------------------------------------------------
+
+// A layout's view for TRC tests: three right-leg keypoints matched through their OpenPose
+// aliases, and an optional nose.
+KeypointReadOptions trcOptions() {
+  KeypointReadOptions result = options(4, {"hip_r", "knee_r", "ankle_r", "nose"});
+  result.aliases = {{"RHip"}, {"RKnee"}, {"RAnkle"}, {"Nose"}};
+  result.optional = {false, false, false, true};
+  return result;
+}
+
+// The header of a TRC as OpenSim's documentation lays it out (the first rows of its
+// subject01_walk1.trc example, "Marker (.trc) Files"): three header rows, the marker-name row
+// with each name over its X column, the coordinate-label row, then a blank row.
+std::string trcHeader(const std::string& frames, const std::string& markers, const std::string& units,
+                      const std::vector<std::string>& names) {
+  std::string text = "PathFileType\t4\t(X/Y/Z)\tsubject01_walk1.trc\n"
+                     "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\t"
+                     "OrigNumFrames\n"
+                     "60.00\t60.00\t" + frames + "\t" + markers + "\t" + units + "\t60.00\t1\t" + frames + "\n"
+                     "Frame#\tTime";
+  for (const std::string& name : names) text += "\t" + name + "\t\t";
+  text += "\n\t";
+  for (size_t m = 1; m <= names.size(); ++m) {
+    const std::string i = std::to_string(m);
+    text += "\tX" + i + "\tY" + i + "\tZ" + i;
+  }
+  return text + "\n\n";
+}
+
+const std::vector<std::string> kTrcMarkers = {"RHip", "R.ASIS", "RKnee", "RANKLE"};
+
+// Frame f (1-based), time (f - 1) / 60, marker m at (100 f + 10 m, 1, 2) in mm.
+std::string trcRow(int frame, size_t markers) {
+  std::string text = std::to_string(frame) + "\t" + std::to_string((frame - 1) / 60.0);
+  for (size_t m = 0; m < markers; ++m) text += "\t" + std::to_string(100 * frame + 10 * m) + "\t1\t2";
+  return text + "\n";
+}
+
+std::string documentedTrc() {
+  return trcHeader("3", "4", "mm", kTrcMarkers) + trcRow(1, 4) + trcRow(2, 4) + trcRow(3, 4);
+}
+
+TEST(KeypointTrc, ReadsAFileLaidOutAsOpenSimDocumentsIt) {
+  const std::string path = writeTemp("walk.trc", documentedTrc());
+  const KeypointSequence sequence = readKeypoints(path, trcOptions());
+  EXPECT_EQ(sequence.frames, 3);
+  EXPECT_EQ(sequence.keypoints, 4);
+  EXPECT_EQ(sequence.units, "mm");
+  EXPECT_EQ(sequence.fps, 60);
+  EXPECT_TRUE(sequence.fps_from_file);
+  EXPECT_TRUE(sequence.confidence.empty());
+  // Markers are matched by alias, whatever their case (RANKLE); R.ASIS is not in the layout.
+  EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(100, 1, 2));
+  EXPECT_EQ(sequence.point(0, 1), Eigen::Vector3d(120, 1, 2));
+  EXPECT_EQ(sequence.point(2, 2), Eigen::Vector3d(330, 1, 2));
+  EXPECT_FALSE(sequence.present(0, 3)) << "the optional nose has no marker";
+  EXPECT_EQ(parseUnits(sequence.units), 0.001);
+}
+
+TEST(KeypointTrc, ReadsPose2SimOutput) {
+  // As Pose2Sim writes it: no blank row, the label row starting with two empty cells, names
+  // padded with two tabs up to the row's end, metres, CRLF line ends from a Windows run.
+  const std::string path = writeTemp("pose.trc",
+                                     "PathFileType\t4\t(X/Y/Z)\tpose.trc\r\n"
+                                     "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\t"
+                                     "OrigDataStartFrame\tOrigNumFrames\r\n"
+                                     "30\t30\t2\t3\tm\t30\t0\t2\r\n"
+                                     "Frame#\tTime\tRHip\t\t\tRKnee\t\t\tRAnkle\t\t\r\n"
+                                     "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\r\n"
+                                     "1\t0.033\t-0.08\t0.87\t0.07\t-0.09\t0.50\t0.05\t-0.08\t0.12\t0.06\r\n"
+                                     "2\t0.067\t-0.08\t0.88\t0.07\t-0.09\t0.51\t0.05\t-0.08\t0.13\t0.06\r\n");
+  const KeypointSequence sequence = readKeypoints(path, trcOptions());
+  EXPECT_EQ(sequence.frames, 2);
+  EXPECT_EQ(sequence.units, "m");
+  EXPECT_EQ(sequence.fps, 30);
+  EXPECT_TRUE(sequence.point(1, 2).isApprox(Eigen::Vector3d(-0.08, 0.13, 0.06)));
+}
+
+TEST(KeypointTrc, EmptyCellsAreMissingKeypoints) {
+  // Frame 1 lacks RKnee's y; frame 2 lacks RAnkle, the last marker, whose empty cells end the
+  // row; frame 3's row ends with one tab too many, which some writers add.
+  const std::string path = writeTemp("gaps.trc", trcHeader("3", "3", "cm", {"RHip", "RKnee", "RAnkle"}) +
+                                                     "1\t0\t1\t2\t3\t4\t\t6\t7\t8\t9\n"
+                                                     "2\t0.1\t1\t2\t3\t4\t5\t6\t\t\t\n"
+                                                     "3\t0.2\t1\t2\t3\t4\t5\t6\t7\t8\t9\t\n");
+  const KeypointSequence sequence = readKeypoints(path, trcOptions());
+  EXPECT_EQ(sequence.units, "cm");
+  EXPECT_TRUE(sequence.present(0, 0));
+  EXPECT_FALSE(sequence.present(0, 1));
+  EXPECT_TRUE(sequence.present(0, 2));
+  EXPECT_TRUE(sequence.present(1, 1));
+  EXPECT_FALSE(sequence.present(1, 2));
+  EXPECT_EQ(sequence.point(2, 2), Eigen::Vector3d(7, 8, 9));
+}
+
+TEST(KeypointTrc, AMarkerCountOtherThanNumMarkersIsAnError) {
+  const std::string path = writeTemp("count.trc", trcHeader("1", "5", "mm", kTrcMarkers) + trcRow(1, 4));
+  EXPECT_READ_ERROR(path, trcOptions(),
+                    path + ":4: the marker row names 4 markers but the header says NumMarkers 5 (line 3)");
+}
+
+TEST(KeypointTrc, UnknownUnitsAreAnError) {
+  const std::string path = writeTemp("units.trc", trcHeader("3", "4", "inches", kTrcMarkers) + trcRow(1, 4));
+  EXPECT_READ_ERROR(path, trcOptions(), path + ":3: TRC units 'inches' are not supported; expected m, cm or mm");
+}
+
+TEST(KeypointTrc, ADataRowWithTheWrongNumberOfValuesNamesItsLine) {
+  std::string short_row = trcRow(2, 4);
+  short_row.erase(short_row.rfind('\t'));  // drop the last z
+  const std::string path = writeTemp("row.trc", trcHeader("3", "4", "mm", kTrcMarkers) + trcRow(1, 4) +
+                                                    short_row + "\n" + trcRow(3, 4));
+  // Lines: 1-3 header, 4 names, 5 labels, 6 blank, 7 frame 1, 8 frame 2.
+  EXPECT_READ_ERROR(path, trcOptions(),
+                    path + ":8: expected 14 values (Frame#, Time, then X Y Z of 4 markers), found 13");
+}
+
+TEST(KeypointTrc, MissingRequiredMarkersAreListedWithTheNamesAccepted) {
+  const std::string path =
+      writeTemp("missing.trc", trcHeader("1", "2", "mm", {"RHip", "LHip"}) + "1\t0\t1\t2\t3\t4\t5\t6\n");
+  EXPECT_READ_ERROR(path, trcOptions(),
+                    path + ":4: TRC has no marker for layout keypoints: knee_r (RKnee), ankle_r (RAnkle); "
+                           "its markers are: RHip, LHip");
+}
+
+TEST(KeypointTrc, ARowCountOtherThanNumFramesIsAnError) {
+  const std::string path = writeTemp("frames.trc", trcHeader("5", "4", "mm", kTrcMarkers) + trcRow(1, 4) + trcRow(2, 4));
+  EXPECT_READ_ERROR(path, trcOptions(), path + ":3: the header says NumFrames 5 but the file has 2 data rows");
+}
+
+TEST(KeypointTrc, TwoMarkersForOneKeypointIsAnError) {
+  const std::string path =
+      writeTemp("twice.trc", trcHeader("1", "2", "mm", {"RHip", "hip_r"}) + "1\t0\t1\t2\t3\t4\t5\t6\n");
+  EXPECT_READ_ERROR(path, trcOptions(), path + ":4: markers 'RHip' and 'hip_r' both name layout keypoint hip_r");
+}
+
+TEST(KeypointTrc, MalformedHeadersAreErrorsNamingTheirLine) {
+  const std::string not_trc = writeTemp("not.trc", "Frame#\tTime\tRHip\n1\t0\t1\t2\t3\n");
+  EXPECT_READ_ERROR(not_trc, trcOptions(), not_trc + ":1: expected a TRC header starting with PathFileType");
+  std::string text = documentedTrc();
+  text.replace(text.find("60.00\t60.00\t3\t4"), 16, "fast\t60.00\t3\t4");
+  const std::string rate = writeTemp("rate.trc", text);
+  EXPECT_READ_ERROR(rate, trcOptions(), rate + ":3: expected a number, found 'fast'");
+  text = documentedTrc();
+  text.replace(text.find("\t3\t4\tmm"), 7, "\t3\tfour\tmm");
+  const std::string markers = writeTemp("markers.trc", text);
+  EXPECT_READ_ERROR(markers, trcOptions(), markers + ":3: NumMarkers 'four' is not a whole number");
+  text = documentedTrc();
+  text.replace(text.find("Frame#"), 6, "Marker");
+  const std::string names = writeTemp("names.trc", text);
+  EXPECT_READ_ERROR(names, trcOptions(), names + ":4: expected the TRC marker row 'Frame# Time <marker names>'");
+  const std::string header_only = writeTemp("empty.trc", trcHeader("0", "4", "mm", kTrcMarkers));
+  EXPECT_READ_ERROR(header_only, trcOptions(), header_only + ": the TRC file has a header but no data rows");
+}
+
+TEST(KeypointTrc, TheFormatCanBeNamedForAnyExtensionAndUnitsMayBeAbsent) {
+  std::string text = documentedTrc();
+  text.replace(text.find("\tmm\t"), 4, "\t\t");
+  const std::string path = writeTemp("markers.txt", text);
+  KeypointReadOptions read = trcOptions();
+  read.format = KeypointFormat::Trc;
+  const KeypointSequence sequence = readKeypoints(path, read);
+  EXPECT_EQ(sequence.frames, 3);
+  EXPECT_EQ(sequence.units, "") << "no units given: the caller guesses";
+}
+
+TEST(KeypointTrc, FormatsWithoutUnitsOrFrameRateLeaveThemToTheCaller) {
+  KeypointReadOptions read = options(1);
+  read.fps = 25;
+  const KeypointSequence sequence = readKeypoints(writeTemp("k.txt", rows(2)), read);
+  EXPECT_EQ(sequence.units, "");
+  EXPECT_EQ(sequence.fps, 25);
+  EXPECT_FALSE(sequence.fps_from_file);
+  EXPECT_EQ(sequence.first_frame, 0);
+}
+
+// ---- csv aliases and optional keypoints ----------------------------------------------------------
+
+TEST(KeypointCsv, AliasesNameColumnsAndOptionalKeypointsMayHaveNone) {
+  const std::string path = writeTemp("k.csv",
+                                     "frame,RHip_x,RHip_y,RHip_z,knee_r_x,knee_r_y,knee_r_z,rankle_x,rankle_y,rankle_z\n"
+                                     "0,1,2,3,4,5,6,7,8,9\n");
+  const KeypointSequence sequence = readKeypoints(path, trcOptions());
+  EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(sequence.point(0, 2), Eigen::Vector3d(7, 8, 9));
+  EXPECT_FALSE(sequence.present(0, 3)) << "optional nose without columns";
+}
+
+TEST(KeypointCsv, AnOptionalKeypointWithSomeColumnsNeedsAllThree) {
+  const std::string path = writeTemp("k.csv",
+                                     "hip_r_x,hip_r_y,hip_r_z,knee_r_x,knee_r_y,knee_r_z,ankle_r_x,ankle_r_y,"
+                                     "ankle_r_z,nose_x\n1,2,3,4,5,6,7,8,9,10\n");
+  EXPECT_READ_ERROR(path, trcOptions(), ":1: CSV header lacks columns for layout keypoints: nose_y, nose_z");
+}
+
+TEST(KeypointReadOptionsTest, FromALayoutCoverOnlyTheKeypointsFilesHold) {
+  const Layout layout = readLayout(test::repoPath("models/coco17.xml"));
+  const KeypointReadOptions read = keypointReadOptions(layout);
+  EXPECT_EQ(read.keypoints, 17);
+  EXPECT_EQ(read.names, layout.inputNames());
+  EXPECT_EQ(read.aliases.size(), 17u);
+  EXPECT_EQ(read.optional.size(), 17u);
+  EXPECT_EQ(read.format, KeypointFormat::Auto);
+
+  // A COCO file of 2 frames reads as 17 keypoints; the virtual pelvis, thorax and head centre
+  // are added after reading.
+  std::vector<double> values(2 * 17 * 3, 1.0);
+  const std::string path = writeTemp("coco.npy", npyBytes("(2, 17, 3)", values, false));
+  KeypointSequence sequence = readKeypoints(path, read);
+  EXPECT_EQ(sequence.keypoints, 17);
+  addVirtualKeypoints(layout, sequence);
+  EXPECT_EQ(sequence.keypoints, 20);
+  EXPECT_EQ(sequence.point(1, layout.keypointIndex("pelvis")), Eigen::Vector3d(1, 1, 1));
+}
+
+TEST(KeypointReadOptionsTest, AliasOrOptionalListsOfTheWrongLengthAreErrors) {
+  KeypointReadOptions read = trcOptions();
+  read.aliases.pop_back();
+  EXPECT_READ_ERROR(writeTemp("k.txt", rows(4)), read, "3 alias lists for 4 keypoints");
+  read = trcOptions();
+  read.optional = {true};
+  EXPECT_READ_ERROR(writeTemp("k.txt", rows(4)), read, "1 optional flags for 4 keypoints");
+}
+
+// ---- dropLowConfidence ---------------------------------------------------------------------------
+
+TEST(DropLowConfidence, MakesPresentKeypointsBelowTheThresholdMissing) {
+  const std::string path = writeTemp("k.csv",
+                                     "a_x,a_y,a_z,a_c,b_x,b_y,b_z,b_c\n"
+                                     "1,2,3,0.9,4,5,6,0.2\n"
+                                     "1,2,3,0.5,,,,0.1\n");
+  KeypointSequence sequence = readKeypoints(path, options(2, {"a", "b"}));
+  EXPECT_EQ(dropLowConfidence(sequence, 0.5), 1) << "only b in frame 0: 0.5 is not below 0.5, and b in "
+                                                    "frame 1 was already missing";
+  EXPECT_TRUE(sequence.present(0, 0));
+  EXPECT_FALSE(sequence.present(0, 1));
+  EXPECT_TRUE(sequence.present(1, 0));
+  EXPECT_DOUBLE_EQ(sequence.confidence[1], 0.2) << "the confidence itself is kept";
+  EXPECT_EQ(dropLowConfidence(sequence, 0.0), 0);
+}
+
+TEST(DropLowConfidence, ASequenceWithoutConfidencesIsLeftAlone) {
+  KeypointSequence sequence = oneFrame({Eigen::Vector3d(1, 2, 3)});
+  EXPECT_EQ(dropLowConfidence(sequence, 0.99), 0);
+  EXPECT_TRUE(sequence.present(0, 0));
+}
+
+TEST(DropLowConfidence, ANegativeOrNonFiniteThresholdIsAnError) {
+  KeypointSequence sequence = oneFrame({Eigen::Vector3d(1, 2, 3)});
+  sequence.source = "k.npy";
+  EXPECT_THROW(dropLowConfidence(sequence, -0.1), Error);
+  EXPECT_THROW(dropLowConfidence(sequence, std::nan("")), Error);
+  EXPECT_THROW(dropLowConfidence(sequence, INFINITY), Error);
+}
+
+// ---- selectFrames --------------------------------------------------------------------------------
+
+// frames x 2 keypoints; keypoint k of frame f at (f, k, 0), confidence f / 10.
+KeypointSequence numberedFrames(int frames) {
+  KeypointSequence sequence;
+  sequence.frames = frames;
+  sequence.keypoints = 2;
+  sequence.source = "FILE";
+  for (int f = 0; f < frames; ++f) {
+    for (int k = 0; k < 2; ++k) {
+      sequence.xyz.insert(sequence.xyz.end(), {double(f), double(k), 0.0});
+      sequence.confidence.push_back(f / 10.0);
+    }
+  }
+  return sequence;
+}
+
+// The original frame numbers a spec keeps of a sequence of `frames`.
+std::vector<int> kept(int frames, const std::string& spec) {
+  KeypointSequence sequence = numberedFrames(frames);
+  selectFrames(sequence, spec);
+  std::vector<int> result;
+  for (int f = 0; f < sequence.frames; ++f) {
+    result.push_back(static_cast<int>(sequence.point(f, 0).x()));
+    EXPECT_EQ(sequence.point(f, 1).y(), 1);
+    EXPECT_DOUBLE_EQ(sequence.confidence[2 * f + 1], result.back() / 10.0);
+  }
+  EXPECT_EQ(sequence.xyz.size(), static_cast<size_t>(sequence.frames) * 2 * 3);
+  EXPECT_EQ(sequence.confidence.size(), static_cast<size_t>(sequence.frames) * 2);
+  if (!result.empty()) EXPECT_EQ(sequence.first_frame, result.front());
+  return result;
+}
+
+TEST(SelectFrames, KeepsAHalfOpenZeroBasedRangeAsPythonSlicesDo) {
+  EXPECT_EQ(kept(5, "1:3"), (std::vector<int>{1, 2}));
+  EXPECT_EQ(kept(5, "0:5"), (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(kept(5, "3:"), (std::vector<int>{3, 4}));
+  EXPECT_EQ(kept(5, ":2"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(kept(5, ":"), (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(kept(5, "-2:"), (std::vector<int>{3, 4}));
+  EXPECT_EQ(kept(5, ":-1"), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(kept(5, "-3:-1"), (std::vector<int>{2, 3}));
+  EXPECT_EQ(kept(5, " 1 : +4 "), (std::vector<int>{1, 2, 3}));
+}
+
+TEST(SelectFrames, SuccessiveSelectionsCountFromTheFileStart) {
+  KeypointSequence sequence = numberedFrames(10);
+  selectFrames(sequence, "4:");
+  selectFrames(sequence, "1:3");
+  EXPECT_EQ(sequence.frames, 2);
+  EXPECT_EQ(sequence.first_frame, 5);
+  EXPECT_EQ(sequence.point(0, 0).x(), 5);
+}
+
+std::string selectError(int frames, const std::string& spec) {
+  KeypointSequence sequence = numberedFrames(frames);
+  try {
+    selectFrames(sequence, spec);
+  } catch (const Error& error) {
+    EXPECT_EQ(sequence.frames, frames) << "a rejected spec leaves the sequence alone";
+    return error.what();
+  }
+  return "";
+}
+
+TEST(SelectFrames, ARangeReachingOutsideTheSequenceIsAnErrorNamingTheFile) {
+  EXPECT_EQ(selectError(277, "300:400"),
+            "frames 300:400 is outside the 277 frames of FILE (0-based, end excluded: 0:277 is all of them)");
+  EXPECT_NE(selectError(277, "0:278").find("outside the 277 frames of FILE"), std::string::npos);
+  EXPECT_NE(selectError(277, "-278:").find("outside"), std::string::npos);
+  EXPECT_NE(selectError(277, "277:").find("outside"), std::string::npos);
+  EXPECT_NE(selectError(277, ":-300").find("outside"), std::string::npos);
+}
+
+TEST(SelectFrames, ARangeSelectingNoFrameIsAnError) {
+  EXPECT_EQ(selectError(10, "5:5"), "frames 5:5 selects no frame of FILE (frame 5 up to, not including, 5)");
+  EXPECT_NE(selectError(10, "4:2").find("selects no frame"), std::string::npos);
+  EXPECT_NE(selectError(10, "-1:-2").find("selects no frame"), std::string::npos);
+}
+
+TEST(SelectFrames, MalformedSpecsAreErrorsSayingWhatIsExpected) {
+  for (const std::string spec : {"", "3", "a:b", "1:2:3", "1.5:3", "--1:", "1-:", "3 4:5", "1e2:"}) {
+    const std::string message = selectError(10, spec);
+    EXPECT_NE(message.find("is not a frame range; expected A:B (0-based, B excluded)"), std::string::npos)
+        << "'" << spec << "': " << message;
+  }
 }
 
 }  // namespace
