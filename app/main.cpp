@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "error.hpp"
+#include "evaluation_commands.hpp"
 #include "mujoco_errors.hpp"
 #include "validate.hpp"
 
@@ -25,7 +26,18 @@ int main(int argc, char** argv) {
   fit_app->add_option("--up", fit.up, "The input's up axis: x, y, z, -x, -y, -z (MotionBERT camera output: -y)")
       ->capture_default_str();
   fit_app->add_option("--units", fit.units, "Input units: m, cm, mm, auto")->capture_default_str();
-  fit_app->add_option("--fps", fit.fps, "Frames per second of the input")->capture_default_str();
+  fit_app->add_option("--fps", fit.fps, "Frames per second of the input (default: the file's rate, else 30)");
+  fit_app->add_option("--min-confidence", fit.min_confidence, "Keypoints with a lower confidence are missing")
+      ->capture_default_str();
+  fit_app->add_option("--frames", fit.frames, "Fit frames A:B only (0-based, B excluded; A: and :B work)");
+  fit_app->add_option("--init", fit.init, "Initial pose: qpos.csv/.npy row, keyframe XML (file.xml#name) or keyframe name");
+  fit_app->add_option("--scale", fit.scale, "Subject scaling: none, auto (from the keypoints), FACTOR, or body=f,...")
+      ->capture_default_str();
+  fit_app->add_option("--smooth-window", fit.smooth_window, "Savitzky-Golay window of the output (odd; 0 = off)")
+      ->capture_default_str();
+  fit_app->add_option("--smooth-order", fit.smooth_order, "Savitzky-Golay polynomial order")->capture_default_str();
+  fit_app->add_option("--export", fit.exports, "Extra outputs: mot, poses, velocities, all (comma separated)");
+  fit_app->add_option("--keyframe", fit.keyframe, "Also write keyframe_K.xml of frame K (for --init)");
   fit_app->add_option("--algorithm", fit.algorithm,
                       "1a (each frame from the initial pose), 1b (from the previous frame), 2_M (patches of M frames)")
       ->capture_default_str();
@@ -54,6 +66,21 @@ int main(int argc, char** argv) {
   synth_app->add_option("--seed", synth.seed, "Random seed")->capture_default_str();
   synth_app->add_option("--max-step", synth.max_step_deg, "Largest joint change per frame [deg]")->capture_default_str();
   synth_app->add_flag("--quiet", synth.quiet, "No progress on stderr");
+  std::string protocol;
+  synth_app->add_option("--protocol", protocol,
+                        "Generate a whole evaluation protocol instead: kinepose (24 sequences + boundary cases)");
+
+  kinefit::ScoreCommand score;
+  CLI::App* score_app = app.add_subcommand("score", "Score a fitted qpos trajectory against a ground truth (MPJAS, PA-MPJPE)");
+  score_app->add_option("--model", score.model, "MJCF model of both trajectories")->capture_default_str();
+  score_app->add_option("--layout", score.layout, "Keypoint layout (for --keypoints)")->capture_default_str();
+  score_app->add_option("--qpos", score.qpos, "Fitted qpos.csv or .npy")->required();
+  score_app->add_option("--truth", score.truth, "Ground-truth qpos (.csv or .npy)");
+  score_app->add_option("--truth-rotations", score.truth_rotations, "Ground-truth body rotations .npy (F x nbody-1 x 3 x 3)");
+  score_app->add_option("--keypoints", score.keypoints, "Keypoints, to add MPJPE after similarity alignment");
+  score_app->add_option("--joints", score.joints, "rotating, all, or a comma list of bodies")->capture_default_str();
+  score_app->add_option("--frames", score.frames, "Score frames A:B only");
+  score_app->add_option("--json", score.json_out, "Also write the score as JSON");
 
   kinefit::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(
@@ -91,7 +118,19 @@ int main(int argc, char** argv) {
   try {
     if (*fit_app) return kinefit::runFit(fit, std::cout, std::cerr);
     if (*inspect_app) return kinefit::runInspect(inspect, std::cout);
+    if (*synth_app && !protocol.empty()) {
+      if (protocol != "kinepose") throw kinefit::Error("unknown --protocol '" + protocol + "'; expected kinepose");
+      kinefit::ProtocolSynthCommand command;
+      command.out = synth.out;
+      command.format = synth.format;
+      command.seed = synth.seed;
+      command.quiet = synth.quiet;
+      if (synth_app->count("--model")) command.model = synth.model;
+      if (synth_app->count("--layout")) command.layout = synth.layout;
+      return kinefit::runProtocolSynth(command, std::cout, std::cerr);
+    }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
+    if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);
     if (*validate_app) return kinefit::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";

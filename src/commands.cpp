@@ -9,54 +9,29 @@
 
 #include "error.hpp"
 #include "fit_output.hpp"
+#include "initial_pose.hpp"
 #include "inspect.hpp"
+#include "keypoint_input.hpp"
 #include "keypoint_io.hpp"
 #include "keypoint_write.hpp"
 #include "layout.hpp"
 #include "model.hpp"
+#include "model_scaling.hpp"
+#include "motion_export.hpp"
 #include "npy.hpp"
 #include "paths.hpp"
 #include "sequence_fit.hpp"
+#include "smoothing.hpp"
 #include "synthetic.hpp"
+#include "virtual_keypoints.hpp"
+
+#include <unistd.h>
+#include <map>
 
 namespace kinefit {
 namespace fs = std::filesystem;
 
 namespace {
-
-KeypointFormat parseFormat(const std::string& text) {
-  if (text == "auto") return KeypointFormat::Auto;
-  if (text == "txt" || text == "text") return KeypointFormat::Text;
-  if (text == "npy") return KeypointFormat::Npy;
-  if (text == "csv") return KeypointFormat::Csv;
-  throw Error("unknown keypoint format '" + text + "'; expected auto, txt, npy or csv");
-}
-
-// Metres per input unit from the data: human links are 0.05-0.6 m, so a median link of tens or
-// hundreds of units means centimetres or millimetres.
-double guessMetresPerUnit(const Model& model, const KeypointSequence& keypoints) {
-  std::vector<double> lengths;
-  for (const SiteLink& link : model.local_links) {
-    for (int f = 0; f < keypoints.frames; ++f) {
-      if (keypoints.present(f, link.keypoint_from) && keypoints.present(f, link.keypoint_to)) {
-        lengths.push_back((keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from)).norm());
-      }
-    }
-  }
-  if (lengths.empty()) return 1;
-  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  const double median = lengths[lengths.size() / 2];
-  if (median > 40) return 0.001;
-  if (median > 4) return 0.01;
-  return 1;
-}
-
-std::string unitName(double metres_per_unit) {
-  if (metres_per_unit == 0.001) return "mm";
-  if (metres_per_unit == 0.01) return "cm";
-  if (metres_per_unit == 1) return "m";
-  return std::to_string(metres_per_unit) + " m";
-}
 
 std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name) {
   const Layout layout = findLayout(layout_name, modelsDirectory());
@@ -65,67 +40,128 @@ std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, c
 
 }  // namespace
 
-void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
-  if (text == "1a") {
-    options->algorithm = Algorithm::FromInitialPose;
-    return;
-  }
-  if (text == "1b") {
-    options->algorithm = Algorithm::FromPreviousFrame;
-    return;
-  }
-  if (text.size() > 2 && text.compare(0, 2, "2_") == 0 &&
-      text.find_first_not_of("0123456789", 2) == std::string::npos && text.size() < 8) {
-    const int m = std::stoi(text.substr(2));
-    if (m >= 2) {
-      options->algorithm = Algorithm::Patches;
-      options->patch_frames = m;
-      return;
+namespace {
+
+MotionExportOptions parseExports(const std::string& text, int keyframe) {
+  MotionExportOptions options;
+  options.mot = options.poses = options.velocities = false;
+  options.keyframe = keyframe;
+  std::string rest = text;
+  while (!rest.empty()) {
+    const size_t comma = rest.find(',');
+    const std::string item = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    if (item == "all") {
+      options.mot = options.poses = options.velocities = true;
+    } else if (item == "mot") {
+      options.mot = true;
+    } else if (item == "poses") {
+      options.poses = true;
+    } else if (item == "velocities") {
+      options.velocities = true;
+    } else if (!item.empty()) {
+      throw Error("fit: unknown --export '" + item + "'; expected mot, poses, velocities or all");
     }
   }
-  throw Error("unknown algorithm '" + text + "'; expected 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
+  return options;
 }
+
+// A scaled copy of the model for --scale: estimated from the keypoints or given. Written to a
+// temporary file (moved into the output folder only when the fit succeeds).
+std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSequence& keypoints, const std::string& spec_text,
+                                         const std::string& temporary_path, nlohmann::json* report) {
+  const ScaleSpec spec = parseScaleSpec(spec_text);
+  std::map<std::string, double> body_scale;
+  switch (spec.mode) {
+    case ScaleSpec::Mode::None: return nullptr;
+    case ScaleSpec::Mode::Uniform: body_scale = uniformBodyScale(model, spec.factor); break;
+    case ScaleSpec::Mode::PerBody: body_scale = spec.bodies; break;
+    case ScaleSpec::Mode::Auto: {
+      const ScaleEstimate estimate = estimateSegmentScales(model, keypoints);
+      body_scale = estimate.body_scale;
+      nlohmann::json segments = nlohmann::json::array();
+      for (const SegmentScale& s : estimate.segments) {
+        segments.push_back({{"from", s.keypoint_from},
+                            {"to", s.keypoint_to},
+                            {"model_length_m", s.model_length},
+                            {"keypoint_length_m", s.keypoint_length},
+                            {"factor", s.factor},
+                            {"scaled_length_m", s.scaled_length},
+                            {"implausible", s.implausible}});
+      }
+      (*report)["segments"] = segments;
+      (*report)["median_factor"] = estimate.median_factor;
+      break;
+    }
+  }
+  (*report)["body_scale"] = body_scale;
+  writeScaledMjcf(model.mjcf_path, body_scale, temporary_path);
+  return loadModel(temporary_path, model.layout);
+}
+
+}  // namespace
 
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (command.out.empty()) throw Error("fit: --out DIR is required");
-  if (!(command.fps > 0)) throw Error("fit: --fps must be positive");
-  SequenceFitOptions parsed;
-  parseAlgorithm(command.algorithm, &parsed);  // fail on a bad name before any work
-  const auto model = loadModelAndLayout(command.model, command.layout);
-
-  KeypointReadOptions read;
-  read.format = parseFormat(command.format);
-  read.keypoints = static_cast<int>(model->layout.keypoints.size());
-  read.names = model->layout.keypoints;
-  read.fps = command.fps;
-  KeypointSequence keypoints = readKeypoints(command.keypoints, read);
-  int up_axis = 2, up_sign = 1;
-  parseUpAxis(command.up, &up_axis, &up_sign);
-  double metres = parseUnits(command.units);
-  toWorldFrame(keypoints, up_axis, up_sign, 1.0);
-  if (metres == 0) metres = guessMetresPerUnit(*model, keypoints);
-  if (metres != 1) toWorldFrame(keypoints, 2, 1, metres);
-
-  SequenceFitOptions options;
-  parseAlgorithm(command.algorithm, &options);
+  if (command.fps < 0) throw Error("fit: --fps must be positive");
   if (!(command.lambda >= 0)) throw Error("fit: --lambda must be zero or positive");
+  SequenceFitOptions options;
+  parseAlgorithm(command.algorithm, &options);  // fail on a bad name before any work
+  const MotionExportOptions exports = parseExports(command.exports, command.keyframe);
+  if (command.smooth_window != 0 && (command.smooth_window < 3 || command.smooth_window % 2 == 0 ||
+                                     command.smooth_order < 0 || command.smooth_order >= command.smooth_window)) {
+    throw Error("fit: --smooth-window must be odd, at least 3 and larger than --smooth-order");
+  }
+  std::shared_ptr<const Model> model = loadModelAndLayout(command.model, command.layout);
+
+  KeypointInputOptions input_options;
+  input_options.format = command.format;
+  input_options.up = command.up;
+  input_options.units = command.units;
+  input_options.fps = command.fps;
+  input_options.min_confidence = command.min_confidence;
+  input_options.frames = command.frames;
+  const KeypointInput input = loadKeypoints(*model, command.keypoints, input_options);
+  const KeypointSequence& keypoints = input.keypoints;
+
+  nlohmann::json scale_report;
+  const std::string scaled_temporary =
+      (fs::temp_directory_path() / ("kinefit_model_scaled_" + std::to_string(getpid()) + ".xml")).string();
+  if (auto scaled = scaledModel(*model, keypoints, command.scale, scaled_temporary, &scale_report)) model = scaled;
+
+  if (!command.init.empty()) options.initial_qpos = readInitialPose(*model, command.init);
   options.patch.lambda = command.lambda;
   options.quiet = command.quiet;
   options.frame.neutral_weight = command.neutral_weight;
   options.frame.max_evaluations = command.max_evaluations;
-  const SequenceFit fit = fitSequence(*model, keypoints, options, err);
+  SequenceFit fit = fitSequence(*model, keypoints, options, err);
+  if (command.smooth_window > 0) fit.qpos = savitzkyGolay(*model, fit.qpos, command.smooth_window, command.smooth_order);
 
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
   }
-  const nlohmann::json options_json = {
+  if (input.dropped_low_confidence > 0 && !command.quiet) {
+    err << "dropped " << input.dropped_low_confidence << " keypoints below confidence " << command.min_confidence << "\n";
+  }
+  nlohmann::json options_json = {
       {"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},
       {"layout", command.layout},       {"format", command.format}, {"up", command.up},
-      {"units", command.units},         {"units_used", unitName(metres)}, {"fps", command.fps},
+      {"units", command.units},         {"units_used", input.units}, {"fps", keypoints.fps},
+      {"min_confidence", command.min_confidence}, {"frames", command.frames},
+      {"first_frame", keypoints.first_frame},
       {"neutral_weight", command.neutral_weight}, {"max_evaluations", command.max_evaluations},
-      {"algorithm", command.algorithm}, {"lambda", command.lambda}, {"init", command.init},
-      {"solver", "nlopt_slsqp"}};
+      {"algorithm", algorithmName(options)}, {"lambda", command.lambda}, {"init", command.init},
+      {"scale", command.scale}, {"smooth_window", command.smooth_window}, {"smooth_order", command.smooth_order},
+      {"exports", command.exports}, {"keyframe", command.keyframe}, {"solver", "nlopt_slsqp"}};
+  if (!scale_report.is_null()) options_json["scaling"] = scale_report;
   writeFitOutputs(command.out, *model, keypoints, fit, options_json);
+  writeMotionExports(command.out, *model, fit.qpos, keypoints.fps, exports);
+  if (!scale_report.is_null()) {
+    std::error_code ec;
+    fs::copy_file(scaled_temporary, fs::path(command.out) / "model_scaled.xml", fs::copy_options::overwrite_existing, ec);
+    fs::remove(scaled_temporary, ec);
+    if (ec) throw Error(command.out + ": cannot write model_scaled.xml");
+  }
 
   const nlohmann::json report = fitReport(*model, keypoints, fit, options_json);
   const auto& totals = report["totals"];
@@ -138,7 +174,8 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
                 totals["median_link_angle_deg"].get<double>(), totals["max_link_angle_deg"].get<double>(),
                 totals["frames_per_second"].get<double>());
   out << line;
-  out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, fit.json\n";
+  out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, fit.json"
+      << (scale_report.is_null() ? "" : ", model_scaled.xml") << "\n";
   return 0;
 }
 
@@ -174,7 +211,9 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   if (!fs::is_directory(command.out, ec)) throw Error(command.out + ": cannot create the output folder");
   const fs::path base(command.out);
   const std::string keypoint_file = (base / ("keypoints." + command.format)).string();
-  writeKeypoints(keypoint_file, motion.keypoints, model->layout.keypoints);
+  KeypointSequence written = motion.keypoints;
+  dropVirtualKeypoints(model->layout, written);  // files hold only what an estimator emits
+  writeKeypoints(keypoint_file, written, model->layout.inputNames());
   std::vector<double> truth(motion.qpos.data(), motion.qpos.data() + motion.qpos.size());
   writeNpy((base / "truth_qpos.npy").string(),
            {static_cast<size_t>(motion.qpos.rows()), static_cast<size_t>(motion.qpos.cols())}, truth);

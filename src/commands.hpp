@@ -14,20 +14,24 @@ struct FitCommand {
   std::string out;                        // output folder
   std::string model = "mjcf/humanoid.xml";
   std::string layout = "h36m17";
-  std::string format = "auto";            // auto | txt | npy | csv
+  std::string format = "auto";            // auto | txt | npy | csv | trc
   std::string up = "z";                   // the input's up axis, e.g. -y for camera coordinates
-  std::string units = "auto";             // m | cm | mm | auto (guessed from link lengths)
-  double fps = 30;
+  std::string units = "auto";             // m | cm | mm | auto (the file's, else guessed from link lengths)
+  double fps = 0;                         // 0: the file's rate (TRC), else 30
+  double min_confidence = 0;              // keypoints below this confidence are missing
+  std::string frames;                     // "A:B" to fit part of the sequence
   std::string algorithm = "1b";           // 1a | 1b | 2_M (M >= 2)
   double lambda = 0.5;                    // temporal weight of 2_M
-  std::string init;                       // initial pose: qpos file or keyframe name
+  std::string init;                       // initial pose: qpos file, keyframe XML or keyframe name
+  std::string scale = "none";             // none | auto | FACTOR | body=factor,...
+  int smooth_window = 0;                  // Savitzky-Golay window of the output (0 = off)
+  int smooth_order = 2;
+  std::string exports;                    // comma list of mot, poses, velocities (or all)
+  int keyframe = -1;                      // also write keyframe_K.xml of this frame
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool quiet = false;
 };
-
-// Parses "1a", "1b" or "2_M" into options.algorithm / patch_frames; throws kinefit::Error.
-void parseAlgorithm(const std::string& text, struct SequenceFitOptions* options);
 
 struct InspectCommand {
   std::string model = "mjcf/humanoid.xml";

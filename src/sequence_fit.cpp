@@ -119,6 +119,27 @@ void refineInPatches(const Model& model, const KeypointSequence& keypoints, cons
 
 }  // namespace
 
+void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
+  if (text == "1a") {
+    options->algorithm = Algorithm::FromInitialPose;
+    return;
+  }
+  if (text == "1b") {
+    options->algorithm = Algorithm::FromPreviousFrame;
+    return;
+  }
+  if (text.size() > 2 && text.compare(0, 2, "2_") == 0 &&
+      text.find_first_not_of("0123456789", 2) == std::string::npos && text.size() < 8) {
+    const int m = std::stoi(text.substr(2));
+    if (m >= 2) {
+      options->algorithm = Algorithm::Patches;
+      options->patch_frames = m;
+      return;
+    }
+  }
+  throw Error("unknown algorithm '" + text + "'; expected 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
+}
+
 std::string algorithmName(const SequenceFitOptions& options) {
   switch (options.algorithm) {
     case Algorithm::FromInitialPose: return "1a";

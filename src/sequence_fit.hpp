@@ -51,6 +51,9 @@ struct SequenceFit {
 // Returns 1 when no link has data.
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
 
+// Parses "1a", "1b" or "2_M" into options->algorithm and patch_frames; throws kinefit::Error.
+void parseAlgorithm(const std::string& text, SequenceFitOptions* options);
+
 // "1a", "1b" or "2_M".
 std::string algorithmName(const SequenceFitOptions& options);
 
