@@ -4,11 +4,17 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "atomic_file.hpp"
 #include "error.hpp"
 #include "fit_output.hpp"
+#include "fit_physics.hpp"
+#include "ground.hpp"
 #include "initial_pose.hpp"
 #include "inspect.hpp"
 #include "keypoint_input.hpp"
@@ -101,17 +107,52 @@ std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSeque
 
 }  // namespace
 
+namespace {
+
+// Removes a temporary file when the fit leaves runFit, successfully or not.
+struct TemporaryFile {
+  std::string path;
+  ~TemporaryFile() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove(path, ec);
+  }
+};
+
+std::string readWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot read the scaled model");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+GroundSpec parseFitGround(const std::string& text) {
+  try {
+    return parseGround(text);
+  } catch (const Error& e) {
+    throw Error(std::string("fit: ") + e.what());
+  }
+}
+
+nlohmann::json vectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace
+
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
+  // Every option is checked before any work, so that a typo costs no fitting time.
   if (command.out.empty()) throw Error("fit: --out DIR is required");
   if (command.fps < 0) throw Error("fit: --fps must be positive");
   if (!(command.lambda >= 0)) throw Error("fit: --lambda must be zero or positive");
   SequenceFitOptions options;
-  parseAlgorithm(command.algorithm, &options);  // fail on a bad name before any work
+  parseAlgorithm(command.algorithm, &options);
   const MotionExportOptions exports = parseExports(command.exports, command.keyframe);
+  if (command.keyframe < -1) throw Error("fit: --keyframe must be a frame number (0-based), got " + std::to_string(command.keyframe));
   if (command.smooth_window != 0 && (command.smooth_window < 3 || command.smooth_window % 2 == 0 ||
                                      command.smooth_order < 0 || command.smooth_order >= command.smooth_window)) {
     throw Error("fit: --smooth-window must be odd, at least 3 and larger than --smooth-order");
   }
+  parseScaleSpec(command.scale);
+  const GroundSpec ground = parseFitGround(command.ground);
   std::shared_ptr<const Model> model = loadModelAndLayout(command.model, command.layout);
 
   KeypointInputOptions input_options;
@@ -123,11 +164,20 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   input_options.frames = command.frames;
   const KeypointInput input = loadKeypoints(*model, command.keypoints, input_options);
   const KeypointSequence& keypoints = input.keypoints;
+  if (command.smooth_window > keypoints.frames) {
+    throw Error("fit: --smooth-window " + std::to_string(command.smooth_window) + " is longer than the " +
+                std::to_string(keypoints.frames) + " frames fitted of " + command.keypoints);
+  }
+  if (command.keyframe >= keypoints.frames) {
+    throw Error("fit: --keyframe " + std::to_string(command.keyframe) + " is outside the " +
+                std::to_string(keypoints.frames) + " frames fitted (0.." + std::to_string(keypoints.frames - 1) +
+                ") of " + command.keypoints);
+  }
 
   nlohmann::json scale_report;
-  const std::string scaled_temporary =
-      (fs::temp_directory_path() / ("kinefit_model_scaled_" + std::to_string(getpid()) + ".xml")).string();
-  if (auto scaled = scaledModel(*model, keypoints, command.scale, scaled_temporary, &scale_report)) model = scaled;
+  TemporaryFile scaled_temporary{
+      (fs::temp_directory_path() / ("kinefit_model_scaled_" + std::to_string(getpid()) + ".xml")).string()};
+  if (auto scaled = scaledModel(*model, keypoints, command.scale, scaled_temporary.path, &scale_report)) model = scaled;
 
   if (!command.init.empty()) options.initial_qpos = readInitialPose(*model, command.init);
   options.patch.lambda = command.lambda;
@@ -136,6 +186,10 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.frame.max_evaluations = command.max_evaluations;
   SequenceFit fit = fitSequence(*model, keypoints, options, err);
   if (command.smooth_window > 0) fit.qpos = savitzkyGolay(*model, fit.qpos, command.smooth_window, command.smooth_order);
+  // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
+  std::unique_ptr<FitPhysics> physics;
+  if (command.checks || ground.mode == GroundSpec::Mode::Auto) physics = std::make_unique<FitPhysics>(model);
+  const GroundPlacement placement = placeOnGround(*model, physics.get(), keypoints, ground, &fit);
 
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
@@ -143,6 +197,15 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (input.dropped_low_confidence > 0 && !command.quiet) {
     err << "dropped " << input.dropped_low_confidence << " keypoints below confidence " << command.min_confidence << "\n";
   }
+  if (!command.quiet && ground.mode != GroundSpec::Mode::None) {
+    char shift[96] = "";
+    if (placement.applied) std::snprintf(shift, sizeof shift, "; moved the body by %+.4f m", placement.shift);
+    err << "ground: " << placement.reason << shift << "\n";
+  }
+
+  std::unique_ptr<FitChecks> checks;
+  if (command.checks) checks = std::make_unique<FitChecks>(checkFit(*physics, fit.qpos, keypoints.fps, &keypoints));
+
   nlohmann::json options_json = {
       {"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},
       {"layout", command.layout},       {"format", command.format}, {"up", command.up},
@@ -152,16 +215,18 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       {"neutral_weight", command.neutral_weight}, {"max_evaluations", command.max_evaluations},
       {"algorithm", algorithmName(options)}, {"lambda", command.lambda}, {"init", command.init},
       {"scale", command.scale}, {"smooth_window", command.smooth_window}, {"smooth_order", command.smooth_order},
-      {"exports", command.exports}, {"keyframe", command.keyframe}, {"solver", "nlopt_slsqp"}};
+      {"exports", command.exports}, {"keyframe", command.keyframe}, {"ground", command.ground},
+      {"checks", command.checks}, {"solver", "nlopt_slsqp"}};
   if (!scale_report.is_null()) options_json["scaling"] = scale_report;
-  writeFitOutputs(command.out, *model, keypoints, fit, options_json);
+  nlohmann::json sections = {{"ground", groundJson(placement)},
+                             {"physics", checks ? physicsJson(*checks) : nlohmann::json(nullptr)}};
+  sections["initial_qpos"] = options.initial_qpos.size() ? vectorJson(options.initial_qpos) : nlohmann::json(nullptr);
+  const std::string scaled_text = scale_report.is_null() ? std::string() : readWholeFile(scaled_temporary.path);
+
+  // Everything is computed; only writing is left.
+  writeFitOutputs(command.out, *model, keypoints, fit, options_json, sections);
   writeMotionExports(command.out, *model, fit.qpos, keypoints.fps, exports);
-  if (!scale_report.is_null()) {
-    std::error_code ec;
-    fs::copy_file(scaled_temporary, fs::path(command.out) / "model_scaled.xml", fs::copy_options::overwrite_existing, ec);
-    fs::remove(scaled_temporary, ec);
-    if (ec) throw Error(command.out + ": cannot write model_scaled.xml");
-  }
+  if (!scale_report.is_null()) writeFileAtomically((fs::path(command.out) / "model_scaled.xml").string(), scaled_text);
 
   const nlohmann::json report = fitReport(*model, keypoints, fit, options_json);
   const auto& totals = report["totals"];
@@ -174,6 +239,19 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
                 totals["median_link_angle_deg"].get<double>(), totals["max_link_angle_deg"].get<double>(),
                 totals["frames_per_second"].get<double>());
   out << line;
+  if (checks) {
+    if (!command.quiet) {
+      out << "physics checks (" << describeCheckFloor(*checks->model) << "):\n";
+      printCheckTable(checks->summaries, out);
+    }
+    printCheckFailures(checks->summaries, out);
+    const int failed = checks->failed();
+    const int total = static_cast<int>(checks->summaries.size());
+    out << "physics: "
+        << (failed ? std::to_string(failed) + " of " + std::to_string(total) + " checks FAIL"
+                   : "all " + std::to_string(total) + " checks pass")
+        << " (fit.json \"physics\")\n";
+  }
   out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, fit.json"
       << (scale_report.is_null() ? "" : ", model_scaled.xml") << "\n";
   return 0;

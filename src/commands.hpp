@@ -28,6 +28,11 @@ struct FitCommand {
   int smooth_order = 2;
   std::string exports;                    // comma list of mot, poses, velocities (or all)
   int keyframe = -1;                      // also write keyframe_K.xml of this frame
+  // auto (estimated from the foot keypoints, applied when reliable) | none | HEIGHT: the floor's
+  // z in the keypoints' frame (after --up and --units) [m]; the floor is moved to the model's
+  // floor (z = 0 without one).
+  std::string ground = "auto";
+  bool checks = true;                     // run validate's physical checks into fit.json
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool quiet = false;

@@ -43,7 +43,7 @@ double median(std::vector<double> values) {
 }  // namespace
 
 nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const SequenceFit& fit,
-                         const nlohmann::json& options) {
+                         const nlohmann::json& options, const nlohmann::json& sections) {
   nlohmann::json frames = nlohmann::json::array();
   std::vector<double> angles;
   double loss_sum = 0;
@@ -79,7 +79,7 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
       {"root_scale", fit.scale},
   };
-  return {{"kinefit_version", KINEFIT_VERSION},
+  nlohmann::json report = {{"kinefit_version", KINEFIT_VERSION},
           {"input", keypoints.source},
           {"model", model.mjcf_path},
           {"model_name", model.name},
@@ -89,10 +89,14 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
           {"options", options},
           {"totals", totals},
           {"frames", frames}};
+  if (sections.is_object()) {
+    for (auto it = sections.begin(); it != sections.end(); ++it) report[it.key()] = it.value();
+  }
+  return report;
 }
 
 void writeFitOutputs(const std::string& dir, const Model& model, const KeypointSequence& keypoints,
-                     const SequenceFit& fit, const nlohmann::json& options) {
+                     const SequenceFit& fit, const nlohmann::json& options, const nlohmann::json& sections) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir, ec)) throw Error(dir + ": cannot create the output folder");
@@ -101,7 +105,7 @@ void writeFitOutputs(const std::string& dir, const Model& model, const KeypointS
   std::vector<double> data(fit.qpos.data(), fit.qpos.data() + fit.qpos.size());
   writeNpy((base / "qpos.npy").string(), {static_cast<size_t>(fit.qpos.rows()), static_cast<size_t>(fit.qpos.cols())},
            data);
-  writeFileAtomically((base / "fit.json").string(), fitReport(model, keypoints, fit, options).dump(1) + "\n");
+  writeFileAtomically((base / "fit.json").string(), fitReport(model, keypoints, fit, options, sections).dump(1) + "\n");
 }
 
 }  // namespace kinefit

@@ -15,12 +15,14 @@ namespace kinefit {
 std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps);
 
 // fit.json content: per-frame loss, mean link angle [deg], evaluations, status; totals; the
-// options given (copied verbatim) and the kinefit version.
+// options given (copied verbatim) and the kinefit version; then every member of sections (an
+// object, e.g. ground and physics) as a top-level field.
 nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const SequenceFit& fit,
-                         const nlohmann::json& options);
+                         const nlohmann::json& options, const nlohmann::json& sections = nlohmann::json::object());
 
 // Creates dir if needed and writes the three files into it.
 void writeFitOutputs(const std::string& dir, const Model& model, const KeypointSequence& keypoints,
-                     const SequenceFit& fit, const nlohmann::json& options);
+                     const SequenceFit& fit, const nlohmann::json& options,
+                     const nlohmann::json& sections = nlohmann::json::object());
 
 }  // namespace kinefit

@@ -1,5 +1,6 @@
 // The kinefit executable end to end: synth -> fit -> files, inspect, and every kind of bad input
 // giving one clear error line, a non-zero exit and no output files.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -183,6 +184,152 @@ TEST(CommandsTest, FitsTheRealMotionBertSequences) {
                               " --quiet --out " + q(dir + "/cyclist"));
   EXPECT_EQ(cyclist.status, 0) << cyclist.output;
   EXPECT_NE(cyclist.output.find("fitted 15 frames (0 empty)"), std::string::npos) << cyclist.output;
+}
+
+// A synthetic sequence (CSV, z up, metres) with every keypoint lifted by lift metres.
+std::string liftedSequence(const std::string& dir, double lift, int frames = 20) {
+  const CliRun synth =
+      kinefit("synth --out " + q(dir) + " --frames " + std::to_string(frames) + " --seed 3 --max-step 0.3 --quiet");
+  EXPECT_EQ(synth.status, 0) << synth.output;
+  std::ifstream in(dir + "/keypoints.csv");
+  std::string header, line, text;
+  std::getline(in, header);
+  std::vector<bool> is_z;
+  {
+    std::istringstream cells(header);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) is_z.push_back(cell.size() > 2 && cell.substr(cell.size() - 2) == "_z");
+  }
+  text = header + "\n";
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (size_t c = 0; std::getline(cells, cell, ','); ++c) {
+      char number[40];
+      std::snprintf(number, sizeof number, "%.17g", std::stod(cell) + (is_z.at(c) ? lift : 0.0));
+      text += (c ? "," : "") + std::string(number);
+    }
+    text += "\n";
+  }
+  const std::string path = dir + "/lifted.csv";
+  writeText(path, text);
+  return path;
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+
+// Per frame, the height of the fitted body's lowest geom above the floor (negative: below it),
+// from fit.json's physics per-frame values.
+std::vector<double> lowestHeights(const nlohmann::json& fit) {
+  const auto& per_frame = fit.at("physics").at("per_frame");
+  std::vector<double> heights;
+  for (size_t f = 0; f < per_frame.at("float_m").size(); ++f) {
+    const auto& above = per_frame["float_m"][f];
+    heights.push_back(above.is_null() ? -per_frame["floor_penetration_m"][f].get<double>() : above.get<double>());
+  }
+  return heights;
+}
+
+TEST(CommandsTest, GroundAutoPutsLiftedFeetOnTheFloorAndNoneLeavesThemUp) {
+  const std::string dir = test::makeTempDir();
+  const std::string lifted = liftedSequence(dir, 1.0);
+  const CliRun placed = kinefit("fit " + q(lifted) + " --out " + q(dir + "/auto"));
+  ASSERT_EQ(placed.status, 0) << placed.output;
+  EXPECT_NE(placed.output.find("ground: reliable"), std::string::npos) << placed.output;
+  EXPECT_NE(placed.output.find("floor_penetration"), std::string::npos) << placed.output;  // the table
+  const auto fit = readJson(dir + "/auto/fit.json");
+  EXPECT_EQ(fit["ground"]["mode"], "auto");
+  EXPECT_TRUE(fit["ground"]["applied"].get<bool>());
+  EXPECT_TRUE(fit["ground"]["reliable"].get<bool>());
+  EXPECT_LT(fit["ground"]["shift_m"].get<double>(), -0.9);
+  for (double h : lowestHeights(fit)) EXPECT_NEAR(h, 0.0, 0.01);
+  std::vector<std::string> names;
+  for (const auto& check : fit["physics"]["checks"]) {
+    names.push_back(check["name"]);
+    for (const char* field : {"worst", "worst_frame", "mean", "threshold", "pass"}) EXPECT_TRUE(check.contains(field));
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"floor_penetration", "float", "self_penetration", "skating", "jitter",
+                                              "joint_range", "link_angle"}));
+  EXPECT_EQ(fit["physics"]["per_frame"]["link_angle_rad"].size(), 20u);
+
+  const CliRun up = kinefit("fit " + q(lifted) + " --out " + q(dir + "/none") + " --ground none --quiet");
+  ASSERT_EQ(up.status, 0) << up.output;
+  EXPECT_EQ(up.output.find("floor_penetration  "), std::string::npos) << up.output;  // quiet: no table
+  EXPECT_NE(up.output.find("physics: 1 of 7 checks FAIL"), std::string::npos) << up.output;  // float
+  const auto raised = readJson(dir + "/none/fit.json");
+  EXPECT_FALSE(raised["ground"]["applied"].get<bool>());
+  for (double h : lowestHeights(raised)) EXPECT_GT(h, 0.9);
+}
+
+TEST(CommandsTest, GroundHeightIsInTheKeypointsFrame) {
+  const std::string dir = test::makeTempDir();
+  const std::string lifted = liftedSequence(dir, 1.0, 10);
+  // The unlifted body's floor, 1 m up, moved to z = 0: the same as auto within the estimate.
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/auto") + " --quiet").status, 0);
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/none") + " --quiet --ground none").status, 0);
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/height") + " --quiet --ground 1").status, 0);
+  const auto height = readJson(dir + "/height/fit.json");
+  const double scale = height["totals"]["root_scale"];
+  EXPECT_NEAR(height["ground"]["shift_m"].get<double>(), -scale, 1e-12);
+  const std::vector<double> none = lowestHeights(readJson(dir + "/none/fit.json"));
+  const std::vector<double> given = lowestHeights(height);
+  for (size_t f = 0; f < none.size(); ++f) EXPECT_NEAR(given[f], none[f] - scale, 1e-9);
+}
+
+TEST(CommandsTest, NoChecksLeavesPhysicsOut) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --quiet").status, 0);
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit") + " --no-checks --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_EQ(fit.output.find("physics:"), std::string::npos) << fit.output;
+  EXPECT_TRUE(readJson(dir + "/fit/fit.json")["physics"].is_null());
+}
+
+TEST(CommandsTest, BadGroundScaleExportAndInitAreErrors) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
+  const std::string input = dir + "/keypoints.csv";
+  expectFitError(input, "--ground bogus", {"--ground 'bogus'", "auto, none or a height"});
+  expectFitError(input, "--scale 0", {"scale", "positive", "0"});
+  expectFitError(input, "--scale -1", {"scale", "positive", "-1"});
+  expectFitError(input, "--export mot,bvh", {"unknown --export 'bvh'", "mot, poses, velocities or all"});
+  expectFitError(input, "--init sitting", {"sitting", "keyframes are", "rest", "tpose"});
+  expectFitError(input, "--keyframe 3", {"--keyframe 3", "3 frames"});
+}
+
+TEST(CommandsTest, ScaleAutoWritesTheScaledModel) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 10 --quiet").status, 0);
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit") + " --scale auto --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_NE(fit.output.find("model_scaled.xml"), std::string::npos) << fit.output;
+  ASSERT_TRUE(fs::exists(dir + "/fit/model_scaled.xml"));
+  const CliRun inspect = kinefit("inspect " + q(dir + "/fit/model_scaled.xml"));
+  EXPECT_EQ(inspect.status, 0) << inspect.output;
+  EXPECT_TRUE(readJson(dir + "/fit/fit.json")["options"].contains("scaling"));
+}
+
+TEST(CommandsTest, ExportsAndAKeyframeThatInitRoundTrips) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 12 --quiet").status, 0);
+  const std::string input = dir + "/keypoints.csv";
+  const CliRun fit = kinefit("fit " + q(input) + " --out " + q(dir + "/a") + " --export all --keyframe 2 --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  for (const char* file : {"joint_angles.mot", "body_poses_global.csv", "body_poses_local.csv", "body_velocities.csv",
+                           "site_velocities.csv", "keyframe_2.xml"}) {
+    EXPECT_TRUE(fs::exists(dir + "/a/" + file)) << file;
+  }
+  const NpyArray first = readNpy(dir + "/a/qpos.npy");
+  const size_t nq = first.shape[1];
+  const CliRun again = kinefit("fit " + q(input) + " --out " + q(dir + "/b") + " --frames 2: --quiet --init " +
+                               q(dir + "/a/keyframe_2.xml"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  const auto json = readJson(dir + "/b/fit.json");
+  ASSERT_EQ(json["initial_qpos"].size(), nq);
+  for (size_t i = 0; i < nq; ++i) EXPECT_NEAR(json["initial_qpos"][i].get<double>(), first.data[2 * nq + i], 1e-12) << i;
+  // Started at the pose that was fitted to these keypoints, the fit stays there.
+  const NpyArray second = readNpy(dir + "/b/qpos.npy");
+  for (size_t i = 0; i < nq; ++i) EXPECT_NEAR(second.data[i], first.data[2 * nq + i], 2e-3) << i;
 }
 
 }  // namespace

@@ -85,5 +85,15 @@ TEST_F(FitOutputTest, OutputFolderThatCannotBeCreatedIsAnError) {
   EXPECT_THROW(writeFitOutputs(file + "/sub", *model, motion.keypoints, fit, {}), Error);
 }
 
+TEST_F(FitOutputTest, SectionsBecomeTopLevelFields) {
+  const nlohmann::json sections = {{"ground", {{"mode", "auto"}}}, {"physics", nullptr}};
+  const nlohmann::json report = fitReport(*model, motion.keypoints, fit, {{"given", "value"}}, sections);
+  EXPECT_EQ(report["ground"]["mode"], "auto");
+  ASSERT_TRUE(report.contains("physics"));
+  EXPECT_TRUE(report["physics"].is_null());
+  EXPECT_EQ(report["options"]["given"], "value");
+  EXPECT_EQ(report["frames"].size(), 6u);  // a section does not replace the report's own fields
+}
+
 }  // namespace
 }  // namespace kinefit
