@@ -2,6 +2,8 @@
 
 #include <nlopt.hpp>
 
+#include <cmath>
+
 #include "fit_variables.hpp"
 #include "temporal_term.hpp"
 
@@ -22,7 +24,11 @@ double patchObjective(const Model& model, Workspace& ws, const std::vector<Frame
       for (int i = 0; i < n; ++i) g[i] *= scale;
     }
   }
-  f += options.lambda * temporalTerm(x, frames, n, previous_x, options.temporal_smoothing, options.lambda, grad);
+  // The paper gives lambda (0.3-0.7) without units; measured on its protocol, lambda per radian
+  // makes 2_M far worse than 1b (E 0.20-0.32 rad), while the reference tool's convention,
+  // changes in turns (radians / 2 pi), reproduces the paper's figures and ordering.
+  const double weight = options.lambda / (2 * M_PI);
+  f += weight * temporalTerm(x, frames, n, previous_x, options.temporal_smoothing, weight, grad);
   return f;
 }
 

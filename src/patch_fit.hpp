@@ -16,7 +16,9 @@ namespace kinefit {
 
 struct PatchFitOptions {
   FrameFitOptions frame;           // per-frame terms (neutral pull, angle smoothing)
-  double lambda = 0.5;             // temporal weight; the paper: 0.7 slow, 0.5 medium, 0.3 fast motion
+  // Temporal weight per turn of change (the term adds lambda * T / (2 pi) with T in radians); the
+  // paper: 0.7 slow, 0.5 medium, 0.3 fast motion.
+  double lambda = 0.5;
   double temporal_smoothing = 1e-3;  // smoothing of the absolute changes [rad]
   int max_evaluations = 3000;
   // Stop when the patch objective changes less than this; SLSQP's subproblem costs O((M n)^3)
