@@ -117,9 +117,64 @@ void refineInPatches(const Model& model, const KeypointSequence& keypoints, cons
   progress.finish();
 }
 
+// kinefit's solver frame by frame, each frame from the previous result; then, for the sequence
+// mode, the windowed temporal refinement.
+void fitFast(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options, Workspace& ws,
+             SequenceFit* fit, std::ostream& log) {
+  const mjModel* m = model.mj.get();
+  const FitColumns columns = fitColumns(model);
+  FastScratch scratch(model, columns, std::max(options.fast.window, 2));
+  const bool from_rest = options.initial_qpos.size() != m->nq;
+  Eigen::VectorXd qpos = from_rest ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq))
+                                   : options.initial_qpos;
+  FrameTargets targets;
+  bool aligned = false;
+  std::vector<int> iterations(keypoints.frames, 0);
+  Progress progress("fit frames", keypoints.frames, options.quiet, log);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    if (from_rest && !aligned && !targets.empty()) {
+      alignRootOrientation(model, ws, keypoints, f, &qpos);
+      aligned = true;
+    }
+    const FastFrameResult result = solveFrameFast(model, ws, targets, columns, options.fast, scratch, &qpos);
+    FrameReport& report = fit->frames[f];
+    report.links = targets.local_count + targets.global_count;
+    report.fit.evaluations = result.iterations;
+    report.fit.status = targets.empty() ? "empty" : (result.converged ? "converged" : "max_iterations");
+    if (targets.empty()) fit->empty_frames.push_back(f);
+    fit->qpos.row(f) = qpos.transpose();
+    progress.update(f + 1);
+  }
+  progress.finish();
+  if (options.algorithm == Algorithm::FastSequence && static_cast<int>(fit->empty_frames.size()) < keypoints.frames) {
+    fit->lambda = options.fast.lambda >= 0 ? options.fast.lambda : autoLambda(model, keypoints);
+    Progress refine("fit sequence", keypoints.frames, options.quiet, log);
+    refineSequenceFast(model, ws, keypoints, columns, options.fast, fit->lambda, scratch, &fit->qpos, &iterations);
+    refine.finish();
+    for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
+  }
+  // Report the paper's frame loss and mean link angle of the result.
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    ws.qpos = fit->qpos.row(f).transpose();
+    updateKinematics(model, ws);
+    fit->frames[f].fit.loss = linkDirectionLoss(model, ws, targets, 0, nullptr);
+    fit->frames[f].fit.mean_angle = meanLinkAngle(model, ws, targets);
+  }
+}
+
 }  // namespace
 
 void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
+  if (text == "frame") {
+    options->algorithm = Algorithm::FastFrames;
+    return;
+  }
+  if (text == "sequence") {
+    options->algorithm = Algorithm::FastSequence;
+    return;
+  }
   if (text == "1a") {
     options->algorithm = Algorithm::FromInitialPose;
     return;
@@ -137,7 +192,8 @@ void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
       return;
     }
   }
-  throw Error("unknown algorithm '" + text + "'; expected 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
+  throw Error("unknown algorithm '" + text +
+              "'; expected sequence, frame, 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
 }
 
 std::string algorithmName(const SequenceFitOptions& options) {
@@ -145,6 +201,8 @@ std::string algorithmName(const SequenceFitOptions& options) {
     case Algorithm::FromInitialPose: return "1a";
     case Algorithm::FromPreviousFrame: return "1b";
     case Algorithm::Patches: return "2_" + std::to_string(options.patch_frames);
+    case Algorithm::FastFrames: return "frame";
+    case Algorithm::FastSequence: return "sequence";
   }
   return "?";
 }
@@ -167,12 +225,19 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   const auto started = std::chrono::steady_clock::now();
 
   Workspace ws(model);
-  fitFrameByFrame(model, keypoints, options, ws, &fit, log);
+  if (options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence) {
+    fitFast(model, keypoints, options, ws, &fit, log);
+  } else {
+    fitFrameByFrame(model, keypoints, options, ws, &fit, log);
+  }
   if (static_cast<int>(fit.empty_frames.size()) == keypoints.frames) {
     throw Error(keypoints.source + ": no frame has enough keypoints to fit (every frame lacks the pairs of layout '" +
                 model.layout.name + "' that make its link vectors)");
   }
-  if (options.algorithm == Algorithm::Patches) refineInPatches(model, keypoints, options, ws, &fit, log);
+  if (options.algorithm == Algorithm::Patches) {
+    fit.lambda = options.patch.lambda;
+    refineInPatches(model, keypoints, options, ws, &fit, log);
+  }
 
   // Place the root where the keypoints are; a frame without the root keypoint keeps the
   // previous frame's offset from the start.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "frame_fit.hpp"
+#include "fast_fit.hpp"
 #include "patch_fit.hpp"
 #include "keypoints.hpp"
 #include "model.hpp"
@@ -20,6 +21,9 @@ enum class Algorithm {
   FromInitialPose,    // 1a: every frame started from the initial pose
   FromPreviousFrame,  // 1b: frame f started from the result of frame f-1
   Patches,            // 2_M: patches of M frames solved jointly with the temporal term, from 1b
+  FastFrames,         // "frame": kinefit's Levenberg-Marquardt frame by frame (like 1b)
+  FastSequence,       // "sequence": FastFrames, then overlapping windows of frames
+                      // solved jointly with the temporal term, looking ahead and back
 };
 
 struct SequenceFitOptions {
@@ -27,6 +31,7 @@ struct SequenceFitOptions {
   int patch_frames = 5;          // M of 2_M
   FrameFitOptions frame;
   PatchFitOptions patch;         // lambda and limits of the 2_M patches
+  FastFitOptions fast;           // kinefit's solver (frame and sequence)
   Eigen::VectorXd initial_qpos;  // (nq) starting pose of the first frame; empty = qpos0
   double scale = 0;              // model metres per keypoint metre for the root; 0 = estimate
   bool quiet = false;            // no progress on stderr
@@ -42,6 +47,7 @@ struct SequenceFit {
   std::vector<FrameReport> frames;
   std::vector<int> empty_frames;    // frames with no link to fit: they keep the previous pose
   double scale = 1;                 // the root-translation scale used
+  double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
   double seconds = 0;               // wall time of the fit
 };
 
@@ -51,10 +57,11 @@ struct SequenceFit {
 // Returns 1 when no link has data.
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
 
-// Parses "1a", "1b" or "2_M" into options->algorithm and patch_frames; throws kinefit::Error.
+// Parses "frame", "sequence", "1a", "1b" or "2_M" into options->algorithm and patch_frames;
+// throws kinefit::Error.
 void parseAlgorithm(const std::string& text, SequenceFitOptions* options);
 
-// "1a", "1b" or "2_M".
+// "frame", "sequence", "1a", "1b" or "2_M".
 std::string algorithmName(const SequenceFitOptions& options);
 
 // Fits every frame with options.algorithm; the root translation then follows the root keypoint,

@@ -1,0 +1,288 @@
+#include "fast_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "so3.hpp"
+
+namespace kinefit {
+
+FastScratch::FastScratch(const Model& model, const FitColumns& columns, int window)
+    : residuals(model, columns),
+      system(window, columns.size()),
+      hessian(window, Eigen::MatrixXd::Zero(columns.size(), columns.size())),
+      gradient(window, Eigen::VectorXd::Zero(columns.size())),
+      data_cost(window, 0.0),
+      targets(window),
+      trial(window, model.mj->nq),
+      step(Eigen::VectorXd::Zero(columns.size())),
+      qpos(Eigen::VectorXd::Zero(model.mj->nq)),
+      frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
+      fixed(static_cast<size_t>(window) * columns.size(), 0) {}
+
+namespace {
+
+// qpos moved by step: the root turned in its body frame, joints moved and clamped into range.
+void applyStep(const Model& model, const FitColumns& columns, const double* step, double* qpos) {
+  const Eigen::Quaterniond root = quaternionFromWxyz(qpos + model.root_qpos + 3);
+  quaternionToWxyz((root * expQuaternion(Eigen::Vector3d(step[0], step[1], step[2]))).normalized(),
+                   qpos + model.root_qpos + 3);
+  for (int c = 3; c < columns.size(); ++c) {
+    double& q = qpos[columns.qpos[c]];
+    q = std::clamp(q + step[c], columns.lower[c], columns.upper[c]);
+  }
+}
+
+// Data cost of one frame at qpos; with jacobians, also its J^T J and J^T r.
+double evaluateFrame(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const FastFitOptions& options, FastScratch& scratch, const double* qpos, bool jacobians,
+                     Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
+  ws.qpos = Eigen::Map<const Eigen::VectorXd>(qpos, model.mj->nq);
+  updateKinematics(model, ws);
+  if (!jacobians) return linkResiduals(model, ws, targets, columns, options.residual, nullptr);
+  updateLinkJacobians(model, ws);
+  ResidualBuffers& b = scratch.residuals;
+  const double cost = linkResiduals(model, ws, targets, columns, options.residual, &b);
+  const auto J = b.J.topRows(b.rows);
+  hessian->noalias() = J.transpose() * J;
+  gradient->noalias() = J.transpose() * b.r.head(b.rows);
+  return cost;
+}
+
+// A variable at a bound whose gradient points out of the range is held there this iteration.
+bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient) {
+  if (c < 3) return false;
+  const double q = qpos[columns.qpos[c]];
+  return (q <= columns.lower[c] + 1e-12 && gradient > 0) || (q >= columns.upper[c] - 1e-12 && gradient < 0);
+}
+
+// Change from frame a to frame b of every variable: the root's relative rotation (in a's body
+// frame) and the joint differences.
+void variableChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change) {
+  const Eigen::Quaterniond qa = quaternionFromWxyz(a + model.root_qpos + 3);
+  const Eigen::Quaterniond qb = quaternionFromWxyz(b + model.root_qpos + 3);
+  const Eigen::Vector3d rotation = logQuaternion(qa.conjugate() * qb);
+  change[0] = rotation.x();
+  change[1] = rotation.y();
+  change[2] = rotation.z();
+  for (int c = 3; c < columns.size(); ++c) change[c] = b[columns.qpos[c]] - a[columns.qpos[c]];
+}
+
+}  // namespace
+
+FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTargets& targets,
+                               const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
+                               Eigen::VectorXd* qpos) {
+  FastFrameResult result;
+  if (targets.empty()) {
+    result.converged = true;
+    return result;
+  }
+  const int n = columns.size();
+  Eigen::MatrixXd& hessian = scratch.hessian[0];
+  Eigen::VectorXd& gradient = scratch.gradient[0];
+  Eigen::MatrixXd& trial_hessian = scratch.hessian[std::min<size_t>(1, scratch.hessian.size() - 1)];
+  Eigen::VectorXd& trial_gradient = scratch.gradient[std::min<size_t>(1, scratch.gradient.size() - 1)];
+  double cost = evaluateFrame(model, ws, targets, columns, options, scratch, qpos->data(), true, &hessian, &gradient);
+  double damping = 1e-6;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
+  for (result.iterations = 0; result.iterations < options.max_iterations;) {
+    ++result.iterations;
+    Eigen::MatrixXd& a = scratch.frame_matrix;
+    a = hessian;
+    a.diagonal().array() += damping;
+    Eigen::VectorXd& rhs = scratch.step;
+    rhs = -gradient;
+    for (int c = 0; c < n; ++c) {
+      if (!heldAtBound(columns, qpos->data(), c, gradient[c])) continue;
+      a.row(c).setZero();
+      a.col(c).setZero();
+      a(c, c) = 1;
+      rhs[c] = 0;
+    }
+    ldlt.compute(a);
+    rhs = ldlt.solve(rhs);
+    scratch.qpos = *qpos;
+    applyStep(model, columns, rhs.data(), scratch.qpos.data());
+    const double trial_cost = evaluateFrame(model, ws, targets, columns, options, scratch, scratch.qpos.data(), true,
+                                            &trial_hessian, &trial_gradient);
+    if (trial_cost < cost) {
+      const double decrease = cost - trial_cost;
+      *qpos = scratch.qpos;
+      hessian.swap(trial_hessian);
+      gradient.swap(trial_gradient);
+      cost = trial_cost;
+      damping = std::max(damping * 0.3, 1e-12);
+      if (decrease <= options.tolerance * cost || rhs.lpNorm<Eigen::Infinity>() < 1e-10) {
+        result.converged = true;
+        break;
+      }
+    } else {
+      damping *= 10;
+      if (damping > 1e8 || rhs.lpNorm<Eigen::Infinity>() < 1e-12) {
+        result.converged = true;  // no step improves: a minimum to working precision
+        break;
+      }
+    }
+  }
+  return result;
+}
+
+namespace {
+
+// Cost of a window: data terms of every frame plus 0.5 lambda |change|^2 between neighbours and
+// from the fixed frame before the window. With jacobians, fills scratch.hessian (data) and
+// scratch.gradient (data + temporal).
+double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
+                      double lambda, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                      const double* previous, bool jacobians) {
+  const int n = columns.size();
+  double cost = 0;
+  for (int f = 0; f < frames; ++f) {
+    scratch.data_cost[f] = evaluateFrame(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data(),
+                                         jacobians, &scratch.hessian[f], &scratch.gradient[f]);
+    cost += scratch.data_cost[f];
+  }
+  Eigen::VectorXd& change = scratch.step;
+  auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
+    variableChange(model, columns, a, b, change.data());
+    cost += 0.5 * lambda * change.squaredNorm();
+    if (!jacobians) return;
+    if (frame_a >= 0) scratch.gradient[frame_a] -= lambda * change;
+    scratch.gradient[frame_b] += lambda * change;
+  };
+  if (previous) temporal(previous, qpos.row(0).data(), -1, 0);
+  for (int f = 0; f + 1 < frames; ++f) temporal(qpos.row(f).data(), qpos.row(f + 1).data(), f, f + 1);
+  (void)n;
+  return cost;
+}
+
+// Gauss-Newton with a backtracking line search over a window, in place. No Levenberg damping:
+// in an extended limb's twist only the temporal term gives curvature (lambda, maybe 1e-7), and
+// any damping larger than that would freeze the twist instead of carrying it over from the bent
+// frames; the temporal term keeps the system positive definite wherever a frame is bent.
+int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
+                double lambda, FastScratch& scratch, QposTrajectory& qpos, int frames, const double* previous) {
+  const int n = columns.size();
+  double cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, true);
+  int iterations = 0;
+  BlockTridiagonal& system = scratch.system;
+  while (iterations < options.max_iterations) {
+    ++iterations;
+    for (int f = 0; f < frames; ++f) {
+      char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
+      for (int c = 0; c < n; ++c) fixed[c] = heldAtBound(columns, qpos.row(f).data(), c, scratch.gradient[f][c]);
+    }
+    for (int f = 0; f < frames; ++f) {
+      const char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
+      const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
+      Eigen::MatrixXd& a = system.diagonal[f];
+      a = scratch.hessian[f];
+      const double links = (f > 0 || previous ? 1 : 0) + (f + 1 < frames ? 1 : 0);
+      // A ridge far below any curvature that matters keeps a window that is extended throughout
+      // (no frame pins the twist) solvable.
+      a.diagonal().array() += lambda * links + 1e-12;
+      system.rhs[f] = -scratch.gradient[f];
+      for (int c = 0; c < n; ++c) {
+        system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda : 0.0;
+        if (!fixed[c]) continue;
+        a.row(c).setZero();
+        a.col(c).setZero();
+        a(c, c) = 1;
+        system.rhs[f][c] = 0;
+      }
+    }
+    if (!system.solve(frames)) break;
+    double largest = 0;
+    for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());
+    if (largest < 1e-12) break;
+    bool accepted = false;
+    double decrease = 0;
+    for (double t = 1.0; t > 1e-3; t *= 0.5) {
+      for (int f = 0; f < frames; ++f) {
+        scratch.trial.row(f) = qpos.row(f);
+        scratch.step = t * system.solution[f];
+        applyStep(model, columns, scratch.step.data(), scratch.trial.row(f).data());
+      }
+      const double trial_cost =
+          evaluateWindow(model, ws, columns, options, lambda, scratch, scratch.trial, frames, previous, false);
+      if (trial_cost < cost) {
+        decrease = cost - trial_cost;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+    qpos.topRows(frames) = scratch.trial.topRows(frames);
+    cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, true);
+    if (decrease <= options.tolerance * cost || largest < 1e-10) break;
+  }
+  return iterations;
+}
+
+}  // namespace
+
+void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+                        const FitColumns& columns, const FastFitOptions& options, double lambda,
+                        FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
+  const int total = static_cast<int>(qpos->rows());
+  const int window = std::min<int>(options.window, static_cast<int>(scratch.targets.size()));
+  const int lookahead = std::min(options.lookahead, window - 1);
+  Eigen::VectorXd previous;
+  QposTrajectory block;
+  for (int start = 0; start < total;) {
+    const int end = std::min(total, start + window);
+    const int frames = end - start;
+    const int keep = end == total ? frames : std::max(1, frames - lookahead);
+    for (int k = 0; k < frames; ++k) observedTargets(model, keypoints, start + k, &scratch.targets[k]);
+    block = qpos->middleRows(start, frames);
+    const int used = solveWindow(model, ws, columns, options, lambda, scratch, block, frames,
+                                 start > 0 ? previous.data() : nullptr);
+    qpos->middleRows(start, keep) = block.topRows(keep);
+    for (int k = 0; k < keep; ++k) (*iterations)[start + k] = used;
+    previous = qpos->row(start + keep - 1).transpose();
+    start += keep;
+  }
+}
+
+double autoLambda(const Model& model, const KeypointSequence& keypoints) {
+  std::vector<double> steps, wiggles;
+  const int frames = keypoints.frames;
+  Eigen::Vector3d d[5];
+  for (const SiteLink& link : model.local_links) {
+    auto direction = [&](int f, Eigen::Vector3d* out) {
+      if (!keypoints.present(f, link.keypoint_from) || !keypoints.present(f, link.keypoint_to)) return false;
+      const Eigen::Vector3d v = keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from);
+      if (!(v.norm() > 1e-9)) return false;
+      *out = v.normalized();
+      return true;
+    };
+    for (int f = 2; f + 2 < frames; ++f) {
+      bool ok = true;
+      for (int k = 0; k < 5 && ok; ++k) ok = direction(f - 2 + k, &d[k]);
+      if (!ok) continue;
+      steps.push_back((d[3] - d[1]).norm() / 2);
+      wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
+    }
+  }
+  if (steps.size() < 3) return 1e-3;
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double step = median(steps);
+  // Fourth differences: white noise has sqrt(70) times its deviation there, while smooth motion
+  // of angular frequency w per frame shrinks by w^4, so real motion barely leaks into the
+  // estimate. The norm of a 2-D Gaussian (a direction's noise lies in its tangent plane) has
+  // median 1.177 sigma.
+  const double noise = median(wiggles) / (1.177 * std::sqrt(70.0));
+  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  if (!(step > 1e-12)) return 10.0;  // no motion at all: hold still
+  // The floor matters more than the estimate on clean data: a limb that is straight in the truth
+  // is fitted very slightly bent, and that spurious bend must not decide its twist, which the
+  // temporal term should carry over from the bent frames. 3e-3 did best on the paper's protocol.
+  return std::clamp(link_weight * noise * noise / (step * step), 3e-3, 10.0);
+}
+
+}  // namespace kinefit

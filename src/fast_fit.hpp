@@ -1,0 +1,71 @@
+// kinefit's own solver for the KinePose losses: Levenberg-Marquardt on the least-squares form of
+// the link-direction terms (link_residuals.hpp), joint ranges as an active set, analytic
+// Jacobians from MuJoCo, and for sequences a temporal term (squared change of every variable
+// between neighbouring frames) solved over overlapping windows as one block-tridiagonal system,
+// so that a frame sees the frames after it as well as before (the twist of an extended limb
+// comes from the nearest bent frames on either side) and cost grows linearly with length.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "block_tridiagonal.hpp"
+#include "keypoints.hpp"
+#include "link_loss.hpp"
+#include "link_residuals.hpp"
+#include "model.hpp"
+#include "trajectory.hpp"
+#include "workspace.hpp"
+
+namespace kinefit {
+
+struct FastFitOptions {
+  ResidualOptions residual;
+  double lambda = -1;        // temporal weight (per squared radian of change); < 0: autoLambda
+  int window = 64;           // frames solved jointly
+  int lookahead = 24;        // frames a window solves past the ones it keeps
+  int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
+  double tolerance = 1e-10;  // relative decrease of the cost that ends the iterations
+};
+
+// Everything the solver writes while it works, allocated once for a model.
+struct FastScratch {
+  FastScratch(const Model& model, const FitColumns& columns, int window);
+  ResidualBuffers residuals;
+  BlockTridiagonal system;
+  std::vector<Eigen::MatrixXd> hessian;   // per window frame: data J^T J
+  std::vector<Eigen::VectorXd> gradient;  // per window frame: data + temporal gradient
+  std::vector<double> data_cost;
+  std::vector<FrameTargets> targets;
+  QposTrajectory trial;
+  Eigen::VectorXd step, qpos;
+  Eigen::MatrixXd frame_matrix;
+  std::vector<char> fixed;                // per window frame x column: held at a bound
+};
+
+struct FastFrameResult {
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Fits one frame from *qpos (in place): Levenberg-Marquardt with bounds.
+FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTargets& targets,
+                               const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
+                               Eigen::VectorXd* qpos);
+
+// Refines rows of *qpos (a frame-by-frame result) with the temporal term, window by window;
+// iterations[f] receives the iterations of the window that committed frame f.
+void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+                        const FitColumns& columns, const FastFitOptions& options, double lambda,
+                        FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
+
+// The temporal weight from the data (see the README, "Automatic temporal weight"): a MAP
+// reading of the least-squares problem, lambda = c * s_noise^2 / s_step^2, where s_step is the
+// median change of the observed link directions from one frame to the next (the motion per
+// frame: at a higher frame rate it is smaller and lambda larger), s_noise the noise of one
+// direction estimated from its fourth differences (white noise has 70 times its variance there,
+// smooth motion almost nothing), and c the mean weight of one link; clamped to [3e-3, 10].
+double autoLambda(const Model& model, const KeypointSequence& keypoints);
+
+}  // namespace kinefit

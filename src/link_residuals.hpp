@@ -1,0 +1,54 @@
+// The link-direction loss as least squares, for the Gauss-Newton solver: per present link the
+// residual e = u - v (model unit link vector minus observed one, 3 values, |e| = 2 sin(a/2) for
+// link angle a), weighted like the paper's means (1 / links of its term), with a Huber loss that
+// keeps single-frame outliers from pulling the fit; plus a weak pull of each fitted joint towards
+// qpos0. Only the columns of the fitted variables are assembled.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "link_loss.hpp"
+#include "model.hpp"
+#include "workspace.hpp"
+
+namespace kinefit {
+
+// The variables the fast solver moves: the root's rotation (3 body-frame tangent columns) and
+// the scalar joints that some link can see (the others keep their value).
+struct FitColumns {
+  std::vector<int> dofs;             // Jacobian column (dof) of each variable
+  std::vector<int> qpos;             // qpos address, -1 for the root rotation
+  std::vector<double> lower, upper;  // bounds; +-inf for the root rotation
+  int size() const { return static_cast<int>(dofs.size()); }
+};
+
+// Columns for model: root rotation, then every observable scalar joint (observableJoints).
+FitColumns fitColumns(const Model& model);
+
+struct ResidualOptions {
+  // Chord length beyond which a residual counts linearly (0 = plain least squares). Off by
+  // default: a genuine jump of a limb (an elbow snapping straight) looks like an outlier to a
+  // frame started from the previous pose, and the weaker pull can leave it half followed.
+  double huber = 0;
+  // Weight of (q - qpos0)^2 per fitted joint. The temporal term already decides what the
+  // keypoints leave open; a pull towards rest would bias weakly seen joints (the spine).
+  double neutral_weight = 0;
+};
+
+// Preallocated buffers: rows = 3 * links + fitted joints.
+struct ResidualBuffers {
+  ResidualBuffers(const Model& model, const FitColumns& columns);
+  Eigen::VectorXd r;      // residuals, already multiplied by sqrt(weight)
+  Eigen::MatrixXd J;      // rows x columns, same weighting
+  int rows = 0;           // rows used
+  Eigen::MatrixXd link_jac;  // 3 x columns scratch
+};
+
+// Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with
+// buffers non-null fills the IRLS-weighted residuals and their Jacobian (needs
+// updateLinkJacobians). Huber rho(s) = s^2 for s <= d, 2 d s - d^2 beyond.
+double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const ResidualOptions& options, ResidualBuffers* buffers);
+
+}  // namespace kinefit

@@ -1,0 +1,79 @@
+// kinefit's own solver: recovery on the model's own motion, the temporal refinement carrying an
+// extended limb's twist over from later bent frames, and the automatic temporal weight.
+#include <random>
+#include <sstream>
+
+#include "fast_fit.hpp"
+#include "layout.hpp"
+#include "metrics.hpp"
+#include "protocol.hpp"
+#include "score.hpp"
+#include "sequence_fit.hpp"
+#include "synthetic.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+class FastFitTest : public test::MujocoFixture {
+ protected:
+  std::shared_ptr<const Model> load(const std::string& mjcf) {
+    return loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+  }
+  SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm) {
+    SequenceFitOptions options;
+    parseAlgorithm(algorithm, &options);
+    options.quiet = true;
+    std::ostringstream log;
+    return fitSequence(model, keypoints, options, log);
+  }
+};
+
+TEST_F(FastFitTest, FrameModeRecoversTheHumanoidsOwnMotionBelowOneDegree) {
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 40;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SequenceFit result = fit(*model, motion.keypoints, "frame");
+  EXPECT_LT(mpjas(*model, result.qpos, motion.qpos, rotatingBodies(*model)) * 180 / M_PI, 1.0);
+  for (const FrameReport& r : result.frames) EXPECT_LT(r.fit.mean_angle * 180 / M_PI, 0.1);
+}
+
+TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
+  // Boundary case 2: limbs extended in the first three frames. Frame by frame nothing fixes
+  // their twist; the windowed temporal solve sees the bent frames after them.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
+    if (s.boundary_case != 2 || s.speed != 'b') continue;
+    std::vector<int> extended;
+    for (size_t f = 0; f < s.extended.size(); ++f) {
+      if (s.extended[f]) extended.push_back(static_cast<int>(f));
+    }
+    const RotationTrajectory truth = bodyRotations(*model, s.motion.qpos);
+    const auto bodies = rotatingBodies(*model);
+    const double frame_by_frame =
+        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "frame").qpos), truth, bodies, extended).mpjas;
+    const double sequence =
+        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence").qpos), truth, bodies, extended).mpjas;
+    EXPECT_LT(sequence, 0.5 * frame_by_frame) << "frame " << frame_by_frame << " sequence " << sequence;
+  }
+}
+
+TEST_F(FastFitTest, AutomaticTemporalWeightGrowsWithKeypointNoise) {
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 60;
+  SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const double clean = autoLambda(*model, motion.keypoints);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.02);
+  for (double& v : motion.keypoints.xyz) v += noise(rng);
+  const double noisy = autoLambda(*model, motion.keypoints);
+  EXPECT_GE(clean, 3e-3);
+  EXPECT_GT(noisy, 3 * clean);
+}
+
+}  // namespace
+}  // namespace kinefit

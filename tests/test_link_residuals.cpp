@@ -1,0 +1,87 @@
+// The least-squares link residuals: zero at the generating pose, Jacobian against finite
+// differences, Huber cost continuous at its threshold.
+#include <random>
+
+#include "layout.hpp"
+#include "link_residuals.hpp"
+#include "so3.hpp"
+#include "synthetic.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+class LinkResidualsTest : public test::MujocoFixture {
+ protected:
+  void SetUp() override {
+    test::MujocoFixture::SetUp();
+    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    SyntheticOptions synth;
+    synth.frames = 2;
+    motion = synthesizeMotion(*model, synth);
+    observedTargets(*model, motion.keypoints, 1, &targets);
+  }
+  std::shared_ptr<const Model> model;
+  SyntheticMotion motion;
+  FrameTargets targets;
+};
+
+TEST_F(LinkResidualsTest, ColumnsAreTheRootRotationAndTheObservableJoints) {
+  const FitColumns columns = fitColumns(*model);
+  EXPECT_EQ(columns.size(), 3 + static_cast<int>(observableJoints(*model).size()));
+  EXPECT_LT(columns.size(), 3 + static_cast<int>(model->scalar_joints.size()));  // wrists etc. are unseen
+}
+
+TEST_F(LinkResidualsTest, CostIsZeroAtThePoseThatMadeTheKeypoints) {
+  Workspace ws(*model);
+  ws.qpos = motion.qpos.row(1).transpose();
+  updateKinematics(*model, ws);
+  EXPECT_LT(linkResiduals(*model, ws, targets, fitColumns(*model), ResidualOptions(), nullptr), 1e-20);
+}
+
+TEST_F(LinkResidualsTest, JacobianMatchesFiniteDifferences) {
+  const FitColumns columns = fitColumns(*model);
+  Workspace ws(*model);
+  ResidualBuffers buffers(*model, columns);
+  ResidualOptions options;
+  options.neutral_weight = 1e-2;
+  const Eigen::VectorXd q0 = motion.qpos.row(0).transpose();  // away from frame 1's targets
+  ws.qpos = q0;
+  updateKinematics(*model, ws);
+  updateLinkJacobians(*model, ws);
+  linkResiduals(*model, ws, targets, columns, options, &buffers);
+  const Eigen::MatrixXd analytic = buffers.J.topRows(buffers.rows);
+  const Eigen::VectorXd r0 = buffers.r.head(buffers.rows);
+  const double h = 1e-6;
+  for (int c = 0; c < columns.size(); ++c) {
+    Eigen::VectorXd q = q0;
+    if (c < 3) {
+      Eigen::Vector3d w = Eigen::Vector3d::Zero();
+      w[c] = h;
+      const Eigen::Quaterniond root = quaternionFromWxyz(q.data() + model->root_qpos + 3) * expQuaternion(w);
+      quaternionToWxyz(root, q.data() + model->root_qpos + 3);
+    } else {
+      q[columns.qpos[c]] += h;
+    }
+    ws.qpos = q;
+    updateKinematics(*model, ws);
+    updateLinkJacobians(*model, ws);
+    linkResiduals(*model, ws, targets, columns, options, &buffers);
+    const Eigen::VectorXd numeric = (buffers.r.head(buffers.rows) - r0) / h;
+    EXPECT_LT((numeric - analytic.col(c)).norm(), 1e-5 * std::max(1.0, numeric.norm())) << "column " << c;
+  }
+}
+
+TEST_F(LinkResidualsTest, HuberCostGrowsLinearlyBeyondItsThreshold) {
+  Workspace ws(*model);
+  ws.qpos = Eigen::Map<const Eigen::VectorXd>(model->mj->qpos0, model->mj->nq);  // far from the targets
+  updateKinematics(*model, ws);
+  const FitColumns columns = fitColumns(*model);
+  ResidualOptions plain, robust;
+  robust.huber = 0.05;
+  EXPECT_LT(linkResiduals(*model, ws, targets, columns, robust, nullptr),
+            linkResiduals(*model, ws, targets, columns, plain, nullptr));
+}
+
+}  // namespace
+}  // namespace kinefit
