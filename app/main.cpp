@@ -1,9 +1,11 @@
 // kinefit command line: parses arguments and calls the library's commands (src/commands.hpp).
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <iostream>
 
 #include "commands.hpp"
+#include "bench.hpp"
 #include "error.hpp"
 #include "evaluation_commands.hpp"
 #include "mujoco_errors.hpp"
@@ -17,12 +19,13 @@ int main(int argc, char** argv) {
 
   kinefit::FitCommand fit;
   CLI::App* fit_app = app.add_subcommand("fit", "Fit a keypoint sequence and write qpos.csv, qpos.npy, fit.json");
-  fit_app->add_option("keypoints", fit.keypoints, "Keypoint file: .txt (F*J rows of x y z), .npy (F x J x 3), .csv")
+  fit_app->add_option("keypoints", fit.keypoints,
+                      "Keypoint file: .txt (F*J rows of x y z), .npy (F x J x 3|4), .csv, .trc")
       ->required();
   fit_app->add_option("--out", fit.out, "Output folder")->required();
   fit_app->add_option("--model", fit.model, "MJCF model")->capture_default_str();
   fit_app->add_option("--layout", fit.layout, "Keypoint layout name (models/NAME.xml) or XML path")->capture_default_str();
-  fit_app->add_option("--format", fit.format, "Input format: auto, txt, npy, csv")->capture_default_str();
+  fit_app->add_option("--format", fit.format, "Input format: auto, txt, npy, csv, trc")->capture_default_str();
   fit_app->add_option("--up", fit.up, "The input's up axis: x, y, z, -x, -y, -z (MotionBERT camera output: -y)")
       ->capture_default_str();
   fit_app->add_option("--units", fit.units, "Input units: m, cm, mm, auto")->capture_default_str();
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
   fit_app->add_option("--export", fit.exports, "Extra outputs: mot, poses, velocities, all (comma separated)");
   fit_app->add_option("--keyframe", fit.keyframe, "Also write keyframe_K.xml of frame K (for --init)");
   fit_app->add_option("--algorithm", fit.algorithm,
-                      "1a (each frame from the initial pose), 1b (from the previous frame), 2_M (patches of M frames)")
+                      "1b (each frame from the previous one), 1a (each from the initial pose), 2_M (patches of M frames), frame or sequence (kinefit's Levenberg-Marquardt solver; sequence adds windowed temporal refinement)")
       ->capture_default_str();
   fit_app->add_option("--lambda", fit.lambda,
                       "Temporal weight of 2_M (paper: 0.7 slow, 0.5 medium, 0.3 fast motion)")
@@ -48,7 +51,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_app->add_option("--max-evaluations", fit.max_evaluations, "Objective evaluations per frame at most")
       ->capture_default_str();
-  fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr");
+  fit_app->add_option("--ground", fit.ground,
+                      "Floor: auto (estimated from the feet; applied when reliable), none, or HEIGHT, the floor's z "
+                      "in the input's frame after --up/--units [m]; moved to the model's floor (z = 0)")
+      ->capture_default_str();
+  fit_app->add_flag_function("--no-checks", [&fit](std::int64_t) { fit.checks = false; },
+                    "Skip the physical checks (fit.json \"physics\" is null)");
+  fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
   kinefit::InspectCommand inspect;
   CLI::App* inspect_app = app.add_subcommand("inspect", "Show a model's bodies, joints, sites and a layout check");
@@ -110,6 +119,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   validate_app->add_flag("--quiet", validate.quiet, "Only the verdict line");
 
+  kinefit::BenchCommand bench;
+  CLI::App* bench_app =
+      app.add_subcommand("bench", "Run the paper's algorithms on its synthetic protocol; print its tables beside ours");
+  bench_app->add_option("--suite", bench.suite, "Benchmark suite: protocol")->capture_default_str();
+  bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
+      ->capture_default_str();
+  bench_app->add_option("--model", bench.model, "MJCF model")->capture_default_str();
+  bench_app->add_option("--layout", bench.layout, "Keypoint layout")->capture_default_str();
+  bench_app->add_option("--algorithms", bench.algorithms, "Comma list: 1a, 1b, 2_M, frame, sequence")
+      ->delimiter(',')
+      ->capture_default_str();
+  bench_app->add_option("--seed", bench.seed, "Protocol seed")->capture_default_str();
+  bench_app->add_option("--sequences-per-speed", bench.sequences_per_speed,
+                        "Bent / extended-and-bent pairs per speed (paper: 4)")
+      ->capture_default_str();
+  bench_app->add_option("--lambda", bench.lambda,
+                        "Temporal weight of 2_M (default: the paper's 0.7, 0.5, 0.3 at speeds a, b, c)");
+  bench_app->add_option("--out", bench.out, "Also write the Markdown to this file");
+  bench_app->add_flag("--quiet", bench.quiet, "No progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -131,6 +160,7 @@ int main(int argc, char** argv) {
     }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
     if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);
+    if (*bench_app) return kinefit::runBench(bench, std::cout, std::cerr);
     if (*validate_app) return kinefit::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";
