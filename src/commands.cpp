@@ -37,14 +37,6 @@
 namespace kinefit {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name) {
-  const Layout layout = findLayout(layout_name, modelsDirectory());
-  return loadModel(resolveDataPath(model_path), layout);
-}
-
-}  // namespace
 
 namespace {
 

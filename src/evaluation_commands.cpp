@@ -15,14 +15,6 @@
 namespace kinefit {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name) {
-  const Layout layout = findLayout(layout_name, modelsDirectory());
-  return loadModel(resolveDataPath(model_path), layout);
-}
-
-}  // namespace
 
 int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std::ostream& err) {
   if (command.out.empty()) throw Error("synth: --out DIR is required");

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "error.hpp"
+#include "paths.hpp"
 
 namespace kinefit {
 
@@ -143,6 +144,11 @@ std::vector<std::string> Model::qposNames() const {
 std::string Model::siteName(int id) const { return objectName(mj.get(), mjOBJ_SITE, id); }
 std::string Model::bodyName(int id) const { return objectName(mj.get(), mjOBJ_BODY, id); }
 std::string Model::jointName(int id) const { return objectName(mj.get(), mjOBJ_JOINT, id); }
+
+std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name) {
+  const Layout layout = findLayout(layout_name, modelsDirectory());
+  return loadModel(resolveDataPath(model_path), layout);
+}
 
 std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layout& layout) {
   auto model = std::make_shared<Model>();

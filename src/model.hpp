@@ -71,6 +71,10 @@ struct Model {
 // message listing the model's sites when the layout names sites the model lacks.
 std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layout& layout);
 
+// Loads a model and a layout as the commands take them: a path or shipped file name for the MJCF
+// (resolveDataPath), a shipped layout name or an XML path (findLayout).
+std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name);
+
 // Loads just the MJCF (no layout), e.g. for `kinefit inspect`. Throws kinefit::Error.
 std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path);
 

@@ -13,6 +13,8 @@
 
 #include "atomic_file.hpp"
 #include "error.hpp"
+#include "fit_physics.hpp"
+#include "keypoint_input.hpp"
 #include "keypoint_io.hpp"
 #include "layout.hpp"
 #include "model.hpp"
@@ -176,30 +178,6 @@ QposTrajectory readQpos(const std::string& path, const Model& model, double* tim
   return readQposCsv(path, model, time_step);
 }
 
-KeypointFormat parseKeypointFormat(const std::string& text) {
-  if (text == "auto") return KeypointFormat::Auto;
-  if (text == "txt" || text == "text") return KeypointFormat::Text;
-  if (text == "npy") return KeypointFormat::Npy;
-  if (text == "csv") return KeypointFormat::Csv;
-  throw Error("unknown keypoint format '" + text + "'; expected auto, txt, npy or csv");
-}
-
-// Keypoints in the world frame (z up). Link directions do not depend on the length unit, so
-// "auto" units are left unresolved (scale 1).
-KeypointSequence readValidationKeypoints(const ValidateCommand& command, const Model& model) {
-  KeypointReadOptions read;
-  read.format = parseKeypointFormat(command.format);
-  read.keypoints = static_cast<int>(model.layout.keypoints.size());
-  read.names = model.layout.keypoints;
-  read.fps = command.fps;
-  KeypointSequence keypoints = readKeypoints(command.keypoints, read);
-  int axis = 2, sign = 1;
-  parseUpAxis(command.up, &axis, &sign);
-  const double metres = parseUnits(command.units);
-  toWorldFrame(keypoints, axis, sign, metres > 0 ? metres : 1.0);
-  return keypoints;
-}
-
 PhysicsCheckOptions checkOptions(const ValidateCommand& command) {
   PhysicsCheckOptions options;
   options.foot_contact_tolerance = command.foot_contact_tolerance;
@@ -218,140 +196,6 @@ std::string reportPath(const ValidateCommand& command) {
 }
 
 // Display scale and unit for the table: millimetres and degrees read better than m and rad.
-double displayScale(const std::string& unit, std::string* shown) {
-  if (unit == "m") return *shown = "mm", 1000.0;
-  if (unit == "m/frame") return *shown = "mm/frame", 1000.0;
-  if (unit == "rad") return *shown = "deg", 180.0 / M_PI;
-  *shown = unit;
-  return 1.0;
-}
-
-std::string number(double value, const char* format = "%.3f") {
-  if (!std::isfinite(value)) return "-";
-  char text[48];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
-void printTable(const std::vector<CheckSummary>& summaries, std::ostream& out) {
-  char line[320];
-  std::snprintf(line, sizeof line, "%-18s %-9s %10s %6s %10s %10s %-18s %-6s %s\n", "check", "unit", "worst",
-                "frame", "mean", "value", "threshold", "result", "detail");
-  out << line;
-  for (const CheckSummary& s : summaries) {
-    std::string unit;
-    const double k = displayScale(s.unit, &unit);
-    const bool ratio = s.tested == "ratio";
-    const std::string threshold = s.tested + (s.at_most ? " <= " : " >= ") +
-                                  number(ratio ? s.threshold : s.threshold * k, ratio ? "%.3f" : "%.4g");
-    std::snprintf(line, sizeof line, "%-18s %-9s %10s %6s %10s %10s %-18s %-6s %s\n", s.name.c_str(), unit.c_str(),
-                  number(s.worst * k).c_str(), s.worst_frame >= 0 ? std::to_string(s.worst_frame).c_str() : "-",
-                  number(s.mean * k).c_str(), number(ratio ? s.value : s.value * k).c_str(), threshold.c_str(),
-                  s.pass ? "pass" : "FAIL", s.detail.c_str());
-    out << line;
-  }
-}
-
-// One line per failed check naming the frame and what it involves, for logs and tests.
-void printFailures(const std::vector<CheckSummary>& summaries, std::ostream& out) {
-  for (const CheckSummary& s : summaries) {
-    if (s.pass) continue;
-    std::string unit;
-    const double k = displayScale(s.unit, &unit);
-    out << "FAIL " << s.name << ": worst " << number(s.worst * k) << " " << unit << " at frame " << s.worst_frame;
-    if (!s.detail.empty()) out << " (" << s.detail << ")";
-    if (s.tested == "ratio") {
-      out << "; ratio " << number(s.value) << (s.at_most ? " > " : " < ") << number(s.threshold);
-    } else {
-      out << "; " << s.tested << " " << number(s.value * k) << " " << unit << (s.at_most ? " > " : " < ")
-          << number(s.threshold * k, "%.4g");
-    }
-    out << "\n";
-  }
-}
-
-nlohmann::json nameOrNull(const mjModel* m, mjtObj type, int id) {
-  if (id < 0) return nullptr;
-  const char* name = mj_id2name(m, type, id);
-  return name ? nlohmann::json(name) : nlohmann::json(id);
-}
-
-nlohmann::json summaryJson(const CheckSummary& s) {
-  return {{"name", s.name},   {"unit", s.unit},   {"worst", s.worst},         {"worst_frame", s.worst_frame},
-          {"mean", s.mean},   {"tested", s.tested}, {"value", s.value},       {"threshold", s.threshold},
-          {"comparison", s.at_most ? "<=" : ">="}, {"pass", s.pass},        {"detail", s.detail}};
-}
-
-// Per-frame values as one array per quantity (SI units, null where not measured).
-nlohmann::json perFrameJson(const PhysicsModel& model, const CheckSeries& series) {
-  const mjModel* m = model.model->mj.get();
-  nlohmann::json floor = nlohmann::json::array(), floor_geom = nlohmann::json::array(),
-                 height = nlohmann::json::array(), lowest = nlohmann::json::array(),
-                 self = nlohmann::json::array(), pair = nlohmann::json::array(), feet = nlohmann::json::array(),
-                 skating = nlohmann::json::array(), jitter = nlohmann::json::array(),
-                 margin = nlohmann::json::array(), joint = nlohmann::json::array(),
-                 link = nlohmann::json::array();
-  auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  const size_t nfeet = model.foot_geoms.size();
-  for (size_t f = 0; f < series.frames.size(); ++f) {
-    const FrameChecks& c = series.frames[f];
-    floor.push_back(value(c.floor_penetration));
-    floor_geom.push_back(nameOrNull(m, mjOBJ_GEOM, c.floor_geom));
-    height.push_back(value(c.float_height));
-    lowest.push_back(nameOrNull(m, mjOBJ_GEOM, c.lowest_geom));
-    self.push_back(c.self_penetration);
-    pair.push_back(c.self_body1 < 0 ? nlohmann::json(nullptr)
-                                    : nlohmann::json::array({nameOrNull(m, mjOBJ_BODY, c.self_body1),
-                                                             nameOrNull(m, mjOBJ_BODY, c.self_body2)}));
-    nlohmann::json touching = nlohmann::json::array();
-    for (size_t i = 0; i < nfeet; ++i) {
-      if (series.foot_contact[f * nfeet + i]) touching.push_back(nameOrNull(m, mjOBJ_GEOM, model.foot_geoms[i]));
-    }
-    feet.push_back(touching);
-    skating.push_back(value(c.skating));
-    jitter.push_back(value(c.jitter));
-    margin.push_back(value(c.joint_margin));
-    joint.push_back(nameOrNull(m, mjOBJ_JOINT, c.margin_joint));
-    link.push_back(value(c.link_angle));
-  }
-  nlohmann::json frames = {{"self_penetration_m", self}, {"self_pair", pair},           {"jitter_m_s2", jitter},
-                           {"joint_margin", margin},     {"margin_joint", joint},       {"link_angle_rad", link}};
-  if (model.has_floor) {
-    frames["floor_penetration_m"] = floor;
-    frames["floor_geom"] = floor_geom;
-    frames["float_m"] = height;
-    frames["lowest_geom"] = lowest;
-    frames["foot_contacts"] = feet;
-    frames["skating_m_per_frame"] = skating;
-  }
-  return frames;
-}
-
-nlohmann::json thresholdsJson(const CheckThresholds& t) {
-  return {{"max_floor_penetration_m", t.max_floor_penetration},
-          {"max_self_penetration_m", t.max_self_penetration},
-          {"max_mean_float_m", t.max_mean_float},
-          {"skating_speed_m_s", t.skating_speed},
-          {"max_skating_ratio", t.max_skating_ratio},
-          {"max_mean_jitter_m_s2", t.max_mean_jitter},
-          {"joint_range_tolerance", t.joint_range_tolerance},
-          {"max_mean_link_angle_rad", t.max_mean_link_angle}};
-}
-
-std::string describeFloor(const PhysicsModel& model) {
-  if (!model.has_floor) return "no floor";
-  const mjModel* m = model.model->mj.get();
-  char text[160];
-  if (model.floor.geom >= 0) {
-    const char* name = mj_id2name(m, mjOBJ_GEOM, model.floor.geom);
-    std::snprintf(text, sizeof text, "plane geom '%s', offset %.4f m along its normal", name ? name : "(unnamed)",
-                  model.floor.offset);
-  } else {
-    std::snprintf(text, sizeof text, "horizontal plane at z = %.4f m", model.floor.offset);
-  }
-  return text;
-}
-
 }  // namespace
 
 int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream& err) {
@@ -369,7 +213,15 @@ int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream&
         << " fps) but --fps is " << command.fps << "; jitter and skating use --fps\n";
   }
   KeypointSequence keypoints;
-  if (!command.keypoints.empty()) keypoints = readValidationKeypoints(command, *model);
+  if (!command.keypoints.empty()) {
+    // Link directions do not depend on the length unit, so the units only need to be valid.
+    KeypointInputOptions input;
+    input.format = command.format;
+    input.up = command.up;
+    input.units = command.units;
+    input.fps = command.fps;
+    keypoints = loadKeypoints(*model, command.keypoints, input).keypoints;
+  }
 
   PhysicsWorkspace ws(*model);
   const PhysicsModel checks = makePhysicsModel(model, checkOptions(command), &ws);
@@ -386,15 +238,18 @@ int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream&
                            {"keypoints", command.keypoints.empty() ? nlohmann::json(nullptr) : nlohmann::json(command.keypoints)},
                            {"frames", qpos.rows()},
                            {"fps", command.fps},
-                           {"floor", describeFloor(checks)},
+                           {"floor", describeCheckFloor(checks)},
                            {"foot_contact_tolerance_m", command.foot_contact_tolerance},
-                           {"thresholds", thresholdsJson(command.thresholds)},
+                           {"thresholds", checkThresholdsJson(command.thresholds)},
                            {"pass", failed == 0},
                            {"checks", nlohmann::json::array()},
-                           {"per_frame", perFrameJson(checks, series)}};
+                           {"per_frame", checkFramesJson(checks, series)}};
   nlohmann::json& foot_names = report["foot_geoms"] = nlohmann::json::array();
-  for (int g : checks.foot_geoms) foot_names.push_back(nameOrNull(model->mj.get(), mjOBJ_GEOM, g));
-  for (const CheckSummary& s : summaries) report["checks"].push_back(summaryJson(s));
+  for (int g : checks.foot_geoms) {
+    const char* name = mj_id2name(model->mj.get(), mjOBJ_GEOM, g);
+    foot_names.push_back(name ? nlohmann::json(name) : nlohmann::json(nullptr));
+  }
+  for (const CheckSummary& s : summaries) report["checks"].push_back(checkSummaryJson(s));
 
   const std::string path = reportPath(command);
   std::error_code ec;
@@ -403,10 +258,10 @@ int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream&
 
   if (!command.quiet) {
     out << "validate: " << qpos.rows() << " frames of " << command.qpos << " on " << model->name << " ("
-        << describeFloor(checks) << ")\n";
-    printTable(summaries, out);
+        << describeCheckFloor(checks) << ")\n";
+    printCheckTable(summaries, out);
   }
-  printFailures(summaries, out);
+  printCheckFailures(summaries, out);
   out << "validation: " << (failed ? std::to_string(failed) + " of " + std::to_string(summaries.size()) + " checks FAIL"
                                    : "all " + std::to_string(summaries.size()) + " checks pass")
       << "; wrote " << path << "\n";
