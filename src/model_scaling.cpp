@@ -717,6 +717,10 @@ ScaleEstimate estimateSegmentScales(const Model& model, const KeypointSequence& 
     const std::shared_ptr<const Model> current = loadScaledModel(model, total);
     SequenceFitOptions fit_options;
     fit_options.quiet = true;
+    // One start from rest: the trunk's lengths are barely determined by the keypoints, and a
+    // first frame won from a start with the limbs elsewhere can settle the trunk a few percent
+    // differently, which the passes then keep.
+    fit_options.multi_start = false;
     std::ostream silent(nullptr);
     const SequenceFit fit = fitSequence(*current, subset, fit_options, silent);
     const ScaleEstimate estimate = estimateWith(*current, subset, &fit.qpos, options);

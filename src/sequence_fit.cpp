@@ -3,11 +3,15 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
 
 #include "error.hpp"
 #include "patch_fit.hpp"
 #include "progress.hpp"
 #include "root_alignment.hpp"
+#include "synthetic.hpp"
 #include "workspace.hpp"
 
 namespace kinefit {
@@ -51,6 +55,51 @@ void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target,
 
 namespace {
 
+// The first frame fitted from the rest pose can settle in a local minimum (an arm twisted half a
+// turn, its elbow bent the other way round). Solve it from several starts, each turned to face
+// the keypoints: the rest pose, the model's keyframes and a few in-range poses drawn with a fixed
+// seed, and keep the start whose solution has clearly the lowest loss.
+Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
+                                    const FrameTargets& targets, const FrameFitOptions& options) {
+  const mjModel* m = model.mj.get();
+  std::vector<Eigen::VectorXd> starts;
+  starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
+  for (int k = 0; k < m->nkey; ++k) starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + k * m->nq, m->nq));
+  // Only the limbs are drawn: the bodies from the parent of each bend joint (knee, elbow) down.
+  // The trunk is decided by the root alignment, and drawing it would leave a random split of
+  // the bend between pelvis and spine, which the keypoints cannot see.
+  std::vector<char> limb(m->nbody, 0);
+  for (const ScalarJoint& sj : model.scalar_joints) {
+    if (isBendJoint(model, sj)) limb[m->body_parentid[m->jnt_bodyid[sj.joint]]] = 1;
+  }
+  for (int b = 1; b < m->nbody; ++b) limb[b] = limb[b] || limb[m->body_parentid[b]];  // parents come first
+  std::mt19937_64 rng(20221);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 6; ++k) {
+    Eigen::VectorXd q = starts.front();
+    for (const ScalarJoint& sj : model.scalar_joints) {
+      if (!limb[m->jnt_bodyid[sj.joint]] || !std::isfinite(sj.lower) || !std::isfinite(sj.upper)) continue;
+      const double mid = 0.5 * (sj.lower + sj.upper), half = 0.5 * (sj.upper - sj.lower);
+      q[sj.qpos] = mid + 0.6 * half * (2 * unit(rng) - 1);
+    }
+    starts.push_back(q);
+  }
+  Eigen::VectorXd best, solved;
+  double best_loss = std::numeric_limits<double>::infinity();
+  for (Eigen::VectorXd& start : starts) {
+    for (const ScalarJoint& sj : model.scalar_joints) start[sj.qpos] = std::clamp(start[sj.qpos], sj.lower, sj.upper);
+    alignRootOrientation(model, ws, keypoints, frame, &start);
+    const FrameFitResult result = fitFrame(model, ws, targets, start, options, &solved);
+    // A later start must be clearly better: where several reach the same fit (to 1e-4 rad of
+    // loss), the rest pose's solution is kept, as it leaves unseen joints nearest to rest.
+    if (result.loss < best_loss - 1e-4) {
+      best_loss = result.loss;
+      best = solved;
+    }
+  }
+  return best;
+}
+
 // Frame-by-frame fits (1a: every frame from the initial pose; 1b: from the previous result).
 void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
                      Workspace& ws, SequenceFit* fit, std::ostream& log) {
@@ -71,9 +120,14 @@ void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, cons
     report.links = targets.local_count + targets.global_count;
     Eigen::VectorXd start = restart_every_frame ? initial : previous;
     // Starting from the rest pose, the root may face any way: turn it towards the keypoints
-    // first, or the fit can settle in a local minimum facing the wrong way.
+    // first, or the fit can settle in a local minimum facing the wrong way. 1a keeps the
+    // paper's single start from rest; 1b's first frame tries several.
     if (from_rest && (restart_every_frame || !aligned) && !targets.empty()) {
-      alignRootOrientation(model, ws, keypoints, f, &start);
+      if (restart_every_frame || !options.multi_start) {
+        alignRootOrientation(model, ws, keypoints, f, &start);
+      } else {
+        start = bestFirstFrameStart(model, ws, keypoints, f, targets, options.frame);
+      }
       aligned = true;
     }
     report.fit = fitFrame(model, ws, targets, start, options.frame, &solved);
@@ -134,7 +188,11 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
   for (int f = 0; f < keypoints.frames; ++f) {
     observedTargets(model, keypoints, f, &targets);
     if (from_rest && !aligned && !targets.empty()) {
-      alignRootOrientation(model, ws, keypoints, f, &qpos);
+      if (options.multi_start) {
+        qpos = bestFirstFrameStart(model, ws, keypoints, f, targets, options.frame);
+      } else {
+        alignRootOrientation(model, ws, keypoints, f, &qpos);
+      }
       aligned = true;
     }
     const FastFrameResult result = solveFrameFast(model, ws, targets, columns, options.fast, scratch, &qpos);

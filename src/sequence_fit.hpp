@@ -35,6 +35,8 @@ struct SequenceFitOptions {
   Eigen::VectorXd initial_qpos;  // (nq) starting pose of the first frame; empty = qpos0
   double scale = 0;              // model metres per keypoint metre for the root; 0 = estimate
   bool quiet = false;            // no progress on stderr
+  // Fit the first frame from several starts (bestFirstFrameStart) when starting from rest.
+  bool multi_start = true;
 };
 
 struct FrameReport {

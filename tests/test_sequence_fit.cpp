@@ -51,7 +51,8 @@ TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheImvip22ChainBelowOneDegre
 
 TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
   const auto model = load("mjcf/humanoid.xml");
-  for (uint64_t seed : {1, 2, 3}) {
+  // From a single rest start, seeds 4, 5 and 7 left an arm half a turn out in the first frame.
+  for (uint64_t seed : {1, 4, 5, 7}) {
     double link_deg = 0;
     const double error = recoveredError(*model, seed, &link_deg);
     std::cout << "humanoid seed " << seed << ": MPJAS " << error * 180 / M_PI << " deg over "
