@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -59,8 +60,9 @@ namespace {
 // turn, its elbow bent the other way round). Solve it from several starts, each turned to face
 // the keypoints: the rest pose, the model's keyframes and a few in-range poses drawn with a fixed
 // seed, and keep the start whose solution has clearly the lowest loss.
+// solve(start) fits the frame from start in place and returns the loss it reached.
 Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
-                                    const FrameTargets& targets, const FrameFitOptions& options) {
+                                    const std::function<double(Eigen::VectorXd*)>& solve) {
   const mjModel* m = model.mj.get();
   std::vector<Eigen::VectorXd> starts;
   starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
@@ -89,11 +91,12 @@ Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const Key
   for (Eigen::VectorXd& start : starts) {
     for (const ScalarJoint& sj : model.scalar_joints) start[sj.qpos] = std::clamp(start[sj.qpos], sj.lower, sj.upper);
     alignRootOrientation(model, ws, keypoints, frame, &start);
-    const FrameFitResult result = fitFrame(model, ws, targets, start, options, &solved);
+    solved = start;
+    const double loss = solve(&solved);
     // A later start must be clearly better: where several reach the same fit (to 1e-4 rad of
     // loss), the rest pose's solution is kept, as it leaves unseen joints nearest to rest.
-    if (result.loss < best_loss - 1e-4) {
-      best_loss = result.loss;
+    if (loss < best_loss - 1e-4) {
+      best_loss = loss;
       best = solved;
     }
   }
@@ -126,7 +129,12 @@ void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, cons
       if (restart_every_frame || !options.multi_start) {
         alignRootOrientation(model, ws, keypoints, f, &start);
       } else {
-        start = bestFirstFrameStart(model, ws, keypoints, f, targets, options.frame);
+        start = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
+          Eigen::VectorXd out;
+          const double loss = fitFrame(model, ws, targets, *q, options.frame, &out).loss;
+          *q = out;
+          return loss;
+        });
       }
       aligned = true;
     }
@@ -189,7 +197,12 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
     observedTargets(model, keypoints, f, &targets);
     if (from_rest && !aligned && !targets.empty()) {
       if (options.multi_start) {
-        qpos = bestFirstFrameStart(model, ws, keypoints, f, targets, options.frame);
+        qpos = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
+          solveFrameFast(model, ws, targets, columns, options.fast, scratch, q);
+          ws.qpos = *q;
+          updateKinematics(model, ws);
+          return linkDirectionLoss(model, ws, targets, 0, nullptr);
+        });
       } else {
         alignRootOrientation(model, ws, keypoints, f, &qpos);
       }
