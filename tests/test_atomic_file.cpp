@@ -13,17 +13,6 @@ namespace kinefit {
 namespace {
 namespace fs = std::filesystem;
 
-// what() of the kinefit::Error that f throws, or "" when it throws none.
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
 std::string readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

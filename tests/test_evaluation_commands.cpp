@@ -17,18 +17,6 @@ namespace kinefit {
 namespace {
 namespace fs = std::filesystem;
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // One protocol written once for the whole suite (it takes about a second).
 class EvaluationCommandsTest : public test::MujocoFixture {
  protected:

@@ -17,16 +17,6 @@ namespace {
 
 constexpr double kFloorTolerance = 0.005;  // m, the brief's acceptance for a recovered floor
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
 using DataPtr = std::unique_ptr<mjData, void (*)(mjData*)>;
 
 class GroundTest : public test::MujocoFixture {

@@ -12,18 +12,6 @@
 namespace kinefit {
 namespace {
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 class InitialPoseTest : public test::MujocoFixture {

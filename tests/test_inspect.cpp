@@ -10,8 +10,6 @@
 namespace kinefit {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // The report line that contains part, or "" if none does.
 std::string lineWith(const std::string& text, const std::string& part) {
   const size_t at = text.find(part);

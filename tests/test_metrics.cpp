@@ -15,17 +15,6 @@
 namespace kinefit {
 namespace {
 
-// what() of the kinefit::Error that f throws, or "" when it throws none.
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
 class MetricsTest : public test::MujocoFixture {
  protected:
   void SetUp() override {

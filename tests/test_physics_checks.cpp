@@ -20,16 +20,6 @@ namespace {
 constexpr double kDepthTolerance = 0.5e-3;  // m, issue 5's acceptance for the lowering test
 constexpr double kExact = 1e-9;             // m, quantities that are exact up to rounding
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
 class PhysicsChecksTest : public test::MujocoFixture {
  protected:
   void SetUp() override {

@@ -18,19 +18,6 @@
 namespace kinefit {
 namespace {
 
-// what() of the kinefit::Error that f throws, or "" when it throws none.
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 Eigen::Matrix3Xd randomPoints(int n, unsigned seed) {

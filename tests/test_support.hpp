@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "error.hpp"
+
 namespace kinefit::test {
 
 // Absolute path of a file inside the repository (e.g. "mjcf/humanoid.xml").
@@ -33,6 +35,23 @@ class MujocoFixture : public ::testing::Test {
 };
 
 }  // namespace kinefit::test
+
+namespace kinefit {
+
+// what() of the kinefit::Error that f throws, or "" when it throws none.
+template <typename F>
+std::string errorOf(F f) {
+  try {
+    f();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace kinefit
 
 // Skips the current test when ../shared (or the named file in it) is not there.
 #define KINEFIT_REQUIRE_SHARED(relative)                                        \

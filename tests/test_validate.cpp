@@ -21,16 +21,6 @@
 namespace kinefit {
 namespace {
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
 nlohmann::json readJson(const std::string& path) {
   std::ifstream file(path);
   return nlohmann::json::parse(file);

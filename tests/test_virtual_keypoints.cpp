@@ -22,18 +22,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // Keypoints a, b, c read from files; m = mean(a, b), w = (3a + c) / 4, mm = mean(m, c).
 Layout smallLayout() {
   const std::string path = test::makeTempDir() + "/virtual.xml";
