@@ -22,10 +22,6 @@ void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& key
   }
 }
 
-Eigen::Map<const Eigen::Vector3d> sitePosition(const Workspace& ws, int site) {
-  return Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
-}
-
 // Sum over present links of the link angle a, or with smoothing e > 0 of sqrt(a^2 + e^2) - e;
 // with grad, adds weight * d/dv of the summand.
 double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
@@ -35,10 +31,9 @@ double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    const Eigen::Vector3d m = sitePosition(ws, link.site_to) - sitePosition(ws, link.site_from);
-    const double length = m.norm();
-    if (!(length > 1e-12)) continue;
-    const Eigen::Vector3d u = m / length;
+    Eigen::Vector3d u;
+    double length = 0;
+    if (!modelLinkVector(ws, link, &u, &length)) continue;
     const Eigen::Vector3d& v = targets[i];
     const double c = u.dot(v);
     const double s = u.cross(v).norm();
@@ -57,6 +52,16 @@ double sumLinkAngles(const std::vector<SiteLink>& links, const std::vector<Eigen
 }
 
 }  // namespace
+
+bool modelLinkVector(const Workspace& ws, const SiteLink& link, Eigen::Vector3d* unit, double* length) {
+  const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * link.site_from);
+  const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * link.site_to);
+  const Eigen::Vector3d m = to - from;
+  *length = m.norm();
+  if (!(*length > 1e-12)) return false;
+  *unit = m / *length;
+  return true;
+}
 
 void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame,
                      FrameTargets* targets) {

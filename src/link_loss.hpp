@@ -23,6 +23,10 @@ struct FrameTargets {
   bool empty() const { return local_count + global_count == 0; }
 };
 
+// The model's unit link vector (site_from to site_to, world frame) at ws's kinematics and its
+// length [m]; false when the two sites coincide and the link has no direction.
+bool modelLinkVector(const Workspace& ws, const SiteLink& link, Eigen::Vector3d* unit, double* length);
+
 // Fills targets for one frame (reuses the vectors' storage).
 void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame,
                      FrameTargets* targets);

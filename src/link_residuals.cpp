@@ -36,10 +36,6 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
 
 namespace {
 
-Eigen::Map<const Eigen::Vector3d> sitePosition(const Workspace& ws, int site) {
-  return Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
-}
-
 double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
                 const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
                 const ResidualOptions& options, ResidualBuffers* buffers) {
@@ -48,10 +44,9 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    const Eigen::Vector3d m = sitePosition(ws, link.site_to) - sitePosition(ws, link.site_from);
-    const double length = m.norm();
-    if (!(length > 1e-12)) continue;
-    const Eigen::Vector3d u = m / length;
+    Eigen::Vector3d u;
+    double length = 0;
+    if (!modelLinkVector(ws, link, &u, &length)) continue;
     const Eigen::Vector3d e = u - targets[i];
     const double s = e.norm();
     const bool outlier = huber > 0 && s > huber;
