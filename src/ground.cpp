@@ -26,17 +26,22 @@ Eigen::Vector3d normalInGeomFrame(const mjtNum* xmat, const Eigen::Vector3d& nor
   return local;
 }
 
-// Lowest mesh vertex along the local normal, relative to the geom centre [m]. MuJoCo stores a
-// mesh's vertices in the frame of the geom that uses it (the compiler re-centres the mesh).
-double meshSupport(const mjModel* m, int mesh, const Eigen::Vector3d& local_normal) {
+// The mesh vertex lowest along the local normal, in the geom's frame [m]. MuJoCo stores a mesh's
+// vertices in the frame of the geom that uses it (the compiler re-centres the mesh).
+Eigen::Vector3d meshSupportPoint(const mjModel* m, int mesh, const Eigen::Vector3d& local_normal) {
   const int first = m->mesh_vertadr[mesh];
   const int count = m->mesh_vertnum[mesh];
   double lowest = kInfinity;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
   for (int v = first; v < first + count; ++v) {
-    const float* p = m->mesh_vert + 3 * v;
-    lowest = std::min(lowest, local_normal[0] * p[0] + local_normal[1] * p[1] + local_normal[2] * p[2]);
+    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3f>(m->mesh_vert + 3 * v).cast<double>();
+    const double height = local_normal.dot(p);
+    if (height < lowest) {
+      lowest = height;
+      point = p;
+    }
   }
-  return lowest;
+  return point;
 }
 
 // The lowest and highest geom points [m, world z] at d's kinematics, over geoms of moving
@@ -130,31 +135,52 @@ bool findFloorPlane(const mjModel* m, FloorPlane* plane) {
   return true;
 }
 
-double geomPlaneDistance(const mjModel* m, const mjData* d, int geom, const FloorPlane& plane) {
-  const mjtNum* centre = d->geom_xpos + 3 * geom;
+bool geomLowestPoint(const mjModel* m, const mjData* d, int geom, const FloorPlane& plane, Eigen::Vector3d* point) {
   const mjtNum* xmat = d->geom_xmat + 9 * geom;
   const mjtNum* size = m->geom_size + 3 * geom;
-  const double centre_height =
-      plane.normal[0] * centre[0] + plane.normal[1] * centre[1] + plane.normal[2] * centre[2] - plane.offset;
   const Eigen::Vector3d n = normalInGeomFrame(xmat, plane.normal);
-  // Support extent: how far the surface reaches from the centre against the normal.
+  const auto signOf = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
+  // The support point in the geom's frame: the surface point furthest against the normal.
+  Eigen::Vector3d local;
   switch (m->geom_type[geom]) {
     case mjGEOM_SPHERE:
-      return centre_height - size[0];
+      local = -size[0] * n;
+      break;
     case mjGEOM_CAPSULE:  // radius size[0], half-length size[1] along local z
-      return centre_height - size[0] - size[1] * std::abs(n[2]);
-    case mjGEOM_CYLINDER:
-      return centre_height - size[1] * std::abs(n[2]) - size[0] * std::sqrt(std::max(0.0, 1 - n[2] * n[2]));
-    case mjGEOM_ELLIPSOID:
-      return centre_height - std::sqrt(std::pow(size[0] * n[0], 2) + std::pow(size[1] * n[1], 2) +
-                                       std::pow(size[2] * n[2], 2));
+      local = Eigen::Vector3d(0, 0, -size[1] * signOf(n[2])) - size[0] * n;
+      break;
+    case mjGEOM_CYLINDER: {
+      const double radial = std::hypot(n[0], n[1]);
+      local = Eigen::Vector3d(0, 0, -size[1] * signOf(n[2]));
+      if (radial > 0) local += Eigen::Vector3d(-size[0] * n[0] / radial, -size[0] * n[1] / radial, 0);
+      break;
+    }
+    case mjGEOM_ELLIPSOID: {
+      const Eigen::Vector3d scaled(size[0] * size[0] * n[0], size[1] * size[1] * n[1], size[2] * size[2] * n[2]);
+      local = -scaled / std::sqrt(std::max(1e-300, scaled.dot(n)));
+      break;
+    }
     case mjGEOM_BOX:
-      return centre_height - size[0] * std::abs(n[0]) - size[1] * std::abs(n[1]) - size[2] * std::abs(n[2]);
+      local = Eigen::Vector3d(-size[0] * signOf(n[0]), -size[1] * signOf(n[1]), -size[2] * signOf(n[2]));
+      break;
     case mjGEOM_MESH:
-      return centre_height + meshSupport(m, m->geom_dataid[geom], n);
-    default:
-      return kInfinity;
+      local = meshSupportPoint(m, m->geom_dataid[geom], n);
+      break;
+    default:  // planes and height fields have no lowest point
+      return false;
   }
+  const mjtNum* centre = d->geom_xpos + 3 * geom;
+  for (int i = 0; i < 3; ++i) {
+    (*point)[i] = centre[i] + matrixAt(xmat, i, 0) * local[0] + matrixAt(xmat, i, 1) * local[1] +
+                  matrixAt(xmat, i, 2) * local[2];
+  }
+  return true;
+}
+
+double geomPlaneDistance(const mjModel* m, const mjData* d, int geom, const FloorPlane& plane) {
+  Eigen::Vector3d lowest;
+  if (!geomLowestPoint(m, d, geom, plane, &lowest)) return kInfinity;
+  return plane.normal.dot(lowest) - plane.offset;
 }
 
 std::vector<FootKeypoint> footKeypoints(const Model& model, double max_share) {

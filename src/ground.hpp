@@ -42,6 +42,12 @@ bool findFloorPlane(const mjModel* m, FloorPlane* plane);
 // the normal), over the vertices for meshes; planes and height fields give +infinity.
 double geomPlaneDistance(const mjModel* m, const mjData* d, int geom, const FloorPlane& plane);
 
+// The point of geom's surface lowest along plane.normal (the one geomPlaneDistance measures), in
+// world coordinates at d's kinematics; false for planes and height fields. For a convex geom the
+// distance moves with this point: d(distance)/dq = normal^T J_body(point) (envelope theorem),
+// which is what the contact terms of the fit differentiate.
+bool geomLowestPoint(const mjModel* m, const mjData* d, int geom, const FloorPlane& plane, Eigen::Vector3d* point);
+
 // A keypoint that marks the foot, with the height of its site above the model's sole at rest.
 struct FootKeypoint {
   int keypoint = 0;        // index in the layout
