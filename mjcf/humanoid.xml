@@ -157,7 +157,10 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
                   <joint name="wrist_r_flexion" axis="1 0 0" range="-1.22173 1.39626"/>          <!-- -70 .. 80 deg -->
                   <joint name="wrist_r_radial_deviation" axis="0 -1 0" range="-0.52360 0.34907"/> <!-- -30 .. 20 deg -->
                   <inertial pos="0 0 -0.07" mass="0.45" diaginertia="0.00137 0.00161 0.000305"/>
-                  <geom name="hand_r_geom" type="box" pos="0 0 -0.099" size="0.04 0.013 0.09"/>
+                  <!-- A capsule, not a flat box: MuJoCo 2.2.2 reports half the true depth for two boxes
+                       face to face (measured: 11 mm of overlap gave dist -5.5 mm), so the hands, which
+                       meet often, would be under-checked and give the contact terms a wrong slope. -->
+                  <geom name="hand_r_geom" type="capsule" fromto="0 0 -0.035 0 0 -0.164" size="0.025"/>
                   <site name="wrist_r" pos="0 0 0"/>
                   <site name="hand_r" pos="0 0 -0.05"/>
                   <site name="finger_r" pos="0 0 -0.189"/>
@@ -191,7 +194,7 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
                   <joint name="wrist_l_flexion" axis="-1 0 0" range="-1.22173 1.39626"/>         <!-- -70 .. 80 deg -->
                   <joint name="wrist_l_radial_deviation" axis="0 -1 0" range="-0.52360 0.34907"/> <!-- -30 .. 20 deg -->
                   <inertial pos="0 0 -0.07" mass="0.45" diaginertia="0.00137 0.00161 0.000305"/>
-                  <geom name="hand_l_geom" type="box" pos="0 0 -0.099" size="0.04 0.013 0.09"/>
+                  <geom name="hand_l_geom" type="capsule" fromto="0 0 -0.035 0 0 -0.164" size="0.025"/>
                   <site name="wrist_l" pos="0 0 0"/>
                   <site name="hand_l" pos="0 0 -0.05"/>
                   <site name="finger_l" pos="0 0 -0.189"/>
