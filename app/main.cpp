@@ -57,6 +57,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_app->add_flag_function("--no-checks", [&fit](std::int64_t) { fit.checks = false; },
                     "Skip the physical checks (fit.json \"physics\" is null)");
+  fit_app->add_flag("--contacts", fit.contacts,
+                    "Refine every frame so that no body sinks into the floor or into another body and planted "
+                    "feet do not slide (floor, self-penetration and stance terms; any --algorithm)");
+  fit_app->add_option("--contact-terms", fit.contact_terms, "The terms --contacts uses: comma list of floor, self, stance")
+      ->capture_default_str();
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
   kinefit::InspectCommand inspect;

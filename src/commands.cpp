@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "atomic_file.hpp"
+#include "contact_fit.hpp"
 #include "error.hpp"
 #include "fit_output.hpp"
 #include "fit_physics.hpp"
@@ -39,6 +40,25 @@ namespace fs = std::filesystem;
 
 
 namespace {
+
+ContactFitOptions parseContactTerms(const std::string& text) {
+  ContactFitOptions options;
+  options.floor = options.self = options.stance = false;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    if (item == "floor") {
+      options.floor = true;
+    } else if (item == "self") {
+      options.self = true;
+    } else if (item == "stance") {
+      options.stance = true;
+    } else if (!item.empty()) {
+      throw Error("fit: --contact-terms takes a comma list of floor, self and stance, got '" + item + "'");
+    }
+  }
+  return options;
+}
 
 MotionExportOptions parseExports(const std::string& text, int keyframe) {
   MotionExportOptions options;
@@ -180,8 +200,19 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (command.smooth_window > 0) fit.qpos = savitzkyGolay(*model, fit.qpos, command.smooth_window, command.smooth_order);
   // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
   std::unique_ptr<FitPhysics> physics;
-  if (command.checks || ground.mode == GroundSpec::Mode::Auto) physics = std::make_unique<FitPhysics>(model);
+  if (command.checks || command.contacts || ground.mode == GroundSpec::Mode::Auto) {
+    physics = std::make_unique<FitPhysics>(model);
+  }
   const GroundPlacement placement = placeOnGround(*model, physics.get(), keypoints, ground, &fit);
+  // On the floor first: the contact terms hold the body on the floor the checks use.
+  nlohmann::json contacts_json = nullptr;
+  if (command.contacts) {
+    const ContactModel contact_model(model, physics->checks, parseContactTerms(command.contact_terms));
+    ContactWorkspace contact_ws(contact_model);
+    const ContactFitReport contact_report =
+        refineContacts(contact_model, contact_ws, keypoints, &fit.qpos, command.quiet, err);
+    contacts_json = contactReportJson(contact_model, contact_report);
+  }
 
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
@@ -208,10 +239,11 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       {"algorithm", algorithmName(options)}, {"lambda", command.lambda}, {"init", command.init},
       {"scale", command.scale}, {"smooth_window", command.smooth_window}, {"smooth_order", command.smooth_order},
       {"exports", command.exports}, {"keyframe", command.keyframe}, {"ground", command.ground},
-      {"checks", command.checks}, {"solver", "nlopt_slsqp"}};
+      {"checks", command.checks}, {"contacts", command.contacts}, {"solver", "nlopt_slsqp"}};
   if (!scale_report.is_null()) options_json["scaling"] = scale_report;
   nlohmann::json sections = {{"ground", groundJson(placement)},
-                             {"physics", checks ? physicsJson(*checks) : nlohmann::json(nullptr)}};
+                             {"physics", checks ? physicsJson(*checks) : nlohmann::json(nullptr)},
+                             {"contacts", contacts_json}};
   sections["initial_qpos"] = options.initial_qpos.size() ? vectorJson(options.initial_qpos) : nlohmann::json(nullptr);
   const std::string scaled_text = scale_report.is_null() ? std::string() : readWholeFile(scaled_temporary.path);
 

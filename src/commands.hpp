@@ -33,6 +33,8 @@ struct FitCommand {
   // floor (z = 0 without one).
   std::string ground = "auto";
   bool checks = true;                     // run validate's physical checks into fit.json
+  bool contacts = false;                  // refine with floor, self-penetration and stance terms
+  std::string contact_terms = "floor,self,stance";  // which terms --contacts uses
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool quiet = false;

@@ -310,4 +310,26 @@ void printCheckFailures(const std::vector<CheckSummary>& summaries, std::ostream
   }
 }
 
+nlohmann::json contactReportJson(const ContactModel& model, const ContactFitReport& report) {
+  const ContactFitOptions& o = model.options;
+  return {{"floor", o.floor},
+          {"self", o.self},
+          {"stance", o.stance},
+          {"clearance_m", o.clearance},
+          {"margin_m", o.margin},
+          {"floor_weight", o.floor_weight},
+          {"self_weight", o.self_weight},
+          {"stance_weight", o.stance_weight},
+          {"pose_weight", o.pose_weight},
+          {"position_weight", o.position_weight},
+          {"smooth_ratio", o.smooth_ratio},
+          {"frames_refined", report.frames_refined},
+          {"frames_with_floor_terms", report.frames_with_floor_terms},
+          {"frames_with_self_terms", report.frames_with_self_terms},
+          {"frames_with_stance", report.frames_with_stance},
+          {"iterations", report.iterations},
+          {"per_frame_iterations", report.frame_iterations},
+          {"seconds", report.seconds}};
+}
+
 }  // namespace kinefit

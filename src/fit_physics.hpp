@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "contact_fit.hpp"
 #include "ground.hpp"
 #include "keypoints.hpp"
 #include "model.hpp"
@@ -97,6 +98,9 @@ nlohmann::json checkThresholdsJson(const CheckThresholds& thresholds);
 
 // fit.json's "physics" section: floor, thresholds, pass, checks, foot_geoms, per_frame, seconds.
 nlohmann::json physicsJson(const FitChecks& checks);
+
+// fit.json's "contacts" section: the options of the contact stage and what it did.
+nlohmann::json contactReportJson(const ContactModel& model, const ContactFitReport& report);
 
 // The summary table (one row per check, mm and degrees), as validate prints it.
 void printCheckTable(const std::vector<CheckSummary>& summaries, std::ostream& out);
