@@ -239,7 +239,10 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       {"algorithm", algorithmName(options)}, {"lambda", command.lambda}, {"init", command.init},
       {"scale", command.scale}, {"smooth_window", command.smooth_window}, {"smooth_order", command.smooth_order},
       {"exports", command.exports}, {"keyframe", command.keyframe}, {"ground", command.ground},
-      {"checks", command.checks}, {"contacts", command.contacts}, {"solver", "nlopt_slsqp"}};
+      {"checks", command.checks}, {"contacts", command.contacts},
+      {"solver", options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence
+                     ? "kinefit_levenberg_marquardt"
+                     : "nlopt_slsqp"}};
   if (!scale_report.is_null()) options_json["scaling"] = scale_report;
   nlohmann::json sections = {{"ground", groundJson(placement)},
                              {"physics", checks ? physicsJson(*checks) : nlohmann::json(nullptr)},

@@ -1,5 +1,6 @@
 // The kinefit executable end to end: synth -> fit -> files, inspect, and every kind of bad input
 // giving one clear error line, a non-zero exit and no output files.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,52 @@ TEST(CommandsTest, GroundHeightIsInTheKeypointsFrame) {
   const std::vector<double> none = lowestHeights(readJson(dir + "/none/fit.json"));
   const std::vector<double> given = lowestHeights(height);
   for (size_t f = 0; f < none.size(); ++f) EXPECT_NEAR(given[f], none[f] - scale, 1e-9);
+}
+
+// Worst per-frame value of a check in fit.json's physics section.
+double worstOf(const nlohmann::json& fit, const std::string& name) {
+  for (const auto& check : fit.at("physics").at("checks")) {
+    if (check["name"] == name) return check["worst"].get<double>();
+  }
+  throw std::runtime_error("no check " + name);
+}
+
+double meanOf(const nlohmann::json& fit, const std::string& name) {
+  for (const auto& check : fit.at("physics").at("checks")) {
+    if (check["name"] == name) return check["mean"].get<double>();
+  }
+  throw std::runtime_error("no check " + name);
+}
+
+TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
+  // Issue 5's acceptance on a real MotionBERT sequence: without --contacts the swing puts a toe
+  // into the floor and the hands into each other; with it no frame penetrates by more than
+  // 10 mm and the mean link-direction error grows by at most 1 degree.
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  const std::string dir = test::makeTempDir();
+  const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
+  const CliRun plain = kinefit("fit " + input + " --up -y --quiet --algorithm frame --out " + q(dir + "/plain"));
+  const CliRun contacts =
+      kinefit("fit " + input + " --up -y --quiet --algorithm frame --contacts --out " + q(dir + "/contacts"));
+  ASSERT_NE(plain.status, 2) << plain.output;
+  ASSERT_NE(contacts.status, 2) << contacts.output;
+  const auto before = readJson(dir + "/plain/fit.json");
+  const auto after = readJson(dir + "/contacts/fit.json");
+  EXPECT_TRUE(before["contacts"].is_null());
+  EXPECT_GT(std::max(worstOf(before, "floor_penetration"), worstOf(before, "self_penetration")), 0.01);
+  EXPECT_LE(worstOf(after, "floor_penetration"), 0.01);
+  EXPECT_LE(worstOf(after, "self_penetration"), 0.01);
+  EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + M_PI / 180);
+  EXPECT_GT(after["contacts"]["frames_refined"].get<int>(), 0);
+  EXPECT_EQ(after["contacts"]["per_frame_iterations"].size(), 277u);
+  EXPECT_TRUE(after["options"]["contacts"].get<bool>());
+}
+
+TEST(CommandsTest, BadContactTermsAreAnError) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
+  expectFitError(dir + "/keypoints.csv", "--contacts --contact-terms floor,walls",
+                 {"--contact-terms", "'walls'", "floor, self and stance"});
 }
 
 TEST(CommandsTest, NoChecksLeavesPhysicsOut) {
