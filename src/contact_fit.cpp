@@ -232,8 +232,10 @@ double contactCost(const ContactModel& model, ContactWorkspace& cws, const Conta
   if (jacobians) {
     const auto Jl = cws.links.J.topRows(cws.links.rows);
     const auto Jc = cws.J.topRows(cws.rows);
-    cws.hessian.noalias() = Jl.transpose() * Jl;
-    cws.hessian.noalias() += Jc.transpose() * Jc;
+    // Only the lower triangle: it is all the LDLT reads, and half the products.
+    cws.hessian.setZero();
+    if (cws.links.rows > 0) cws.hessian.selfadjointView<Eigen::Lower>().rankUpdate(Jl.transpose());
+    if (cws.rows > 0) cws.hessian.selfadjointView<Eigen::Lower>().rankUpdate(Jc.transpose());
     cws.gradient.noalias() = Jl.transpose() * cws.links.r.head(cws.links.rows);
     cws.gradient.noalias() += Jc.transpose() * cws.r.head(cws.rows);
   }
