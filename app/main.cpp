@@ -8,7 +8,9 @@
 #include "bench.hpp"
 #include "error.hpp"
 #include "evaluation_commands.hpp"
+#include "fit_batch.hpp"
 #include "mujoco_errors.hpp"
+#include "parallel.hpp"
 #include "validate.hpp"
 
 int main(int argc, char** argv) {
@@ -19,9 +21,14 @@ int main(int argc, char** argv) {
 
   kinefit::FitCommand fit;
   CLI::App* fit_app = app.add_subcommand("fit", "Fit a keypoint sequence and write qpos.csv, qpos.npy, fit.json");
-  fit_app->add_option("keypoints", fit.keypoints,
-                      "Keypoint file: .txt (F*J rows of x y z), .npy (F x J x 3|4), .csv, .trc")
+  std::vector<std::string> fit_inputs;
+  int fit_threads = kinefit::defaultThreadCount();
+  fit_app->add_option("keypoints", fit_inputs,
+                      "Keypoint file(s): .txt (F*J rows of x y z), .npy (F x J x 3|4), .csv, .trc; with several, "
+                      "each is fitted into OUT/<file stem>/")
       ->required();
+  fit_app->add_option("--threads", fit_threads, "Threads for several inputs (one fit per thread; results do not "
+                      "depend on it)")->capture_default_str();
   fit_app->add_option("--out", fit.out, "Output folder")->required();
   fit_app->add_option("--model", fit.model, "MJCF model")->capture_default_str();
   fit_app->add_option("--layout", fit.layout, "Keypoint layout name (models/NAME.xml) or XML path")->capture_default_str();
@@ -145,7 +152,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*fit_app) return kinefit::runFit(fit, std::cout, std::cerr);
+    if (*fit_app) return kinefit::runFitBatch(fit, fit_inputs, fit_threads, std::cout, std::cerr);
     if (*inspect_app) return kinefit::runInspect(inspect, std::cout);
     if (*synth_app && !protocol.empty()) {
       if (protocol != "kinepose") throw kinefit::Error("unknown --protocol '" + protocol + "'; expected kinepose");

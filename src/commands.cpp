@@ -167,8 +167,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   }
 
   nlohmann::json scale_report;
-  TemporaryFile scaled_temporary{
-      (fs::temp_directory_path() / ("kinefit_model_scaled_" + std::to_string(getpid()) + ".xml")).string()};
+  TemporaryFile scaled_temporary{uniqueTemporaryPath("kinefit_model_scaled_", ".xml")};
   if (auto scaled = scaledModel(*model, keypoints, command.scale, scaled_temporary.path, &scale_report)) model = scaled;
 
   if (!command.init.empty()) options.initial_qpos = readInitialPose(*model, command.init);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 
 #include "error.hpp"
 #include "paths.hpp"
@@ -15,7 +16,14 @@ std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path) {
     throw Error(mjcf_path + ": MJCF file not found");
   }
   char message[1024] = "";
-  mjModel* m = mj_loadXML(mjcf_path.c_str(), nullptr, message, sizeof message);
+  mjModel* m = nullptr;
+  {
+    // MuJoCo's XML loader keeps the last parsed model in a global (for mj_saveLastXML), so
+    // threads that each load a model (kinefit fit with several inputs) take turns.
+    static std::mutex loader;
+    std::lock_guard<std::mutex> lock(loader);
+    m = mj_loadXML(mjcf_path.c_str(), nullptr, message, sizeof message);
+  }
   if (!m) {
     // MuJoCo's message spans lines ("Error: ...\nElement 'joint', line 3"); keep it to one.
     std::string text = message;

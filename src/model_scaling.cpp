@@ -664,9 +664,7 @@ KeypointSequence evenSubset(const KeypointSequence& keypoints, int max_frames) {
 // The model's MJCF scaled by body_scale, loaded with the same layout (through a temporary file:
 // MuJoCo 2.2.2 loads MJCF from files or a VFS only).
 std::shared_ptr<const Model> loadScaledModel(const Model& model, const std::map<std::string, double>& body_scale) {
-  static int counter = 0;
-  const fs::path path = fs::temp_directory_path() /
-                        ("kinefit_scaled_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + ".xml");
+  const fs::path path = uniqueTemporaryPath("kinefit_scaled_", ".xml");
   writeFileAtomically(path.string(), scaleMjcf(model.mjcf_path, body_scale));
   std::shared_ptr<const Model> scaled;
   try {
