@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "bench.hpp"
+#include "bench_speed.hpp"
 #include "error.hpp"
 #include "evaluation_commands.hpp"
 #include "fit_batch.hpp"
@@ -128,8 +129,11 @@ int main(int argc, char** argv) {
 
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
-      app.add_subcommand("bench", "Run the paper's algorithms on its synthetic protocol; print its tables beside ours");
-  bench_app->add_option("--suite", bench.suite, "Benchmark suite: protocol")->capture_default_str();
+      app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
+  bench_app->add_option("--suite", bench.suite,
+                        "Benchmark suite: protocol (the paper's tables), speed (frames/s, threads, memory), "
+                        "robustness (noise, missing keypoints, bone lengths), all, or a comma list")
+      ->capture_default_str();
   bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
       ->capture_default_str();
   bench_app->add_option("--model", bench.model, "MJCF model")->capture_default_str();
@@ -143,6 +147,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_app->add_option("--lambda", bench.lambda,
                         "Temporal weight of 2_M (default: the paper's 0.7, 0.5, 0.3 at speeds a, b, c)");
+  bench_app->add_option("--threads", bench.threads, "Threads: speed's batch runs, robustness's fits at once")
+      ->capture_default_str();
+  bench_app->add_option("--repeats", bench.repeats, "speed: runs per case (medians reported)")->capture_default_str();
+  bench_app->add_option("--long-frames", bench.long_frames, "speed: frames of the long sequence-mode run (short: 1/10)")
+      ->capture_default_str();
+  bench_app->add_option("--validate-frames", bench.validate_frames, "speed: frames for kinefit validate")
+      ->capture_default_str();
+  bench_app->add_option("--batch-scale", bench.batch_scale, "speed: multiplies the batches' frame counts")
+      ->capture_default_str();
+  std::string speed_case;  // internal: the speed suite re-runs kinefit with one case to measure it alone
+  bench_app->add_option("--speed-case", speed_case)->group("");
   bench_app->add_option("--out", bench.out, "Also write the Markdown to this file");
   bench_app->add_flag("--quiet", bench.quiet, "No progress on stderr");
 
@@ -167,7 +182,11 @@ int main(int argc, char** argv) {
     }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
     if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);
-    if (*bench_app) return kinefit::runBench(bench, std::cout, std::cerr);
+    if (*bench_app && !speed_case.empty()) return kinefit::runSpeedCase(kinefit::parseSpeedCase(speed_case), std::cout);
+    if (*bench_app) {
+      bench.algorithms_given = bench_app->count("--algorithms") > 0;
+      return kinefit::runBench(bench, std::cout, std::cerr);
+    }
     if (*validate_app) return kinefit::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";

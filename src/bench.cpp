@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "atomic_file.hpp"
+#include "bench_robustness.hpp"
+#include "bench_speed.hpp"
+#include "child_process.hpp"
 #include "error.hpp"
 #include "layout.hpp"
 #include "metrics.hpp"
@@ -141,10 +144,44 @@ double benchLambda(const BenchCommand& command, char speed) {
   return command.lambda >= 0 ? command.lambda : paperLambda(speed);
 }
 
-void validateBenchCommand(const BenchCommand& command) {
-  if (command.suite != "protocol") {
-    throw Error("bench: unknown --suite '" + command.suite + "'; expected protocol");
+std::vector<std::string> benchSuites(const BenchCommand& command) {
+  static const std::vector<std::string> known = {"protocol", "speed", "robustness"};
+  std::set<std::string> asked;
+  std::string rest = command.suite;
+  do {
+    const size_t comma = rest.find(',');
+    const std::string item = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    if (item == "all") {
+      asked.insert(known.begin(), known.end());
+    } else if (std::find(known.begin(), known.end(), item) != known.end()) {
+      asked.insert(item);
+    } else {
+      throw Error("bench: unknown --suite '" + item + "'; expected protocol, speed, robustness or all");
+    }
+  } while (!rest.empty());
+  std::vector<std::string> suites;
+  for (const std::string& suite : known) {
+    if (asked.count(suite)) suites.push_back(suite);
   }
+  return suites;
+}
+
+std::vector<std::string> suiteAlgorithms(const BenchCommand& command, const std::vector<std::string>& defaults) {
+  return command.algorithms_given ? command.algorithms : defaults;
+}
+
+void validateBenchCommand(const BenchCommand& command) {
+  benchSuites(command);
+  validateThreadCount("bench", command.threads);
+  if (command.repeats < 1) throw Error("bench: --repeats must be at least 1, got " + std::to_string(command.repeats));
+  if (command.long_frames < 20) {
+    throw Error("bench: --long-frames must be at least 20, got " + std::to_string(command.long_frames));
+  }
+  if (command.validate_frames < 3) {
+    throw Error("bench: --validate-frames must be at least 3, got " + std::to_string(command.validate_frames));
+  }
+  if (!(command.batch_scale > 0)) throw Error("bench: --batch-scale must be positive");
   if (command.protocol != "kinepose") {
     throw Error("bench: unknown --protocol '" + command.protocol + "'; expected kinepose");
   }
@@ -481,11 +518,23 @@ std::string protocolBenchMarkdown(const BenchResult& result) {
 
 int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) {
   validateBenchCommand(command);
-  const Layout layout = findLayout(command.layout, modelsDirectory());
-  const auto model = loadModel(resolveDataPath(command.model), layout);
-  const BenchResult result = runProtocolBench(*model, command, err);
-  const std::string markdown = protocolBenchMarkdown(result);
-  out << markdown;
+  std::string markdown;
+  for (const std::string& suite : benchSuites(command)) {
+    std::string text;
+    if (suite == "protocol") {
+      BenchCommand protocol = command;
+      protocol.suite = "protocol";
+      const Layout layout = findLayout(command.layout, modelsDirectory());
+      const auto model = loadModel(resolveDataPath(command.model), layout);
+      text = protocolBenchMarkdown(runProtocolBench(*model, protocol, err));
+    } else if (suite == "speed") {
+      text = speedBenchMarkdown(command, runSpeedBench(command, selfExecutable(), err));
+    } else {
+      text = robustnessBenchMarkdown(command, runRobustnessBench(command, err));
+    }
+    out << text << std::flush;
+    markdown += text;
+  }
   if (!command.out.empty()) {
     writeFileAtomically(command.out, markdown);
     if (!command.quiet) err << "bench: wrote " << command.out << "\n";

@@ -11,11 +11,14 @@
 #include <vector>
 
 #include "model.hpp"
+#include "parallel.hpp"
 
 namespace kinefit {
 
 struct BenchCommand {
-  std::string suite = "protocol";                             // the only suite so far
+  // protocol (the paper's tables), speed (bench_speed.hpp), robustness (bench_robustness.hpp),
+  // all, or a comma list of them.
+  std::string suite = "protocol";
   std::string protocol = "kinepose";                          // the only protocol so far
   std::string model = "mjcf/kinepose_imvip22.xml";
   std::string layout = "h36m17";
@@ -25,7 +28,22 @@ struct BenchCommand {
   double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)
   std::string out;     // optional: also write the Markdown to this file (atomically)
   bool quiet = false;  // no progress on stderr
+  // False: each suite fits its own default algorithms (speed: frame, sequence, 1b, 2_5;
+  // robustness: 1b, frame, sequence); true: every suite fits `algorithms`.
+  bool algorithms_given = false;
+  int threads = defaultThreadCount();  // speed: the batch's threads; robustness: fits at once
+  int repeats = 3;                     // speed: runs per case (medians are reported)
+  int long_frames = 100000;            // speed: sequence-mode frames of the long run (short: / 10)
+  int validate_frames = 10000;         // speed: trajectory length for `kinefit validate`
+  double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
 };
+
+// The suites a command runs, in the order protocol, speed, robustness, from its comma list
+// ("all" = every one). Throws kinefit::Error naming an unknown suite and the valid ones.
+std::vector<std::string> benchSuites(const BenchCommand& command);
+
+// The algorithms a suite fits: command.algorithms when given, else the suite's defaults.
+std::vector<std::string> suiteAlgorithms(const BenchCommand& command, const std::vector<std::string>& defaults);
 
 // The paper's published figures for one algorithm (SPEC.md, "Reported results"): as printed
 // (text) and as numbers. E in rad per joint; fps = optimised frames per second on an i7-9700.
@@ -104,9 +122,10 @@ struct BenchResult {
   double fit_seconds = 0;                   // total fit wall time, every algorithm and sequence [s]
 };
 
-// Checks a command before any work: suite "protocol", protocol "kinepose", at least one
-// algorithm, every name known to parseAlgorithm and none twice, sequences_per_speed >= 1 and a
-// finite lambda. Throws kinefit::Error naming the bad value and the valid ones.
+// Checks a command before any work: known suites (benchSuites), protocol "kinepose", at least
+// one algorithm, every name known to parseAlgorithm and none twice, sequences_per_speed >= 1, a
+// finite lambda, threads >= 1, repeats >= 1, long_frames >= 20, validate_frames >= 3 and
+// batch_scale > 0. Throws kinefit::Error naming the bad value and the valid ones.
 void validateBenchCommand(const BenchCommand& command);
 
 // Generates the protocol (kineposeProtocol with command.seed and sequences_per_speed), fits every
@@ -121,9 +140,9 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
 // adjacent columns. Holds nothing that depends on the date.
 std::string protocolBenchMarkdown(const BenchResult& result);
 
-// `kinefit bench`: validates the command, loads the model with its layout, runs
-// runProtocolBench, prints the Markdown to out and writes it to command.out if given. Returns 0;
-// throws kinefit::Error for bad input.
+// `kinefit bench`: validates the command, runs each of its suites (the protocol one on
+// command.model with its layout), prints their Markdown to out, one after the other, and writes
+// it all to command.out if given. Returns 0; throws kinefit::Error for bad input.
 int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err);
 
 }  // namespace kinefit

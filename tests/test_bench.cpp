@@ -255,6 +255,33 @@ TEST_F(BenchTest, BadCommandsFailBeforeAnyWork) {
   EXPECT_THROW(runProtocolBench(*model_, bad, err), Error);
 }
 
+TEST_F(BenchTest, SuitesAndThreadsAreChecked) {
+  BenchCommand command = reducedCommand({"1b"});
+  command.suite = "all";
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"protocol", "speed", "robustness"}));
+  command.suite = "robustness,speed";
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"speed", "robustness"}));
+  command.suite = "speed,fast";
+  expectBenchError(command, "unknown --suite 'fast'; expected protocol, speed, robustness or all");
+  command.suite = "speed";
+  command.threads = 0;
+  expectBenchError(command, "bench: --threads must be at least 1, got 0");
+  command.threads = 1;
+  command.repeats = 0;
+  expectBenchError(command, "--repeats must be at least 1");
+  EXPECT_EQ(suiteAlgorithms(command, {"frame"}), std::vector<std::string>({"frame"}));
+  command.algorithms_given = true;
+  EXPECT_EQ(suiteAlgorithms(command, {"frame"}), std::vector<std::string>({"1b"}));
+}
+
+TEST_F(BenchTest, CommandLineBadSuiteOrThreadsIsOneErrorLineAndExitTwo) {
+  std::string output;
+  EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite fastest", &output), 2);
+  EXPECT_EQ(output, "kinefit: error: bench: unknown --suite 'fastest'; expected protocol, speed, robustness or all\n");
+  EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite speed --threads 0", &output), 2);
+  EXPECT_EQ(output, "kinefit: error: bench: --threads must be at least 1, got 0\n");
+}
+
 TEST_F(BenchTest, AModelTheLayoutDoesNotMapIsAnError) {
   const std::string path = (fs::path(test::makeTempDir()) / "unmapped.xml").string();
   std::ofstream(path) << R"(<mujoco model="unmapped">

@@ -1,0 +1,390 @@
+#include "bench_speed.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "bench_text.hpp"
+#include "child_process.hpp"
+#include "error.hpp"
+#include "npy.hpp"
+#include "parallel.hpp"
+#include "sequence_fit.hpp"
+#include "synthetic.hpp"
+
+namespace kinefit {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The two shipped models the suite measures (both with the command's layout).
+const char* const kModels[] = {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"};
+
+// Batch sizes per algorithm: long enough to time, short enough for the slow modes. The paper's
+// 2_M refines every patch with SLSQP and numerical gradients, so it gets a short input.
+void batchSize(const std::string& algorithm, double scale, int* sequences, int* frames) {
+  SequenceFitOptions options;
+  parseAlgorithm(algorithm, &options);
+  int base = 50;
+  *sequences = 4;
+  switch (options.algorithm) {
+    case Algorithm::FastFrames: base = 500; break;
+    case Algorithm::FastSequence: base = 250; break;
+    case Algorithm::Patches: base = 10, *sequences = 2; break;
+    default: base = 50; break;
+  }
+  *frames = std::max(5, static_cast<int>(std::lround(base * scale)));
+}
+
+double selfCpuSeconds() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+long selfPeakRssKb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+double loadAverage() {
+  double load = std::nan("");
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = std::nan("");
+    std::fclose(f);
+  }
+  return load;
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// "key=value" of a child's output line; throws when absent.
+double childValue(const std::string& out, const std::string& key) {
+  const size_t at = out.find(key + "=");
+  if (at == std::string::npos) throw Error("bench: a speed case printed no " + key + " (output: " + out + ")");
+  return std::stod(out.substr(at + key.size() + 1));
+}
+
+std::string megabytes(long kb) { return fixedText(kb / 1024.0, 0); }
+
+// Runs one fit case `repeats` times (a fresh child each time) into row.
+SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int repeats, const std::string& model_name,
+                    const std::string& reference_qpos, std::ostream& err, bool quiet) {
+  SpeedRow row;
+  row.model_path = speed_case.model;
+  row.model_name = model_name;
+  row.algorithm = speed_case.algorithm;
+  row.sequences = speed_case.sequences;
+  row.frames = speed_case.frames;
+  row.threads = speed_case.threads;
+  for (int r = 0; r < repeats; ++r) {
+    const ChildRun run = runChild(executable, {"bench", "--speed-case", formatSpeedCase(speed_case)});
+    if (run.status != 0) {
+      throw Error("bench: speed case " + formatSpeedCase(speed_case) + " failed with status " +
+                  std::to_string(run.status));
+    }
+    row.seconds.push_back(childValue(run.out, "seconds"));
+    row.cpu_seconds.push_back(childValue(run.out, "cpu_seconds"));
+    row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
+    row.rss_before_kb = std::max(row.rss_before_kb, static_cast<long>(childValue(run.out, "rss_before_kb")));
+    if (!reference_qpos.empty() && !speed_case.qpos_out.empty()) {
+      row.identical = row.identical && readBytes(speed_case.qpos_out) == readBytes(reference_qpos);
+    }
+    if (!quiet) {
+      err << "bench speed: " << model_name << " " << speed_case.algorithm << ", " << speed_case.sequences << " x "
+          << speed_case.frames << " frames on " << speed_case.threads << " thread(s): "
+          << fixedText(row.seconds.back(), 2) << " s (run " << r + 1 << "/" << repeats << ")\n";
+    }
+  }
+  row.median_seconds = median(row.seconds);
+  row.fps = row.median_seconds > 0 ? row.sequences * static_cast<double>(row.frames) / row.median_seconds : 0;
+  return row;
+}
+
+}  // namespace
+
+std::string formatSpeedCase(const SpeedCase& c) {
+  std::ostringstream s;
+  s << "model=" << c.model << ";layout=" << c.layout << ";algorithm=" << c.algorithm << ";sequences=" << c.sequences
+    << ";frames=" << c.frames << ";threads=" << c.threads << ";seed=" << c.seed << ";qpos=" << c.qpos_out;
+  return s.str();
+}
+
+SpeedCase parseSpeedCase(const std::string& text) {
+  SpeedCase c;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ';')) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) throw Error("bench: malformed speed case item '" + item + "'");
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    try {
+      if (key == "model") c.model = value;
+      else if (key == "layout") c.layout = value;
+      else if (key == "algorithm") c.algorithm = value;
+      else if (key == "sequences") c.sequences = std::stoi(value);
+      else if (key == "frames") c.frames = std::stoi(value);
+      else if (key == "threads") c.threads = std::stoi(value);
+      else if (key == "seed") c.seed = std::stoull(value);
+      else if (key == "qpos") c.qpos_out = value;
+      else throw Error("bench: unknown speed case key '" + key + "'");
+    } catch (const std::logic_error&) {
+      throw Error("bench: speed case " + key + "=" + value + " is not a number");
+    }
+  }
+  return c;
+}
+
+int runSpeedCase(const SpeedCase& c, std::ostream& out) {
+  validateThreadCount("bench", c.threads);
+  if (c.sequences < 1 || c.frames < 2) throw Error("bench: a speed case needs sequences >= 1 and frames >= 2");
+  SequenceFitOptions options;
+  parseAlgorithm(c.algorithm, &options);
+  options.quiet = true;
+  const auto model = loadModelAndLayout(c.model, c.layout);
+  std::vector<KeypointSequence> inputs;
+  for (int i = 0; i < c.sequences; ++i) {
+    SyntheticOptions synthetic;
+    synthetic.frames = c.frames;
+    synthetic.seed = c.seed + i;
+    inputs.push_back(synthesizeMotion(*model, synthetic).keypoints);  // the truth is dropped at once
+  }
+  const long rss_before = selfPeakRssKb();
+  std::vector<QposTrajectory> fitted(c.sequences);
+  const double cpu_started = selfCpuSeconds();
+  const auto started = std::chrono::steady_clock::now();
+  parallelFor(c.sequences, c.threads, [&](int i) {
+    std::ostringstream log;
+    fitted[i] = fitSequence(*model, inputs[i], options, log).qpos;
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double cpu_seconds = selfCpuSeconds() - cpu_started;
+  if (!c.qpos_out.empty()) {
+    std::ofstream file(c.qpos_out, std::ios::binary | std::ios::trunc);
+    for (const QposTrajectory& q : fitted) {
+      file.write(reinterpret_cast<const char*>(q.data()), static_cast<std::streamsize>(q.size() * sizeof(double)));
+    }
+    if (!file) throw Error(c.qpos_out + ": cannot write the fitted qpos");
+  }
+  char line[200];
+  std::snprintf(line, sizeof line, "seconds=%.6f cpu_seconds=%.6f frames=%ld rss_before_kb=%ld\n", seconds,
+                cpu_seconds, static_cast<long>(c.sequences) * c.frames, rss_before);
+  out << line;
+  return 0;
+}
+
+SpeedResult runSpeedBench(const BenchCommand& command, const std::string& executable, std::ostream& err) {
+  validateBenchCommand(command);
+  const auto started = std::chrono::steady_clock::now();
+  SpeedResult result;
+  result.cores = defaultThreadCount();
+  result.load_average = loadAverage();
+  result.threads = command.threads;
+  result.repeats = command.repeats;
+  const std::vector<std::string> algorithms = suiteAlgorithms(command, {"frame", "sequence", "1b", "2_5"});
+  for (const std::string& name : algorithms) {
+    SequenceFitOptions options;
+    parseAlgorithm(name, &options);  // before any child runs
+  }
+
+  const fs::path scratch = fs::temp_directory_path() / ("kinefit_bench_speed_" + std::to_string(getpid()));
+  fs::create_directories(scratch);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+
+  for (const char* model_path : kModels) {
+    const auto model = loadModelAndLayout(model_path, command.layout);
+    for (const std::string& algorithm : algorithms) {
+      SpeedCase c;
+      c.model = model_path;
+      c.layout = command.layout;
+      c.algorithm = algorithm;
+      c.seed = command.seed;
+      batchSize(algorithm, command.batch_scale, &c.sequences, &c.frames);
+      // One thread and N threads take turns, so that a change in the machine's load during the
+      // suite hits both alike.
+      const std::string reference = (scratch / "qpos_reference.bin").string();
+      c.threads = 1;
+      c.qpos_out = reference;
+      SpeedRow one = measureFit(executable, c, 1, model->name, "", err, command.quiet);
+      c.qpos_out = (scratch / "qpos_check.bin").string();
+      SpeedRow many;
+      for (int r = 0; r < command.repeats; ++r) {
+        if (r > 0) {
+          const SpeedRow again = measureFit(executable, c, 1, model->name, reference, err, command.quiet);
+          one.seconds.push_back(again.seconds.front());
+          one.cpu_seconds.push_back(again.cpu_seconds.front());
+          one.peak_rss_kb = std::max(one.peak_rss_kb, again.peak_rss_kb);
+          one.identical = one.identical && again.identical;
+        }
+        c.threads = command.threads;
+        const SpeedRow run = measureFit(executable, c, 1, model->name, reference, err, command.quiet);
+        c.threads = 1;
+        if (r == 0) {
+          many = run;
+        } else {
+          many.seconds.push_back(run.seconds.front());
+          many.cpu_seconds.push_back(run.cpu_seconds.front());
+          many.peak_rss_kb = std::max(many.peak_rss_kb, run.peak_rss_kb);
+          many.identical = many.identical && run.identical;
+        }
+      }
+      for (SpeedRow* row : {&one, &many}) {
+        row->median_seconds = median(row->seconds);
+        row->fps = row->sequences * static_cast<double>(row->frames) / row->median_seconds;
+      }
+      result.rows.push_back(one);
+      result.rows.push_back(many);
+    }
+  }
+
+  // Cost of length: the sequence mode on one long sequence of the command's model, one thread.
+  {
+    const auto model = loadModelAndLayout(command.model, command.layout);
+    SpeedCase c;
+    c.model = command.model;
+    c.layout = command.layout;
+    c.algorithm = "sequence";
+    c.seed = command.seed;
+    c.frames = command.long_frames / 10;
+    result.short_run = measureFit(executable, c, command.repeats, model->name, "", err, command.quiet);
+    c.frames = command.long_frames;
+    // One run: at a few hundred frames/s the long sequence alone takes minutes.
+    result.long_run = measureFit(executable, c, 1, model->name, "", err, command.quiet);
+    result.length_ratio = result.long_run.median_seconds / result.short_run.median_seconds;
+  }
+
+  // `kinefit validate` as a user runs it, on a synthetic trajectory of each model.
+  for (const char* model_path : kModels) {
+    const auto model = loadModelAndLayout(model_path, command.layout);
+    SyntheticOptions synthetic;
+    synthetic.frames = command.validate_frames;
+    synthetic.seed = command.seed;
+    const SyntheticMotion motion = synthesizeMotion(*model, synthetic);
+    const std::string qpos_file = (scratch / "validate_qpos.npy").string();
+    writeNpy(qpos_file, {static_cast<size_t>(motion.qpos.rows()), static_cast<size_t>(motion.qpos.cols())},
+             std::vector<double>(motion.qpos.data(), motion.qpos.data() + motion.qpos.size()));
+    // The humanoid is validated in its scene (with the floor), as validate does by default.
+    const std::string checked = std::string(model_path) == "mjcf/humanoid.xml" ? "mjcf/scene.xml" : model_path;
+    ValidateRow row;
+    row.model_path = checked;
+    row.frames = command.validate_frames;
+    for (int r = 0; r < command.repeats; ++r) {
+      const ChildRun run = runChild(executable, {"validate", "--model", checked, "--qpos", qpos_file, "--out",
+                                                 (scratch / "validation.json").string(), "--quiet"});
+      if (run.status != 0 && run.status != 1) {
+        throw Error("bench: kinefit validate on " + checked + " failed with status " + std::to_string(run.status));
+      }
+      row.seconds.push_back(run.seconds);
+      row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
+    }
+    row.median_seconds = median(row.seconds);
+    if (!command.quiet) {
+      err << "bench speed: validate " << checked << ", " << row.frames << " frames: " << fixedText(row.median_seconds, 3)
+          << " s\n";
+    }
+    result.validate.push_back(row);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& result) {
+  std::ostringstream md;
+  const int n = result.threads;
+  md << "# kinefit speed benchmark\n\n";
+  md << "`kinefit bench --suite speed --threads " << n << " --repeats " << result.repeats << " --long-frames "
+     << command.long_frames << " --validate-frames " << command.validate_frames << " --seed " << command.seed;
+  if (command.batch_scale != 1) md << " --batch-scale " << command.batch_scale;
+  md << "`\n\n";
+  md << "Machine: " << result.cores << " cores (std::thread::hardware_concurrency); 1-minute load average "
+     << fixedText(result.load_average, 2) << " when the suite started (other processes on the machine slow "
+     << "every figure, the threaded ones most). All times are wall clock (steady_clock), medians of "
+     << result.repeats << " runs unless said otherwise. Every case runs in a fresh child process (kinefit "
+     << "re-executed through /proc/self/exe); frames/s = frames fitted / wall time of the fits inside the child "
+     << "(model loading and input synthesis excluded); peak RSS = ru_maxrss of the child from wait4 (largest over "
+     << "the runs), so it includes the model, the synthetic input and the fit. Inputs: synthesizeMotion sequences "
+     << "(seed " << command.seed << " and up), layout " << command.layout << ". Suite time "
+     << fixedText(result.seconds, 0) << " s.\n\n";
+
+  md << "## Frames per second per mode, one thread and " << n << " threads\n\n";
+  md << "A batch of independent sequences; with " << n << " threads each thread fits whole sequences (its own "
+        "Workspace, the Model shared). 2_M gets a short batch: SLSQP with numerical gradients on each patch makes "
+        "it the slowest mode by far.\n\n";
+  md << "| model | mode | batch (sequences x frames) | fps, 1 thread | fps, " << n << " threads | speedup | "
+        "peak RSS 1 thread [MB] | peak RSS " << n << " threads [MB] |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i + 1 < result.rows.size(); i += 2) {
+    const SpeedRow& one = result.rows[i];
+    const SpeedRow& many = result.rows[i + 1];
+    md << "| " << one.model_name << " | " << one.algorithm << " | " << one.sequences << " x " << one.frames << " | "
+       << fixedText(one.fps, 0) << " | " << fixedText(many.fps, 0) << " | " << fixedText(many.fps / one.fps, 2)
+       << "x | " << megabytes(one.peak_rss_kb) << " | " << megabytes(many.peak_rss_kb) << " |\n";
+  }
+  md << "\n";
+
+  md << "## Threads: " << n << " threads vs 1 on the same batch\n\n";
+  md << "Target (issue 4): --threads 2 gives at least 1.7x the one-thread throughput on a batch, with bit-identical "
+        "qpos. Identical = every run's fitted qpos (all sequences, raw doubles) byte for byte equal to the first "
+        "one-thread run's.\n\n";
+  md << "Cores obtained = CPU time / wall time of the fits (median): how much of the machine the child actually "
+        "got; below the thread count, other processes held the cores and no speedup is possible.\n\n";
+  md << "| model | mode | speedup (" << n << " threads / 1) | >= 1.7x | cores obtained, 1 thread | cores obtained, " << n
+     << " threads | qpos bytes identical |\n";
+  md << "|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i + 1 < result.rows.size(); i += 2) {
+    const SpeedRow& one = result.rows[i];
+    const SpeedRow& many = result.rows[i + 1];
+    const double speedup = many.fps / one.fps;
+    md << "| " << one.model_name << " | " << one.algorithm << " | " << fixedText(speedup, 2) << "x | "
+       << (n < 2 ? "n/a (1 thread)" : speedup >= 1.7 ? "yes" : "**no**") << " | "
+       << fixedText(median(one.cpu_seconds) / one.median_seconds, 2) << " | "
+       << fixedText(median(many.cpu_seconds) / many.median_seconds, 2) << " | "
+       << (one.identical && many.identical ? "yes" : "**no**") << " |\n";
+  }
+  md << "\n";
+
+  md << "## Length: sequence mode, " << result.short_run.frames << " vs " << result.long_run.frames << " frames\n\n";
+  md << "One sequence of " << result.short_run.model_name << ", one thread. The short run is the median of "
+     << result.short_run.seconds.size() << ", the long run a single run. Targets: time ratio <= 12 (linear cost); "
+        "peak RSS of the long fit < 300 MB.\n\n";
+  md << "| frames | fit wall time [s] | frames/s | peak RSS [MB] | RSS before the fit (model + input) [MB] |\n";
+  md << "|---|---|---|---|---|\n";
+  for (const SpeedRow* row : {&result.short_run, &result.long_run}) {
+    md << "| " << row->frames << " | " << fixedText(row->median_seconds, 2) << " | " << fixedText(row->fps, 0) << " | "
+       << megabytes(row->peak_rss_kb) << " | " << megabytes(row->rss_before_kb) << " |\n";
+  }
+  md << "| **ratio** | " << fixedText(result.length_ratio, 2) << " (target <= 12: "
+     << (result.length_ratio <= 12 ? "yes" : "**no**") << ") | | peak " << megabytes(result.long_run.peak_rss_kb)
+     << " MB (target < 300: " << (result.long_run.peak_rss_kb < 300 * 1024 ? "yes" : "**no**") << ") | |\n\n";
+
+  md << "## kinefit validate on " << command.validate_frames << " frames\n\n";
+  md << "The whole command as a user runs it (process start, model load, reading qpos.npy, every physical check, "
+        "writing validation.json). Target: < 1 s.\n\n";
+  md << "| model | frames | wall time [s] | < 1 s | peak RSS [MB] |\n|---|---|---|---|---|\n";
+  for (const ValidateRow& row : result.validate) {
+    md << "| " << row.model_path << " | " << row.frames << " | " << fixedText(row.median_seconds, 3) << " | "
+       << (row.median_seconds < 1 ? "yes" : "**no**") << " | " << megabytes(row.peak_rss_kb) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+}  // namespace kinefit

@@ -1,0 +1,101 @@
+// The speed suite: its child case (fits a batch, same bytes on any thread count), and a tiny
+// whole run through the real executable with every table in its Markdown.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench_speed.hpp"
+#include "model.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+namespace fs = std::filesystem;
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+TEST(BenchSpeed, CaseTextRoundTripsAndRejectsUnknownKeys) {
+  SpeedCase c;
+  c.model = "mjcf/humanoid.xml";
+  c.layout = "h36m17";
+  c.algorithm = "sequence";
+  c.sequences = 3;
+  c.frames = 77;
+  c.threads = 2;
+  c.seed = 9;
+  c.qpos_out = "/tmp/x.bin";
+  const SpeedCase back = parseSpeedCase(formatSpeedCase(c));
+  EXPECT_EQ(formatSpeedCase(back), formatSpeedCase(c));
+  EXPECT_EQ(back.frames, 77);
+  EXPECT_EQ(back.threads, 2);
+  EXPECT_TRUE(contains(errorOf([] { parseSpeedCase("model=a;colour=red"); }), "unknown speed case key 'colour'"));
+  EXPECT_TRUE(contains(errorOf([] { parseSpeedCase("frames=many"); }), "frames=many is not a number"));
+}
+
+class BenchSpeedTest : public test::MujocoFixture {};
+
+TEST_F(BenchSpeedTest, CaseFitsTheSameBytesOnOneAndTwoThreads) {
+  const std::string dir = test::makeTempDir();
+  const size_t nq = loadMjcf(test::repoPath("mjcf/humanoid.xml"))->nq;
+  for (const std::string algorithm : {"frame", "sequence", "1b"}) {
+    SpeedCase c;
+    c.model = test::repoPath("mjcf/humanoid.xml");
+    c.layout = "h36m17";
+    c.algorithm = algorithm;
+    c.sequences = 3;
+    c.frames = algorithm == "1b" ? 8 : 40;
+    std::string lines[2];
+    for (int threads : {1, 2}) {
+      c.threads = threads;
+      c.qpos_out = dir + "/" + algorithm + std::to_string(threads) + ".bin";
+      std::ostringstream out;
+      EXPECT_EQ(runSpeedCase(c, out), 0);
+      lines[threads - 1] = out.str();
+    }
+    EXPECT_TRUE(contains(lines[1], "frames=" + std::to_string(3 * c.frames) + " ")) << lines[1];
+    const std::string one = readBytes(dir + "/" + algorithm + "1.bin"), two = readBytes(dir + "/" + algorithm + "2.bin");
+    EXPECT_EQ(one.size(), 3u * c.frames * nq * sizeof(double));
+    EXPECT_TRUE(one == two) << algorithm << ": 2 threads changed the fitted qpos";
+  }
+}
+
+TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
+  BenchCommand command;
+  command.suite = "speed";
+  command.algorithms = {"frame"};
+  command.algorithms_given = true;
+  command.threads = 2;
+  command.repeats = 1;
+  command.long_frames = 40;
+  command.validate_frames = 20;
+  command.batch_scale = 0.02;
+  command.quiet = true;
+  std::ostringstream err;
+  const SpeedResult result = runSpeedBench(command, test::cliPath(), err);
+  ASSERT_EQ(result.rows.size(), 4u);  // 2 models x 1 mode x (1 thread, 2 threads)
+  for (const SpeedRow& row : result.rows) {
+    EXPECT_GT(row.fps, 0);
+    EXPECT_GT(row.peak_rss_kb, 1000);
+    EXPECT_TRUE(row.identical) << row.model_name << " " << row.threads;
+  }
+  EXPECT_EQ(result.rows[1].threads, 2);
+  EXPECT_EQ(result.short_run.frames, 4);
+  EXPECT_EQ(result.long_run.frames, 40);
+  ASSERT_EQ(result.validate.size(), 2u);
+  EXPECT_EQ(result.validate[0].model_path, "mjcf/scene.xml");
+  const std::string md = speedBenchMarkdown(command, result);
+  for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
+                           "## kinefit validate on 20 frames", "wall clock", "cores (std::thread::hardware_concurrency)",
+                           "| kinefit_humanoid | frame | 4 x 10 |", "| kinepose_imvip22 | frame |"}) {
+    EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
+  }
+  EXPECT_EQ(err.str(), "");
+}
+
+}  // namespace
+}  // namespace kinefit
