@@ -10,7 +10,6 @@
 #include "atomic_file.hpp"
 #include "bench_robustness.hpp"
 #include "bench_speed.hpp"
-#include "child_process.hpp"
 #include "error.hpp"
 #include "layout.hpp"
 #include "metrics.hpp"
@@ -528,7 +527,8 @@ int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) 
       const auto model = loadModel(resolveDataPath(command.model), layout);
       text = protocolBenchMarkdown(runProtocolBench(*model, protocol, err));
     } else if (suite == "speed") {
-      text = speedBenchMarkdown(command, runSpeedBench(command, selfExecutable(), err));
+      // The link, not its target's name: a rebuild during the run must not swap the binary.
+      text = speedBenchMarkdown(command, runSpeedBench(command, "/proc/self/exe", err));
     } else {
       text = robustnessBenchMarkdown(command, runRobustnessBench(command, err));
     }

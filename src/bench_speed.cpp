@@ -105,7 +105,7 @@ SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int rep
     if (!quiet) {
       err << "bench speed: " << model_name << " " << speed_case.algorithm << ", " << speed_case.sequences << " x "
           << speed_case.frames << " frames on " << speed_case.threads << " thread(s): "
-          << fixedText(row.seconds.back(), 2) << " s (run " << r + 1 << "/" << repeats << ")\n";
+          << fixedText(row.seconds.back(), 2) << " s\n";
     }
   }
   row.median_seconds = median(row.seconds);

@@ -7,7 +7,6 @@
 
 #include <cerrno>
 #include <chrono>
-#include <climits>
 #include <cstring>
 
 #include "error.hpp"
@@ -61,14 +60,6 @@ ChildRun runChild(const std::string& program, const std::vector<std::string>& ar
   run.peak_rss_kb = usage.ru_maxrss;  // KiB on Linux
   run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return run;
-}
-
-std::string selfExecutable() {
-  char path[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0) throw Error("cannot find the running executable (/proc/self/exe)");
-  path[n] = '\0';
-  return path;
 }
 
 }  // namespace kinefit

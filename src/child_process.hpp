@@ -19,7 +19,4 @@ struct ChildRun {
 // Throws kinefit::Error when the process cannot be started (the exec failure shows as status 127).
 ChildRun runChild(const std::string& program, const std::vector<std::string>& args);
 
-// The running executable, for re-running kinefit itself ("/proc/self/exe" resolved).
-std::string selfExecutable();
-
 }  // namespace kinefit

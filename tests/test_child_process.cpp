@@ -23,9 +23,5 @@ TEST(ChildProcess, PeakMemoryIsTheChildsOwn) {
   EXPECT_LT(small.peak_rss_kb, 20000);
 }
 
-TEST(ChildProcess, SelfExecutableIsThisTestBinary) {
-  EXPECT_NE(selfExecutable().find("test_child_process"), std::string::npos) << selfExecutable();
-}
-
 }  // namespace
 }  // namespace kinefit
