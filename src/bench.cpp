@@ -188,12 +188,13 @@ void validateBenchCommand(const BenchCommand& command) {
   std::set<std::string> seen;
   for (const std::string& name : command.algorithms) {
     SequenceFitOptions options;
+    bool contacts = false;
     try {
-      parseAlgorithm(name, &options);
+      contacts = parseSpeedAlgorithm(name, &options);  // "+contacts" only means something to the speed suite
     } catch (const Error& e) {
       throw Error(std::string("bench: ") + e.what());
     }
-    if (!seen.insert(algorithmName(options)).second) {
+    if (!seen.insert(algorithmName(options) + (contacts ? "+contacts" : "")).second) {
       throw Error("bench: algorithm '" + name + "' is listed twice in --algorithms");
     }
   }

@@ -12,7 +12,9 @@
 
 #include "bench_text.hpp"
 #include "child_process.hpp"
+#include "contact_fit.hpp"
 #include "error.hpp"
+#include "fit_physics.hpp"
 #include "npy.hpp"
 #include "parallel.hpp"
 #include "sequence_fit.hpp"
@@ -26,11 +28,22 @@ namespace {
 // The two shipped models the suite measures (both with the command's layout).
 const char* const kModels[] = {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"};
 
+}  // namespace
+
+bool parseSpeedAlgorithm(const std::string& name, SequenceFitOptions* options) {
+  const std::string suffix = "+contacts";
+  const bool contacts = name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  parseAlgorithm(contacts ? name.substr(0, name.size() - suffix.size()) : name, options);
+  return contacts;
+}
+
+namespace {
+
 // Batch sizes per algorithm: long enough to time, short enough for the slow modes. The paper's
-// 2_M refines every patch with SLSQP and numerical gradients, so it gets a short input.
+// 2_M solves every patch with SLSQP over all its frames' variables, so it gets a short input.
 void batchSize(const std::string& algorithm, double scale, int* sequences, int* frames) {
   SequenceFitOptions options;
-  parseAlgorithm(algorithm, &options);
+  parseSpeedAlgorithm(algorithm, &options);
   int base = 50;
   *sequences = 4;
   switch (options.algorithm) {
@@ -151,7 +164,7 @@ int runSpeedCase(const SpeedCase& c, std::ostream& out) {
   validateThreadCount("bench", c.threads);
   if (c.sequences < 1 || c.frames < 2) throw Error("bench: a speed case needs sequences >= 1 and frames >= 2");
   SequenceFitOptions options;
-  parseAlgorithm(c.algorithm, &options);
+  const bool contacts = parseSpeedAlgorithm(c.algorithm, &options);
   options.quiet = true;
   const auto model = loadModelAndLayout(c.model, c.layout);
   std::vector<KeypointSequence> inputs;
@@ -167,7 +180,15 @@ int runSpeedCase(const SpeedCase& c, std::ostream& out) {
   const auto started = std::chrono::steady_clock::now();
   parallelFor(c.sequences, c.threads, [&](int i) {
     std::ostringstream log;
-    fitted[i] = fitSequence(*model, inputs[i], options, log).qpos;
+    SequenceFit fit = fitSequence(*model, inputs[i], options, log);
+    if (contacts) {  // as `kinefit fit --contacts` does it, set-up included
+      FitPhysics physics(model);
+      placeOnGround(*model, &physics, inputs[i], GroundSpec(), &fit);
+      const ContactModel contact_model(model, physics.checks, ContactFitOptions());
+      ContactWorkspace contact_ws(contact_model);
+      refineContacts(contact_model, contact_ws, inputs[i], &fit.qpos, true, log);
+    }
+    fitted[i] = std::move(fit.qpos);
   });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const double cpu_seconds = selfCpuSeconds() - cpu_started;
@@ -193,10 +214,11 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
   result.load_average = loadAverage();
   result.threads = command.threads;
   result.repeats = command.repeats;
-  const std::vector<std::string> algorithms = suiteAlgorithms(command, {"frame", "sequence", "1b", "2_5"});
+  const std::vector<std::string> algorithms =
+      suiteAlgorithms(command, {"frame", "frame+contacts", "sequence", "sequence+contacts", "1b", "2_5"});
   for (const std::string& name : algorithms) {
     SequenceFitOptions options;
-    parseAlgorithm(name, &options);  // before any child runs
+    parseSpeedAlgorithm(name, &options);  // before any child runs
   }
 
   const fs::path scratch = fs::temp_directory_path() / ("kinefit_bench_speed_" + std::to_string(getpid()));
@@ -326,7 +348,7 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
 
   md << "## Frames per second per mode, one thread and " << n << " threads\n\n";
   md << "A batch of independent sequences; with " << n << " threads each thread fits whole sequences (its own "
-        "Workspace, the Model shared). 2_M gets a short batch: SLSQP with numerical gradients on each patch makes "
+        "Workspace, the Model shared). 2_M gets a short batch: SLSQP over all the variables of a patch makes "
         "it the slowest mode by far.\n\n";
   md << "| model | mode | batch (sequences x frames) | fps, 1 thread | fps, " << n << " threads | speedup | "
         "peak RSS 1 thread [MB] | peak RSS " << n << " threads [MB] |\n";

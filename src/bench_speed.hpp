@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "sequence_fit.hpp"
 
 namespace kinefit {
 
@@ -26,6 +27,11 @@ struct SpeedCase {
   uint64_t seed = 1;
   std::string qpos_out;   // optional: every fitted qpos (sequence order, row-major doubles) written here
 };
+
+// "ALGORITHM+contacts" is the algorithm followed by the floor placement and the contact stage of
+// `kinefit fit --contacts`. Parses the algorithm into options (throws kinefit::Error like
+// parseAlgorithm) and says whether contacts follow.
+bool parseSpeedAlgorithm(const std::string& name, SequenceFitOptions* options);
 
 // "key=value;key=value" and back (the child's --speed-case argument). parseSpeedCase throws
 // kinefit::Error for an unknown key or a malformed number.
