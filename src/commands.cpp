@@ -212,6 +212,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
         refineContacts(contact_model, contact_ws, keypoints, &fit.qpos, command.quiet, err);
     contacts_json = contactReportJson(contact_model, contact_report);
   }
+  if (command.contacts || command.smooth_window > 0) remeasureFrames(*model, keypoints, &fit);
 
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";

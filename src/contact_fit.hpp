@@ -57,7 +57,7 @@ struct ContactFitOptions {
                                    // same depths and link errors on both real sequences at twice the time)
   // A frame is refined when a term is active at its start or the previous frame was moved by
   // more than this (tangent-space norm [rad, m]); others keep the fitted pose exactly.
-  double changed = 1e-6;
+  double changed = 1e-3;
 };
 
 // Everything the stage needs that does not change while it runs: the fitted model with every

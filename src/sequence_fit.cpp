@@ -326,4 +326,17 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   return fit;
 }
 
+void remeasureFrames(const Model& model, const KeypointSequence& keypoints, SequenceFit* fit) {
+  Workspace ws(model);
+  FrameTargets targets;
+  for (int f = 0; f < keypoints.frames; ++f) {
+    if (fit->frames[f].fit.status == "empty") continue;
+    observedTargets(model, keypoints, f, &targets);
+    ws.qpos = fit->qpos.row(f).transpose();
+    updateKinematics(model, ws);
+    fit->frames[f].fit.loss = linkDirectionLoss(model, ws, targets, 0, nullptr);
+    fit->frames[f].fit.mean_angle = meanLinkAngle(model, ws, targets);
+  }
+}
+
 }  // namespace kinefit

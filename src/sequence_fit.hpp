@@ -72,6 +72,10 @@ std::string algorithmName(const SequenceFitOptions& options);
 SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
                         const SequenceFitOptions& options, std::ostream& log);
 
+// Sets every fitted frame's loss and mean link angle from fit->qpos as it is now: after a stage
+// that changed the poses (smoothing, the contact stage), the report must describe the output.
+void remeasureFrames(const Model& model, const KeypointSequence& keypoints, SequenceFit* fit);
+
 // Moves the root translation of qpos so that the root keypoint's site lands on target
 // (runs kinematics in ws).
 void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos);

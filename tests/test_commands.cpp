@@ -311,6 +311,8 @@ TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
   EXPECT_LE(worstOf(after, "floor_penetration"), 0.01);
   EXPECT_LE(worstOf(after, "self_penetration"), 0.01);
   EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + M_PI / 180);
+  // The summary describes the output, not the fit before the stage.
+  EXPECT_NEAR(after["totals"]["mean_link_angle_deg"].get<double>(), meanOf(after, "link_angle") * 180 / M_PI, 1e-9);
   EXPECT_GT(after["contacts"]["frames_refined"].get<int>(), 0);
   EXPECT_EQ(after["contacts"]["per_frame_iterations"].size(), 277u);
   EXPECT_TRUE(after["options"]["contacts"].get<bool>());
