@@ -39,10 +39,20 @@ TEST(BenchSpeed, CaseTextRoundTripsAndRejectsUnknownKeys) {
 
 class BenchSpeedTest : public test::MujocoFixture {};
 
+TEST(BenchSpeed, PlusContactsNamesTheContactStageAfterAnAlgorithm) {
+  SequenceFitOptions options;
+  EXPECT_TRUE(parseSpeedAlgorithm("sequence+contacts", &options));
+  EXPECT_EQ(options.algorithm, Algorithm::FastSequence);
+  EXPECT_FALSE(parseSpeedAlgorithm("2_3", &options));
+  EXPECT_EQ(options.patch_frames, 3);
+  EXPECT_TRUE(contains(errorOf([&] { parseSpeedAlgorithm("bogus+contacts", &options); }), "bogus"));
+  EXPECT_TRUE(contains(errorOf([&] { parseSpeedAlgorithm("+contacts", &options); }), "+contacts"));
+}
+
 TEST_F(BenchSpeedTest, CaseFitsTheSameBytesOnOneAndTwoThreads) {
   const std::string dir = test::makeTempDir();
   const size_t nq = loadMjcf(test::repoPath("mjcf/humanoid.xml"))->nq;
-  for (const std::string algorithm : {"frame", "sequence", "1b"}) {
+  for (const std::string algorithm : {"frame", "sequence", "1b", "frame+contacts"}) {
     SpeedCase c;
     c.model = test::repoPath("mjcf/humanoid.xml");
     c.layout = "h36m17";
