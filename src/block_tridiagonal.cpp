@@ -1,36 +1,86 @@
 #include "block_tridiagonal.hpp"
 
+#include <cmath>
+
 namespace kinefit {
+
+bool choleskyInPlace(Eigen::MatrixXd* a) {
+  Eigen::MatrixXd& m = *a;
+  const Eigen::Index n = m.rows();
+  // Right-looking, column by column: every update is a contiguous column operation.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double pivot = m(j, j);
+    if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+    const double l = std::sqrt(pivot);
+    m(j, j) = l;
+    const Eigen::Index below = n - j - 1;
+    m.col(j).tail(below) /= l;
+    for (Eigen::Index k = j + 1; k < n; ++k) m.col(k).tail(n - k) -= m.col(j).tail(n - k) * m(k, j);
+  }
+  return true;
+}
+
+void choleskySolveInPlace(const Eigen::MatrixXd& l, Eigen::VectorXd* x) {
+  l.triangularView<Eigen::Lower>().solveInPlace(*x);
+  l.triangularView<Eigen::Lower>().transpose().solveInPlace(*x);
+}
 
 BlockTridiagonal::BlockTridiagonal(int max_frames, int n)
     : diagonal(max_frames, Eigen::MatrixXd::Zero(n, n)),
       coupling(max_frames, Eigen::VectorXd::Zero(n)),
       rhs(max_frames, Eigen::VectorXd::Zero(n)),
       solution(max_frames, Eigen::VectorXd::Zero(n)),
-      factor_(max_frames, Eigen::LLT<Eigen::MatrixXd>(n)),
-      inverse_(Eigen::MatrixXd::Zero(n, n)),
-      identity_(Eigen::MatrixXd::Identity(n, n)) {}
+      scaled_(Eigen::MatrixXd::Zero(n, n)),
+      temp_(Eigen::VectorXd::Zero(n)) {}
+
+namespace {
+
+// X = L^-1 diag(c), which is lower triangular: forward substitution column by column.
+void solveLowerDiagonal(const Eigen::MatrixXd& l, const Eigen::VectorXd& c, Eigen::MatrixXd* x) {
+  const Eigen::Index n = l.rows();
+  x->setZero();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (c[j] == 0) continue;
+    auto column = x->col(j);
+    column[j] = c[j];
+    for (Eigen::Index k = j; k < n; ++k) {
+      column[k] /= l(k, k);
+      column.tail(n - k - 1) -= l.col(k).tail(n - k - 1) * column[k];
+    }
+  }
+}
+
+// Lower triangle of s -= X^T X for a lower triangular X.
+void subtractGramLower(const Eigen::MatrixXd& x, Eigen::MatrixXd* s) {
+  const Eigen::Index n = x.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) (*s)(i, j) -= x.col(i).tail(n - i).dot(x.col(j).tail(n - i));
+  }
+}
+
+}  // namespace
 
 bool BlockTridiagonal::solve(int frames) {
   // Forward elimination: S_f = A_f - C S_{f-1}^-1 C, y_f = b_f - C S_{f-1}^-1 y_{f-1} with C the
-  // diagonal coupling of frames f-1 and f.
+  // diagonal coupling of frames f-1 and f. With S_{f-1} = L L^T, C S^-1 C = X^T X for the lower
+  // triangular X = L^-1 C: one forward substitution instead of an inverse. Each S_f is
+  // factorised in place.
   for (int f = 0; f < frames; ++f) {
     if (f > 0) {
       const Eigen::VectorXd& c = coupling[f - 1];
-      inverse_ = factor_[f - 1].solve(identity_);
-      diagonal[f].noalias() -= c.asDiagonal() * inverse_ * c.asDiagonal();
-      rhs[f].noalias() -= c.asDiagonal() * (inverse_ * rhs[f - 1]);
+      solveLowerDiagonal(diagonal[f - 1], c, &scaled_);
+      subtractGramLower(scaled_, &diagonal[f]);
+      temp_ = rhs[f - 1];
+      choleskySolveInPlace(diagonal[f - 1], &temp_);
+      rhs[f] -= c.cwiseProduct(temp_);
     }
-    factor_[f].compute(diagonal[f]);
-    if (factor_[f].info() != Eigen::Success) return false;
+    if (!choleskyInPlace(&diagonal[f])) return false;
   }
   // Back substitution: x_f = S_f^-1 (y_f - C_f x_{f+1}).
   for (int f = frames - 1; f >= 0; --f) {
-    if (f == frames - 1) {
-      solution[f] = factor_[f].solve(rhs[f]);
-    } else {
-      solution[f] = factor_[f].solve(rhs[f] - coupling[f].cwiseProduct(solution[f + 1]));
-    }
+    solution[f] = rhs[f];
+    if (f < frames - 1) solution[f] -= coupling[f].cwiseProduct(solution[f + 1]);
+    choleskySolveInPlace(diagonal[f], &solution[f]);
   }
   return true;
 }

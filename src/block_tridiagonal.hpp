@@ -3,11 +3,19 @@
 // block Cholesky elimination in O(frames * n^3), so cost grows linearly with sequence length.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
 namespace kinefit {
+
+// Cholesky factorisation A = L L^T in place for the small dense systems of one frame (tens of
+// variables): reads the lower triangle of *a and overwrites it with L (the upper one is left
+// alone); false when A is not positive definite. Unblocked: at these sizes Eigen's blocked LLT
+// (used from 32 rows on) spends more on packing than on arithmetic.
+bool choleskyInPlace(Eigen::MatrixXd* a);
+
+// Solves L L^T x = b in place, with L from choleskyInPlace.
+void choleskySolveInPlace(const Eigen::MatrixXd& l, Eigen::VectorXd* x);
 
 // Preallocated for up to max_frames blocks of size n.
 struct BlockTridiagonal {
@@ -19,13 +27,13 @@ struct BlockTridiagonal {
   std::vector<Eigen::VectorXd> rhs;
   std::vector<Eigen::VectorXd> solution;
   // Solves for the first frames blocks; returns false when a pivot block is not positive
-  // definite. Overwrites diagonal and rhs.
+  // definite. Overwrites rhs, and the lower triangle of each diagonal block with the Cholesky
+  // factor of its pivot (the upper triangles are left alone).
   bool solve(int frames);
 
  private:
-  std::vector<Eigen::LLT<Eigen::MatrixXd>> factor_;
-  Eigen::MatrixXd inverse_;
-  Eigen::MatrixXd identity_;
+  Eigen::MatrixXd scaled_;  // L^-1 C of the previous pivot
+  Eigen::VectorXd temp_;
 };
 
 }  // namespace kinefit

@@ -13,10 +13,13 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       system(window, columns.size()),
       hessian(window, Eigen::MatrixXd::Zero(columns.size(), columns.size())),
       gradient(window, Eigen::VectorXd::Zero(columns.size())),
+      trial_hessian(window, Eigen::MatrixXd::Zero(columns.size(), columns.size())),
+      trial_gradient(window, Eigen::VectorXd::Zero(columns.size())),
       data_cost(window, 0.0),
       targets(window),
       trial(window, model.mj->nq),
       step(Eigen::VectorXd::Zero(columns.size())),
+      change(Eigen::VectorXd::Zero(columns.size())),
       qpos(Eigen::VectorXd::Zero(model.mj->nq)),
       frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
       fixed(static_cast<size_t>(window) * columns.size(), 0) {}
@@ -34,20 +37,22 @@ void applyStep(const Model& model, const FitColumns& columns, const double* step
   }
 }
 
-// Data cost of one frame at qpos; with jacobians, also its J^T J and J^T r.
-double evaluateFrame(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
-                     const FastFitOptions& options, FastScratch& scratch, const double* qpos, bool jacobians,
-                     Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
+// Data cost of one frame at qpos from the site positions alone (mj_kinematics): what a trial
+// point needs before it is known to be accepted.
+double frameCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                 const FastFitOptions& options, FastScratch& scratch, const double* qpos) {
   ws.qpos = Eigen::Map<const Eigen::VectorXd>(qpos, model.mj->nq);
-  updateKinematics(model, ws);
-  if (!jacobians) return linkResiduals(model, ws, targets, columns, options.residual, nullptr);
+  updateSitePositions(model, ws);
+  return linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, nullptr, nullptr);
+}
+
+// The frame's J^T J and J^T r at the pose of the last frameCost, without redoing its kinematics.
+void frameNormalEquations(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                          const FastFitOptions& options, FastScratch& scratch, Eigen::MatrixXd* hessian,
+                          Eigen::VectorXd* gradient) {
+  updateComPositions(model, ws);
   updateLinkJacobians(model, ws);
-  ResidualBuffers& b = scratch.residuals;
-  const double cost = linkResiduals(model, ws, targets, columns, options.residual, &b);
-  const auto J = b.J.topRows(b.rows);
-  hessian->noalias() = J.transpose() * J;
-  gradient->noalias() = J.transpose() * b.r.head(b.rows);
-  return cost;
+  linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, hessian, gradient);
 }
 
 // A variable at a bound whose gradient points out of the range is held there this iteration.
@@ -69,6 +74,23 @@ void variableChange(const Model& model, const FitColumns& columns, const double*
   for (int c = 3; c < columns.size(); ++c) change[c] = b[columns.qpos[c]] - a[columns.qpos[c]];
 }
 
+// The damped normal equations of one frame, with every variable held at a bound removed (its
+// row and column replaced by the identity, its right-hand side zero), Cholesky-factorised.
+bool factorFrameSystem(const FitColumns& columns, const double* qpos, const Eigen::MatrixXd& hessian,
+                       const Eigen::VectorXd& gradient, double damping, Eigen::MatrixXd* a, Eigen::VectorXd* rhs) {
+  *a = hessian;
+  a->diagonal().array() += damping;
+  *rhs = -gradient;
+  for (int c = 0; c < columns.size(); ++c) {
+    if (!heldAtBound(columns, qpos, c, gradient[c])) continue;
+    a->row(c).setZero();
+    a->col(c).setZero();
+    (*a)(c, c) = 1;
+    (*rhs)[c] = 0;
+  }
+  return choleskyInPlace(a);
+}
+
 }  // namespace
 
 FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTargets& targets,
@@ -79,48 +101,40 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
     result.converged = true;
     return result;
   }
-  const int n = columns.size();
   Eigen::MatrixXd& hessian = scratch.hessian[0];
   Eigen::VectorXd& gradient = scratch.gradient[0];
-  Eigen::MatrixXd& trial_hessian = scratch.hessian[std::min<size_t>(1, scratch.hessian.size() - 1)];
-  Eigen::VectorXd& trial_gradient = scratch.gradient[std::min<size_t>(1, scratch.gradient.size() - 1)];
-  double cost = evaluateFrame(model, ws, targets, columns, options, scratch, qpos->data(), true, &hessian, &gradient);
+  Eigen::VectorXd& step = scratch.step;
+  double cost = frameCost(model, ws, targets, columns, options, scratch, qpos->data());
+  frameNormalEquations(model, ws, targets, columns, options, scratch, &hessian, &gradient);
   double damping = 1e-6;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
   for (result.iterations = 0; result.iterations < options.max_iterations;) {
     ++result.iterations;
-    Eigen::MatrixXd& a = scratch.frame_matrix;
-    a = hessian;
-    a.diagonal().array() += damping;
-    Eigen::VectorXd& rhs = scratch.step;
-    rhs = -gradient;
-    for (int c = 0; c < n; ++c) {
-      if (!heldAtBound(columns, qpos->data(), c, gradient[c])) continue;
-      a.row(c).setZero();
-      a.col(c).setZero();
-      a(c, c) = 1;
-      rhs[c] = 0;
-    }
-    ldlt.compute(a);
-    rhs = ldlt.solve(rhs);
-    scratch.qpos = *qpos;
-    applyStep(model, columns, rhs.data(), scratch.qpos.data());
-    const double trial_cost = evaluateFrame(model, ws, targets, columns, options, scratch, scratch.qpos.data(), true,
-                                            &trial_hessian, &trial_gradient);
-    if (trial_cost < cost) {
-      const double decrease = cost - trial_cost;
-      *qpos = scratch.qpos;
-      hessian.swap(trial_hessian);
-      gradient.swap(trial_gradient);
-      cost = trial_cost;
-      damping = std::max(damping * 0.3, 1e-12);
-      if (decrease <= options.tolerance * cost || rhs.lpNorm<Eigen::Infinity>() < 1e-10) {
-        result.converged = true;
-        break;
+    const bool factored = factorFrameSystem(columns, qpos->data(), hessian, gradient, damping, &scratch.frame_matrix,
+                                            &step);
+    bool accepted = false;
+    if (factored) {
+      choleskySolveInPlace(scratch.frame_matrix, &step);
+      scratch.qpos = *qpos;
+      applyStep(model, columns, step.data(), scratch.qpos.data());
+      const double trial_cost = frameCost(model, ws, targets, columns, options, scratch, scratch.qpos.data());
+      accepted = trial_cost < cost;
+      if (accepted) {
+        const double decrease = cost - trial_cost;
+        *qpos = scratch.qpos;
+        cost = trial_cost;
+        damping = std::max(damping * 0.3, 1e-12);
+        const double largest = step.lpNorm<Eigen::Infinity>();
+        if (decrease <= options.tolerance * cost || largest < options.step_tolerance) {
+          result.converged = true;
+          break;
+        }
+        // ws still holds the accepted pose's kinematics.
+        frameNormalEquations(model, ws, targets, columns, options, scratch, &hessian, &gradient);
       }
-    } else {
+    }
+    if (!accepted) {
       damping *= 10;
-      if (damping > 1e8 || rhs.lpNorm<Eigen::Infinity>() < 1e-12) {
+      if (damping > 1e8 || (factored && step.lpNorm<Eigen::Infinity>() < 1e-12)) {
         result.converged = true;  // no step improves: a minimum to working precision
         break;
       }
@@ -131,31 +145,68 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
 
 namespace {
 
+// Where evaluateWindow writes the normal equations of each frame: data J^T J, and data +
+// temporal gradient.
+struct WindowEquations {
+  std::vector<Eigen::MatrixXd>* hessian;
+  std::vector<Eigen::VectorXd>* gradient;
+};
+
 // Cost of a window: data terms of every frame plus 0.5 lambda |change|^2 between neighbours and
-// from the fixed frame before the window. With jacobians, fills scratch.hessian (data) and
-// scratch.gradient (data + temporal).
+// from the fixed frame before the window. With equations non-null, also fills them.
 double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
                       double lambda, FastScratch& scratch, const QposTrajectory& qpos, int frames,
-                      const double* previous, bool jacobians) {
-  const int n = columns.size();
+                      const double* previous, const WindowEquations* equations) {
   double cost = 0;
   for (int f = 0; f < frames; ++f) {
-    scratch.data_cost[f] = evaluateFrame(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data(),
-                                         jacobians, &scratch.hessian[f], &scratch.gradient[f]);
+    scratch.data_cost[f] = frameCost(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data());
     cost += scratch.data_cost[f];
+    if (equations) {
+      frameNormalEquations(model, ws, scratch.targets[f], columns, options, scratch, &(*equations->hessian)[f],
+                           &(*equations->gradient)[f]);
+    }
   }
-  Eigen::VectorXd& change = scratch.step;
+  Eigen::VectorXd& change = scratch.change;
   auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
     variableChange(model, columns, a, b, change.data());
     cost += 0.5 * lambda * change.squaredNorm();
-    if (!jacobians) return;
-    if (frame_a >= 0) scratch.gradient[frame_a] -= lambda * change;
-    scratch.gradient[frame_b] += lambda * change;
+    if (!equations) return;
+    if (frame_a >= 0) (*equations->gradient)[frame_a] -= lambda * change;
+    (*equations->gradient)[frame_b] += lambda * change;
   };
   if (previous) temporal(previous, qpos.row(0).data(), -1, 0);
   for (int f = 0; f + 1 < frames; ++f) temporal(qpos.row(f).data(), qpos.row(f + 1).data(), f, f + 1);
-  (void)n;
   return cost;
+}
+
+// The window's Gauss-Newton system in scratch.system, variables held at a bound removed.
+void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& scratch, const QposTrajectory& qpos,
+                       int frames, bool has_previous) {
+  const int n = columns.size();
+  BlockTridiagonal& system = scratch.system;
+  for (int f = 0; f < frames; ++f) {
+    char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
+    for (int c = 0; c < n; ++c) fixed[c] = heldAtBound(columns, qpos.row(f).data(), c, scratch.gradient[f][c]);
+  }
+  for (int f = 0; f < frames; ++f) {
+    const char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
+    const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
+    Eigen::MatrixXd& a = system.diagonal[f];
+    a = scratch.hessian[f];
+    const double links = (f > 0 || has_previous ? 1 : 0) + (f + 1 < frames ? 1 : 0);
+    // A ridge far below any curvature that matters keeps a window that is extended throughout
+    // (no frame pins the twist) solvable.
+    a.diagonal().array() += lambda * links + 1e-12;
+    system.rhs[f] = -scratch.gradient[f];
+    for (int c = 0; c < n; ++c) {
+      system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda : 0.0;
+      if (!fixed[c]) continue;
+      a.row(c).setZero();
+      a.col(c).setZero();
+      a(c, c) = 1;
+      system.rhs[f][c] = 0;
+    }
+  }
 }
 
 // Gauss-Newton with a backtracking line search over a window, in place. No Levenberg damping:
@@ -164,40 +215,21 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
 // frames; the temporal term keeps the system positive definite wherever a frame is bent.
 int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
                 double lambda, FastScratch& scratch, QposTrajectory& qpos, int frames, const double* previous) {
-  const int n = columns.size();
-  double cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, true);
+  const WindowEquations current{&scratch.hessian, &scratch.gradient};
+  const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient};
+  double cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, &current);
   int iterations = 0;
   BlockTridiagonal& system = scratch.system;
   while (iterations < options.max_iterations) {
     ++iterations;
-    for (int f = 0; f < frames; ++f) {
-      char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
-      for (int c = 0; c < n; ++c) fixed[c] = heldAtBound(columns, qpos.row(f).data(), c, scratch.gradient[f][c]);
-    }
-    for (int f = 0; f < frames; ++f) {
-      const char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
-      const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
-      Eigen::MatrixXd& a = system.diagonal[f];
-      a = scratch.hessian[f];
-      const double links = (f > 0 || previous ? 1 : 0) + (f + 1 < frames ? 1 : 0);
-      // A ridge far below any curvature that matters keeps a window that is extended throughout
-      // (no frame pins the twist) solvable.
-      a.diagonal().array() += lambda * links + 1e-12;
-      system.rhs[f] = -scratch.gradient[f];
-      for (int c = 0; c < n; ++c) {
-        system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda : 0.0;
-        if (!fixed[c]) continue;
-        a.row(c).setZero();
-        a.col(c).setZero();
-        a(c, c) = 1;
-        system.rhs[f][c] = 0;
-      }
-    }
+    buildWindowSystem(columns, lambda, scratch, qpos, frames, previous != nullptr);
     if (!system.solve(frames)) break;
     double largest = 0;
     for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());
     if (largest < 1e-12) break;
-    bool accepted = false;
+    // A step this small is the last: its point needs no normal equations.
+    const bool last = largest < options.step_tolerance;
+    bool accepted = false, have_equations = false;
     double decrease = 0;
     for (double t = 1.0; t > 1e-3; t *= 0.5) {
       for (int f = 0; f < frames; ++f) {
@@ -205,18 +237,29 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
         scratch.step = t * system.solution[f];
         applyStep(model, columns, scratch.step.data(), scratch.trial.row(f).data());
       }
-      const double trial_cost =
-          evaluateWindow(model, ws, columns, options, lambda, scratch, scratch.trial, frames, previous, false);
+      // The full step is usually taken: assemble its normal equations while its kinematics are
+      // at hand rather than running them again after the step is accepted.
+      have_equations = t == 1.0 && !last;
+      const double trial_cost = evaluateWindow(model, ws, columns, options, lambda, scratch, scratch.trial, frames,
+                                               previous, have_equations ? &trial : nullptr);
       if (trial_cost < cost) {
         decrease = cost - trial_cost;
+        cost = trial_cost;
         accepted = true;
         break;
       }
     }
     if (!accepted) break;
     qpos.topRows(frames) = scratch.trial.topRows(frames);
-    cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, true);
-    if (decrease <= options.tolerance * cost || largest < 1e-10) break;
+    if (last || decrease <= options.tolerance * cost) break;
+    if (have_equations) {
+      for (int f = 0; f < frames; ++f) {
+        scratch.hessian[f].swap(scratch.trial_hessian[f]);
+        scratch.gradient[f].swap(scratch.trial_gradient[f]);
+      }
+    } else {
+      cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, &current);
+    }
   }
   return iterations;
 }

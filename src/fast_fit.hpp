@@ -27,6 +27,7 @@ struct FastFitOptions {
   int lookahead = 24;        // frames a window solves past the ones it keeps
   int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
   double tolerance = 1e-10;  // relative decrease of the cost that ends the iterations
+  double step_tolerance = 1e-10;  // largest change of a variable [rad] that ends them
 };
 
 // Everything the solver writes while it works, allocated once for a model.
@@ -36,11 +37,13 @@ struct FastScratch {
   BlockTridiagonal system;
   std::vector<Eigen::MatrixXd> hessian;   // per window frame: data J^T J
   std::vector<Eigen::VectorXd> gradient;  // per window frame: data + temporal gradient
+  std::vector<Eigen::MatrixXd> trial_hessian;   // the same at a window's trial point
+  std::vector<Eigen::VectorXd> trial_gradient;
   std::vector<double> data_cost;
   std::vector<FrameTargets> targets;
   QposTrajectory trial;
-  Eigen::VectorXd step, qpos;
-  Eigen::MatrixXd frame_matrix;
+  Eigen::VectorXd step, change, qpos;
+  Eigen::MatrixXd frame_matrix;            // one frame's damped normal equations, then their factor
   std::vector<char> fixed;                // per window frame x column: held at a bound
 };
 

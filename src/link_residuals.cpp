@@ -32,6 +32,27 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
   r = Eigen::VectorXd::Zero(max_rows);
   J = Eigen::MatrixXd::Zero(max_rows, columns.size());
   link_jac = Eigen::MatrixXd::Zero(3, columns.size());
+  link_rows = Eigen::Matrix3Xd::Zero(3, columns.size());
+  const mjModel* m = model.mj.get();
+  // A dof moves a site when its body is the site's body or one of its ancestors.
+  auto moves = [m](int dof, int site) {
+    for (int body = m->site_bodyid[site]; body > 0; body = m->body_parentid[body]) {
+      if (m->dof_bodyid[dof] == body) return true;
+    }
+    return false;
+  };
+  auto touched = [&](const std::vector<SiteLink>& links, std::vector<std::vector<int>>* out) {
+    out->resize(links.size());
+    for (size_t i = 0; i < links.size(); ++i) {
+      for (int c = 0; c < columns.size(); ++c) {
+        if (moves(columns.dofs[c], links[i].site_from) || moves(columns.dofs[c], links[i].site_to)) {
+          (*out)[i].push_back(c);
+        }
+      }
+    }
+  };
+  touched(model.local_links, &local_columns);
+  touched(model.global_links, &global_columns);
 }
 
 namespace {
@@ -70,7 +91,86 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
   return cost;
 }
 
+// Adds one term set's links to the normal equations (lower triangle of hessian only).
+double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<std::vector<int>>& link_columns,
+                              const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present,
+                              double weight, const Workspace& ws, const FitColumns& columns,
+                              const ResidualOptions& options, Eigen::Matrix3Xd& rows, Eigen::MatrixXd* hessian,
+                              Eigen::VectorXd* gradient) {
+  double cost = 0;
+  const double huber = options.huber;
+  for (size_t i = 0; i < links.size(); ++i) {
+    if (!present[i]) continue;
+    const SiteLink& link = links[i];
+    Eigen::Vector3d u;
+    double length = 0;
+    if (!modelLinkVector(ws, link, &u, &length)) continue;
+    const Eigen::Vector3d e = u - targets[i];
+    const double s = e.norm();
+    const bool outlier = huber > 0 && s > huber;
+    cost += 0.5 * weight * (outlier ? 2 * huber * s - huber * huber : s * s);
+    if (!hessian) continue;
+    // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one
+    // 3-vector per touched column, stored in rows.
+    const double row_weight = std::sqrt(weight * (outlier ? huber / s : 1.0));
+    const double scale = row_weight / length;
+    const Eigen::Vector3d residual = row_weight * e;
+    const auto& jac_to = ws.site_jac[link.site_to];
+    const auto& jac_from = ws.site_jac[link.site_from];
+    const std::vector<int>& touched = link_columns[i];
+    const int k = static_cast<int>(touched.size());
+    for (int a = 0; a < k; ++a) {
+      const int dof = columns.dofs[touched[a]];
+      const Eigen::Vector3d dm = jac_to.col(dof) - jac_from.col(dof);
+      rows.col(a) = scale * (dm - u * u.dot(dm));
+    }
+    for (int a = 0; a < k; ++a) {
+      const int ca = touched[a];
+      const Eigen::Vector3d row_a = rows.col(a);
+      (*gradient)[ca] += row_a.dot(residual);
+      for (int b = 0; b <= a; ++b) (*hessian)(ca, touched[b]) += row_a.dot(rows.col(b));
+    }
+  }
+  return cost;
+}
+
 }  // namespace
+
+double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
+                           const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
+                           Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
+  if (hessian) {
+    hessian->setZero();
+    gradient->setZero();
+  }
+  double cost = 0;
+  if (targets.local_count > 0) {
+    cost += addLinkNormalEquations(model.local_links, buffers->local_columns, targets.local, targets.local_present,
+                                   1.0 / targets.local_count, ws, columns, options, buffers->link_rows, hessian,
+                                   gradient);
+  }
+  if (targets.global_count > 0) {
+    cost += addLinkNormalEquations(model.global_links, buffers->global_columns, targets.global,
+                                   targets.global_present, 1.0 / targets.global_count, ws, columns, options,
+                                   buffers->link_rows, hessian, gradient);
+  }
+  if (options.neutral_weight > 0) {
+    const mjModel* m = model.mj.get();
+    for (int c = 3; c < columns.size(); ++c) {
+      const double d = ws.qpos[columns.qpos[c]] - m->qpos0[columns.qpos[c]];
+      cost += 0.5 * options.neutral_weight * d * d;
+      if (!hessian) continue;
+      (*hessian)(c, c) += options.neutral_weight;
+      (*gradient)[c] += options.neutral_weight * d;
+    }
+  }
+  if (hessian) {
+    for (int a = 0; a < columns.size(); ++a) {
+      for (int b = 0; b < a; ++b) (*hessian)(b, a) = (*hessian)(a, b);
+    }
+  }
+  return cost;
+}
 
 double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                      const ResidualOptions& options, ResidualBuffers* buffers) {

@@ -43,6 +43,10 @@ struct ResidualBuffers {
   Eigen::MatrixXd J;      // rows x columns, same weighting
   int rows = 0;           // rows used
   Eigen::MatrixXd link_jac;  // 3 x columns scratch
+  // Per local / global link: the columns whose dof moves either of its sites (the others have
+  // a zero Jacobian there), for linkNormalEquations.
+  std::vector<std::vector<int>> local_columns, global_columns;
+  Eigen::Matrix3Xd link_rows;  // 3 x columns scratch: one link's weighted Jacobian, touched columns
 };
 
 // Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with
@@ -50,5 +54,13 @@ struct ResidualBuffers {
 // updateLinkJacobians). Huber rho(s) = s^2 for s <= d, 2 d s - d^2 beyond.
 double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                      const ResidualOptions& options, ResidualBuffers* buffers);
+
+// The same cost as linkResiduals, and with hessian and gradient non-null (n x n and n, n =
+// columns.size()) the Gauss-Newton normal equations J^T J and J^T r of its weighted residuals,
+// overwritten. Assembled link by link from the few columns each link touches, without forming J
+// (buffers gives those columns and scratch space); needs updateLinkJacobians when they are wanted.
+double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
+                           const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
+                           Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient);
 
 }  // namespace kinefit

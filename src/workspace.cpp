@@ -13,11 +13,17 @@ Workspace::Workspace(const Model& model)
 }
 
 void updateKinematics(const Model& model, Workspace& ws) {
+  updateSitePositions(model, ws);
+  updateComPositions(model, ws);
+}
+
+void updateSitePositions(const Model& model, Workspace& ws) {
   const mjModel* m = model.mj.get();
   mju_copy(ws.data->qpos, ws.qpos.data(), m->nq);
   mj_kinematics(m, ws.data.get());
-  mj_comPos(m, ws.data.get());
 }
+
+void updateComPositions(const Model& model, Workspace& ws) { mj_comPos(model.mj.get(), ws.data.get()); }
 
 void updateLinkJacobians(const Model& model, Workspace& ws) {
   const mjModel* m = model.mj.get();

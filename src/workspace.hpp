@@ -28,6 +28,14 @@ struct Workspace {
 // (mj_kinematics, then mj_comPos, which mj_jac* depend on).
 void updateKinematics(const Model& model, Workspace& ws);
 
+// The first half of updateKinematics: mj_kinematics alone, enough for site positions (a cost)
+// but not for Jacobians. A solver that rejects most trial points evaluates them this way.
+void updateSitePositions(const Model& model, Workspace& ws);
+
+// The second half: mj_comPos, after updateSitePositions at the same ws.qpos, so that
+// updateLinkJacobians can follow without recomputing the kinematics.
+void updateComPositions(const Model& model, Workspace& ws);
+
 // Fills ws.site_jac for every link site; requires updateKinematics first.
 void updateLinkJacobians(const Model& model, Workspace& ws);
 

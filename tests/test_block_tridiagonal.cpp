@@ -1,5 +1,7 @@
-// The block-tridiagonal solver against a dense solve of the same system.
+// The block-tridiagonal solver and the small Cholesky factorisation against dense Eigen solves.
 #include <Eigen/Dense>
+#include <algorithm>
+#include <limits>
 #include <random>
 
 #include "block_tridiagonal.hpp"
@@ -8,8 +10,9 @@
 namespace kinefit {
 namespace {
 
-TEST(BlockTridiagonalTest, AgreesWithADenseSolve) {
-  const int frames = 6, n = 4;
+// Solves a random system of frames blocks of size n both ways; every zero_every-th coupling
+// entry is zero (a variable held at a bound), as the sequence solver makes them.
+double largestDifferenceFromDense(int frames, int n, int zero_every) {
   std::mt19937_64 rng(1);
   std::normal_distribution<double> normal;
   BlockTridiagonal system(frames, n);
@@ -23,17 +26,43 @@ TEST(BlockTridiagonalTest, AgreesWithADenseSolve) {
     dense.block(f * n, f * n, n, n) = block;
     for (int i = 0; i < n; ++i) {
       system.rhs[f][i] = rhs[f * n + i] = normal(rng);
-      system.coupling[f][i] = f + 1 < frames ? -0.5 * std::abs(normal(rng)) : 0;
+      const bool zero = f + 1 == frames || (zero_every > 0 && i % zero_every == 0);
+      system.coupling[f][i] = zero ? 0 : -0.5 * std::abs(normal(rng));
       if (f + 1 < frames) {
         dense(f * n + i, (f + 1) * n + i) = dense((f + 1) * n + i, f * n + i) = system.coupling[f][i];
       }
     }
   }
-  ASSERT_TRUE(system.solve(frames));
+  if (!system.solve(frames)) return std::numeric_limits<double>::infinity();
   const Eigen::VectorXd expected = dense.ldlt().solve(rhs);
-  for (int f = 0; f < frames; ++f) {
-    EXPECT_LT((system.solution[f] - expected.segment(f * n, n)).norm(), 1e-12) << "frame " << f;
-  }
+  double largest = 0;
+  for (int f = 0; f < frames; ++f) largest = std::max(largest, (system.solution[f] - expected.segment(f * n, n)).norm());
+  return largest;
+}
+
+TEST(BlockTridiagonalTest, AgreesWithADenseSolve) { EXPECT_LT(largestDifferenceFromDense(6, 4, 0), 1e-12); }
+
+TEST(BlockTridiagonalTest, AgreesWithADenseSolveForBlocksOfAFramesSizeWithHeldVariables) {
+  EXPECT_LT(largestDifferenceFromDense(5, 40, 3), 1e-10);
+}
+
+TEST(BlockTridiagonalTest, CholeskyFactorMatchesEigens) {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> normal;
+  const int n = 37;
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n * n; ++i) m.data()[i] = normal(rng);
+  const Eigen::MatrixXd a = m * m.transpose() + Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd factor = a;
+  ASSERT_TRUE(choleskyInPlace(&factor));
+  const Eigen::MatrixXd expected = a.llt().matrixL();
+  EXPECT_LT((Eigen::MatrixXd(factor.triangularView<Eigen::Lower>()) - expected).norm(), 1e-10);
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
+  choleskySolveInPlace(factor, &x);
+  EXPECT_LT((a * x - Eigen::VectorXd::Ones(n)).norm(), 1e-9);
+  Eigen::MatrixXd indefinite = a;
+  indefinite(5, 5) = -1;
+  EXPECT_FALSE(choleskyInPlace(&indefinite));
 }
 
 TEST(BlockTridiagonalTest, ReportsABlockThatIsNotPositiveDefinite) {

@@ -1,5 +1,5 @@
 // The least-squares link residuals: zero at the generating pose, Jacobian against finite
-// differences, Huber cost continuous at its threshold.
+// differences, Huber cost continuous at its threshold, normal equations from the sparse assembly.
 #include <random>
 
 #include "layout.hpp"
@@ -81,6 +81,40 @@ TEST_F(LinkResidualsTest, HuberCostGrowsLinearlyBeyondItsThreshold) {
   robust.huber = 0.05;
   EXPECT_LT(linkResiduals(*model, ws, targets, columns, robust, nullptr),
             linkResiduals(*model, ws, targets, columns, plain, nullptr));
+}
+
+// Two routes to the Gauss-Newton system: J^T J and J^T r from the residual rows, and the
+// link-by-link sparse assembly.
+TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {
+  const FitColumns columns = fitColumns(*model);
+  Workspace ws(*model);
+  ResidualBuffers buffers(*model, columns);
+  ResidualOptions options;
+  options.neutral_weight = 1e-2;
+  options.huber = 0.02;  // some links beyond it: the rows are reweighted the same way
+  ws.qpos = motion.qpos.row(0).transpose();
+  updateKinematics(*model, ws);
+  updateLinkJacobians(*model, ws);
+  const double cost = linkResiduals(*model, ws, targets, columns, options, &buffers);
+  const Eigen::MatrixXd J = buffers.J.topRows(buffers.rows);
+  const Eigen::VectorXd r = buffers.r.head(buffers.rows);
+  Eigen::MatrixXd hessian(columns.size(), columns.size());
+  Eigen::VectorXd gradient(columns.size());
+  EXPECT_NEAR(linkNormalEquations(*model, ws, targets, columns, options, &buffers, &hessian, &gradient), cost, 1e-15);
+  EXPECT_LT((hessian - J.transpose() * J).norm(), 1e-12 * (J.transpose() * J).norm());
+  EXPECT_LT((gradient - J.transpose() * r).norm(), 1e-12 * std::max(1.0, (J.transpose() * r).norm()));
+  EXPECT_NEAR(linkNormalEquations(*model, ws, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
+}
+
+TEST_F(LinkResidualsTest, SplitKinematicsGiveTheSameJacobiansAsTheWholeUpdate) {
+  Workspace whole(*model), split(*model);
+  whole.qpos = split.qpos = motion.qpos.row(1).transpose();
+  updateKinematics(*model, whole);
+  updateLinkJacobians(*model, whole);
+  updateSitePositions(*model, split);
+  updateComPositions(*model, split);
+  updateLinkJacobians(*model, split);
+  for (int site : model->link_sites) EXPECT_EQ(whole.site_jac[site], split.site_jac[site]) << "site " << site;
 }
 
 }  // namespace
