@@ -25,6 +25,34 @@ void choleskySolveInPlace(const Eigen::MatrixXd& l, Eigen::VectorXd* x) {
   l.triangularView<Eigen::Lower>().transpose().solveInPlace(*x);
 }
 
+bool treeFactorInPlace(const std::vector<int>& parent, Eigen::MatrixXd* a) {
+  Eigen::MatrixXd& m = *a;
+  for (int k = static_cast<int>(m.rows()) - 1; k >= 0; --k) {
+    const double pivot = m(k, k);
+    if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+    // Eliminate k from its ancestors: m(i, j) -= m(k, i) m(k, j) / pivot for ancestors j of i,
+    // then m(k, i) becomes L(k, i). Ancestors further up still hold their unscaled value.
+    for (int i = parent[k]; i >= 0; i = parent[i]) {
+      const double l = m(k, i) / pivot;
+      for (int j = i; j >= 0; j = parent[j]) m(i, j) -= l * m(k, j);
+      m(k, i) = l;
+    }
+  }
+  return true;
+}
+
+void treeSolveInPlace(const std::vector<int>& parent, const Eigen::MatrixXd& factor, Eigen::VectorXd* x) {
+  Eigen::VectorXd& v = *x;
+  const int n = static_cast<int>(v.size());
+  for (int k = n - 1; k >= 0; --k) {  // L^-T: a descendant is final before its ancestors
+    for (int i = parent[k]; i >= 0; i = parent[i]) v[i] -= factor(k, i) * v[k];
+  }
+  for (int k = 0; k < n; ++k) v[k] /= factor(k, k);
+  for (int k = 0; k < n; ++k) {  // L^-1: ancestors are final before their descendants
+    for (int i = parent[k]; i >= 0; i = parent[i]) v[k] -= factor(k, i) * v[i];
+  }
+}
+
 BlockTridiagonal::BlockTridiagonal(int max_frames, int n)
     : diagonal(max_frames, Eigen::MatrixXd::Zero(n, n)),
       coupling(max_frames, Eigen::VectorXd::Zero(n)),

@@ -1,6 +1,8 @@
-// Solving the normal equations of a sequence fit, whose temporal terms couple only neighbouring
-// frames: a symmetric block-tridiagonal system with diagonal off-diagonal blocks, solved by
-// block Cholesky elimination in O(frames * n^3), so cost grows linearly with sequence length.
+// The linear solvers of the fast fit. One frame's Gauss-Newton system: a small dense Cholesky,
+// or a no-fill-in factorisation when the system has the sparsity of the kinematic tree. A
+// sequence's, whose temporal terms couple only neighbouring frames: a symmetric
+// block-tridiagonal system with diagonal off-diagonal blocks, solved by block Cholesky
+// elimination in O(frames * n^3), so cost grows linearly with sequence length.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,6 +18,17 @@ bool choleskyInPlace(Eigen::MatrixXd* a);
 
 // Solves L L^T x = b in place, with L from choleskyInPlace.
 void choleskySolveInPlace(const Eigen::MatrixXd& l, Eigen::VectorXd* x);
+
+// A = L^T D L in place for a matrix with the sparsity of a kinematic tree: entry (k, i), i < k,
+// may be nonzero only when i is an ancestor of k (parent[k] < k, -1 at a root), as in the
+// Gauss-Newton matrix of a frame whose every link lies along one chain. Eliminating from the
+// leaves up then creates no fill-in (Featherstone's LTDL, MuJoCo's mj_factorM), so the cost is
+// the sum of squared depths, not n^3 / 3. Reads and overwrites only those entries of the lower
+// triangle (L's below the diagonal, D on it); false when a pivot is not positive.
+bool treeFactorInPlace(const std::vector<int>& parent, Eigen::MatrixXd* a);
+
+// Solves L^T D L x = b in place, with the factor from treeFactorInPlace.
+void treeSolveInPlace(const std::vector<int>& parent, const Eigen::MatrixXd& factor, Eigen::VectorXd* x);
 
 // Preallocated for up to max_frames blocks of size n.
 struct BlockTridiagonal {

@@ -21,8 +21,34 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       step(Eigen::VectorXd::Zero(columns.size())),
       change(Eigen::VectorXd::Zero(columns.size())),
       qpos(Eigen::VectorXd::Zero(model.mj->nq)),
+      start(Eigen::VectorXd::Zero(model.mj->nq)),
       frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
-      fixed(static_cast<size_t>(window) * columns.size(), 0) {}
+      fixed(static_cast<size_t>(window) * columns.size(), 0) {
+  const mjModel* m = model.mj.get();
+  std::vector<int> column_of_dof(m->nv, -1);
+  for (int c = 0; c < columns.size(); ++c) column_of_dof[columns.dofs[c]] = c;
+  column_parent.assign(columns.size(), -1);
+  tree_sparse = true;
+  for (int c = 0; c < columns.size(); ++c) {
+    for (int dof = m->dof_parentid[columns.dofs[c]]; dof >= 0; dof = m->dof_parentid[dof]) {
+      if (column_of_dof[dof] < 0) continue;
+      column_parent[c] = column_of_dof[dof];
+      break;
+    }
+    if (column_parent[c] >= c) tree_sparse = false;  // the factorisation needs parents first
+  }
+  // A link's columns lie along one chain when all of them are ancestors of its last one.
+  std::vector<char> on_chain(columns.size());
+  for (const auto* link_columns : {&residuals.local_columns, &residuals.global_columns}) {
+    for (const std::vector<int>& touched : *link_columns) {
+      if (touched.empty() || !tree_sparse) continue;
+      std::fill(on_chain.begin(), on_chain.end(), 0);
+      const int last = *std::max_element(touched.begin(), touched.end());
+      for (int c = last; c >= 0; c = column_parent[c]) on_chain[c] = 1;
+      for (int c : touched) tree_sparse = tree_sparse && on_chain[c];
+    }
+  }
+}
 
 namespace {
 
@@ -75,9 +101,10 @@ void variableChange(const Model& model, const FitColumns& columns, const double*
 }
 
 // The damped normal equations of one frame, with every variable held at a bound removed (its
-// row and column replaced by the identity, its right-hand side zero), Cholesky-factorised.
-bool factorFrameSystem(const FitColumns& columns, const double* qpos, const Eigen::MatrixXd& hessian,
-                       const Eigen::VectorXd& gradient, double damping, Eigen::MatrixXd* a, Eigen::VectorXd* rhs) {
+// row and column replaced by the identity, its right-hand side zero), factorised in place.
+bool factorFrameSystem(const FitColumns& columns, const FastScratch& scratch, const double* qpos,
+                       const Eigen::MatrixXd& hessian, const Eigen::VectorXd& gradient, double damping,
+                       Eigen::MatrixXd* a, Eigen::VectorXd* rhs) {
   *a = hessian;
   a->diagonal().array() += damping;
   *rhs = -gradient;
@@ -88,7 +115,16 @@ bool factorFrameSystem(const FitColumns& columns, const double* qpos, const Eige
     (*a)(c, c) = 1;
     (*rhs)[c] = 0;
   }
-  return choleskyInPlace(a);
+  return scratch.tree_sparse ? treeFactorInPlace(scratch.column_parent, a) : choleskyInPlace(a);
+}
+
+// Solves the system factorised by factorFrameSystem.
+void solveFrameSystem(const FastScratch& scratch, const Eigen::MatrixXd& factor, Eigen::VectorXd* x) {
+  if (scratch.tree_sparse) {
+    treeSolveInPlace(scratch.column_parent, factor, x);
+  } else {
+    choleskySolveInPlace(factor, x);
+  }
 }
 
 }  // namespace
@@ -104,32 +140,44 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
   Eigen::MatrixXd& hessian = scratch.hessian[0];
   Eigen::VectorXd& gradient = scratch.gradient[0];
   Eigen::VectorXd& step = scratch.step;
-  double cost = frameCost(model, ws, targets, columns, options, scratch, qpos->data());
-  frameNormalEquations(model, ws, targets, columns, options, scratch, &hessian, &gradient);
-  double damping = 1e-6;
+  scratch.start = *qpos;
+  const double pull_weight = options.start_pull;
+  // The pull towards the start: 0.5 w |change|^2, gradient w change, curvature w.
+  auto pullCost = [&](const double* q) {
+    variableChange(model, columns, scratch.start.data(), q, scratch.change.data());
+    return 0.5 * pull_weight * scratch.change.squaredNorm();
+  };
+  auto equations = [&] {
+    frameNormalEquations(model, ws, targets, columns, options, scratch, &hessian, &gradient);
+    hessian.diagonal().array() += pull_weight;
+    gradient += pull_weight * scratch.change;  // change of the last pullCost, at this pose
+  };
+  double cost = frameCost(model, ws, targets, columns, options, scratch, qpos->data()) + pullCost(qpos->data());
+  equations();
+  double damping = 1e-9;
   for (result.iterations = 0; result.iterations < options.max_iterations;) {
     ++result.iterations;
-    const bool factored = factorFrameSystem(columns, qpos->data(), hessian, gradient, damping, &scratch.frame_matrix,
-                                            &step);
+    const bool factored = factorFrameSystem(columns, scratch, qpos->data(), hessian, gradient, damping,
+                                            &scratch.frame_matrix, &step);
     bool accepted = false;
     if (factored) {
-      choleskySolveInPlace(scratch.frame_matrix, &step);
+      solveFrameSystem(scratch, scratch.frame_matrix, &step);
       scratch.qpos = *qpos;
       applyStep(model, columns, step.data(), scratch.qpos.data());
-      const double trial_cost = frameCost(model, ws, targets, columns, options, scratch, scratch.qpos.data());
+      const double trial_cost = frameCost(model, ws, targets, columns, options, scratch, scratch.qpos.data()) +
+                                pullCost(scratch.qpos.data());
       accepted = trial_cost < cost;
       if (accepted) {
         const double decrease = cost - trial_cost;
         *qpos = scratch.qpos;
         cost = trial_cost;
         damping = std::max(damping * 0.3, 1e-12);
-        const double largest = step.lpNorm<Eigen::Infinity>();
-        if (decrease <= options.tolerance * cost || largest < options.step_tolerance) {
+        if (decrease <= options.tolerance * cost + options.cost_tolerance ||
+            step.lpNorm<Eigen::Infinity>() < options.step_tolerance) {
           result.converged = true;
           break;
         }
-        // ws still holds the accepted pose's kinematics.
-        frameNormalEquations(model, ws, targets, columns, options, scratch, &hessian, &gradient);
+        equations();  // ws still holds the accepted pose's kinematics
       }
     }
     if (!accepted) {

@@ -26,8 +26,23 @@ struct FastFitOptions {
   int window = 64;           // frames solved jointly
   int lookahead = 24;        // frames a window solves past the ones it keeps
   int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
-  double tolerance = 1e-10;  // relative decrease of the cost that ends the iterations
-  double step_tolerance = 1e-10;  // largest change of a variable [rad] that ends them
+  // The iterations end when the cost falls by less than tolerance * cost + cost_tolerance, or
+  // no variable moves by step_tolerance [rad]. On exact data the cost falls towards rounding
+  // level (1e-31) and a relative test alone never fires; 1e-14 is a mean link angle of about
+  // 1e-7 rad, far below anything the keypoints resolve.
+  double tolerance = 1e-10;
+  double cost_tolerance = 1e-14;
+  double step_tolerance = 1e-10;
+  // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
+  // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)
+  // where the last frame left it instead of leaving it to the Levenberg-Marquardt damping, whose
+  // effect depends on how many iterations ran, and it gives every direction some curvature, so
+  // that Gauss-Newton converges in a few iterations instead of creeping along weakly seen
+  // directions. 3e-6 is about 1/20000 of one link's weight. On the paper's protocol (seeds 1-3)
+  // it lowered E of both modes, and the link errors on real data did not change; the price is a
+  // lag in weakly seen joints of smooth motion (the humanoid's lumbar/thorax split: about 1 deg
+  // on its own synthetic motion, 1e-5 doubled that).
+  double start_pull = 3e-6;
 };
 
 // Everything the solver writes while it works, allocated once for a model.
@@ -43,8 +58,14 @@ struct FastScratch {
   std::vector<FrameTargets> targets;
   QposTrajectory trial;
   Eigen::VectorXd step, change, qpos;
+  Eigen::VectorXd start;                  // a frame's starting qpos
   Eigen::MatrixXd frame_matrix;            // one frame's damped normal equations, then their factor
   std::vector<char> fixed;                // per window frame x column: held at a bound
+  // Per column, the nearest column whose dof is an ancestor of its dof (-1: none); tree_sparse
+  // when every link's columns lie along one chain, so that a frame's system has the tree's
+  // sparsity and is factorised without fill-in.
+  std::vector<int> column_parent;
+  bool tree_sparse = false;
 };
 
 struct FastFrameResult {

@@ -190,7 +190,10 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
   Eigen::VectorXd qpos = from_rest ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq))
                                    : options.initial_qpos;
   FrameTargets targets;
-  bool aligned = false;
+  bool aligned = false, started = false;
+  // The first fitted frame starts from no estimate of its own pose: no pull towards its start.
+  FastFitOptions cold = options.fast;
+  cold.start_pull = 0;
   std::vector<int> iterations(keypoints.frames, 0);
   Progress progress("fit frames", keypoints.frames, options.quiet, log);
   for (int f = 0; f < keypoints.frames; ++f) {
@@ -198,7 +201,7 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
     if (from_rest && !aligned && !targets.empty()) {
       if (options.multi_start) {
         qpos = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
-          solveFrameFast(model, ws, targets, columns, options.fast, scratch, q);
+          solveFrameFast(model, ws, targets, columns, cold, scratch, q);
           ws.qpos = *q;
           updateKinematics(model, ws);
           return linkDirectionLoss(model, ws, targets, 0, nullptr);
@@ -208,7 +211,9 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
       }
       aligned = true;
     }
-    const FastFrameResult result = solveFrameFast(model, ws, targets, columns, options.fast, scratch, &qpos);
+    const FastFrameResult result =
+        solveFrameFast(model, ws, targets, columns, started ? options.fast : cold, scratch, &qpos);
+    started = started || !targets.empty();
     FrameReport& report = fit->frames[f];
     report.links = targets.local_count + targets.global_count;
     report.fit.evaluations = result.iterations;

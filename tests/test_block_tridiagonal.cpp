@@ -65,6 +65,31 @@ TEST(BlockTridiagonalTest, CholeskyFactorMatchesEigens) {
   EXPECT_FALSE(choleskyInPlace(&indefinite));
 }
 
+TEST(BlockTridiagonalTest, TreeFactorisationAgreesWithADenseSolve) {
+  // Two branches off a chain: 0 - 1 - 2 - {3 - 4, 5 - 6 - 7}.
+  const std::vector<int> parent = {-1, 0, 1, 2, 3, 2, 5, 6};
+  const int n = static_cast<int>(parent.size());
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  // A sum of rank-one terms, each along one root-to-node chain, has exactly the tree's pattern.
+  Eigen::MatrixXd a = 0.1 * Eigen::MatrixXd::Identity(n, n);
+  for (int node = 0; node < n; ++node) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+    for (int i = node; i >= 0; i = parent[i]) v[i] = normal(rng);
+    a += v * v.transpose();
+  }
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) b[i] = normal(rng);
+  Eigen::MatrixXd factor = a;
+  ASSERT_TRUE(treeFactorInPlace(parent, &factor));
+  Eigen::VectorXd x = b;
+  treeSolveInPlace(parent, factor, &x);
+  EXPECT_LT((x - a.ldlt().solve(b)).norm(), 1e-10 * std::max(1.0, x.norm()));
+  Eigen::MatrixXd indefinite = a;
+  indefinite(7, 7) = -1;
+  EXPECT_FALSE(treeFactorInPlace(parent, &indefinite));
+}
+
 TEST(BlockTridiagonalTest, ReportsABlockThatIsNotPositiveDefinite) {
   BlockTridiagonal system(2, 2);
   system.diagonal[0] = -Eigen::MatrixXd::Identity(2, 2);

@@ -39,6 +39,17 @@ TEST_F(FastFitTest, FrameModeRecoversTheHumanoidsOwnMotionBelowOneDegree) {
   for (const FrameReport& r : result.frames) EXPECT_LT(r.fit.mean_angle * 180 / M_PI, 0.1);
 }
 
+TEST_F(FastFitTest, HumanoidFrameSystemHasTheTreesSparsity) {
+  // Every h36m17 link runs along one chain of the humanoid, so a frame's Gauss-Newton system is
+  // factorised without fill-in; the parent of a column always comes before it.
+  const auto model = load("mjcf/humanoid.xml");
+  const FitColumns columns = fitColumns(*model);
+  const FastScratch scratch(*model, columns, 2);
+  EXPECT_TRUE(scratch.tree_sparse);
+  EXPECT_EQ(scratch.column_parent[0], -1);
+  for (int c = 1; c < columns.size(); ++c) EXPECT_LT(scratch.column_parent[c], c);
+}
+
 TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
   // Boundary case 2: limbs extended in the first three frames. Frame by frame nothing fixes
   // their twist; the windowed temporal solve sees the bent frames after them.
