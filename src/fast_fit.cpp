@@ -299,7 +299,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
     }
     if (!accepted) break;
     qpos.topRows(frames) = scratch.trial.topRows(frames);
-    if (last || decrease <= options.tolerance * cost) break;
+    if (last || decrease <= options.tolerance * cost + options.cost_tolerance * frames) break;
     if (have_equations) {
       for (int f = 0; f < frames; ++f) {
         scratch.hessian[f].swap(scratch.trial_hessian[f]);
@@ -330,7 +330,9 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
     block = qpos->middleRows(start, frames);
     const int used = solveWindow(model, ws, columns, options, lambda, scratch, block, frames,
                                  start > 0 ? previous.data() : nullptr);
-    qpos->middleRows(start, keep) = block.topRows(keep);
+    // The frames past keep are solved again by the next window: start it from this window's
+    // solution for them, which is already close, rather than from the frame-by-frame result.
+    qpos->middleRows(start, frames) = block;
     for (int k = 0; k < keep; ++k) (*iterations)[start + k] = used;
     previous = qpos->row(start + keep - 1).transpose();
     start += keep;
