@@ -36,7 +36,9 @@ double largestDifferenceFromDense(int frames, int n, int zero_every) {
   if (!system.solve(frames)) return std::numeric_limits<double>::infinity();
   const Eigen::VectorXd expected = dense.ldlt().solve(rhs);
   double largest = 0;
-  for (int f = 0; f < frames; ++f) largest = std::max(largest, (system.solution[f] - expected.segment(f * n, n)).norm());
+  for (int f = 0; f < frames; ++f) {
+    largest = std::max(largest, (system.solution[f] - expected.segment(f * n, n)).norm());
+  }
   return largest;
 }
 
