@@ -83,5 +83,59 @@ TEST_F(PatchFitTest, LargerLambdaTradesLinkErrorForLessMotion) {
   EXPECT_GT(error_large, error_small);
 }
 
+TEST_F(PatchFitTest, VariableBlocksPartitionTheVariablesAndDoNotInteract) {
+  const int n = model->variableCount();
+  const std::vector<std::vector<int>> blocks = patchVariableBlocks(*model);
+  ASSERT_GE(blocks.size(), 3u);  // trunk, legs, arms at least
+  std::vector<int> owner(n, -1);
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    for (int i : blocks[b]) {
+      ASSERT_GE(i, 0);
+      ASSERT_LT(i, n);
+      EXPECT_EQ(owner[i], -1) << "variable " << i << " in two blocks";
+      owner[i] = static_cast<int>(b);
+    }
+  }
+  for (int i = 0; i < n; ++i) EXPECT_NE(owner[i], -1) << "variable " << i << " in no block";
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(owner[i], 0) << "the root rotation belongs to the trunk";
+  // Moving a variable of one non-trunk block leaves the gradient of every other non-trunk block
+  // unchanged: given the trunk, the blocks' terms are independent.
+  Workspace ws(*model);
+  ws.qpos_start = motion.qpos.row(1).transpose();
+  std::vector<double> x(n), g0(n), g1(n);
+  qposToVariables(*model, ws.qpos_start, x.data());
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.2);
+  for (double& v : x) v += noise(rng);
+  FrameFitOptions options;
+  frameObjective(*model, ws, targets[1], options, x.data(), g0.data());
+  for (int i = 0; i < n; ++i) {
+    if (owner[i] == 0) continue;
+    std::vector<double> xp = x;
+    xp[i] += 0.3;
+    frameObjective(*model, ws, targets[1], options, xp.data(), g1.data());
+    for (int j = 0; j < n; ++j) {
+      if (owner[j] == 0 || owner[j] == owner[i]) continue;
+      EXPECT_NEAR(g1[j], g0[j], 1e-12) << "variable " << i << " moves the gradient of variable " << j;
+    }
+  }
+}
+
+TEST_F(PatchFitTest, BlockSweepsReachTheObjectiveOfTheJointSolveAlone) {
+  Workspace ws(*model);
+  QposTrajectory start = motion.qpos, solved;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0, 0.03);
+  for (int f = 0; f < start.rows(); ++f) {
+    for (const ScalarJoint& sj : model->scalar_joints) start(f, sj.qpos) += noise(rng);
+  }
+  PatchFitOptions joint_only;
+  joint_only.block_sweeps = 0;
+  joint_only.ftol_abs = 1e-9;
+  const double f_joint = fitPatch(*model, ws, targets, start, nullptr, joint_only, &solved).objective;
+  const double f_blocks = fitPatch(*model, ws, targets, start, nullptr, PatchFitOptions(), &solved).objective;
+  EXPECT_LT(f_blocks, f_joint + 1e-4);
+}
+
 }  // namespace
 }  // namespace kinefit
