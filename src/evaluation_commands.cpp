@@ -10,6 +10,7 @@
 #include "model.hpp"
 #include "paths.hpp"
 #include "protocol.hpp"
+#include "qpos_file.hpp"
 #include "score.hpp"
 
 namespace kinefit {
@@ -46,11 +47,11 @@ int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err) 
   }
   const auto model = loadModelAndLayout(command.model, command.layout);
   const std::vector<int> bodies = resolveBodySet(*model, command.joints);
-  const QposTrajectory predicted = readQposFile(command.qpos, *model);
+  const QposTrajectory predicted = readQposFile(command.qpos, *model).qpos;
 
   const std::string truth_file = command.truth.empty() ? command.truth_rotations : command.truth;
   const RotationTrajectory truth = command.truth.empty() ? readRotationsFile(command.truth_rotations, *model)
-                                                         : bodyRotations(*model, readQposFile(command.truth, *model));
+                                                         : bodyRotations(*model, readQposFile(command.truth, *model).qpos);
   if (truth.frames != predicted.rows()) {
     throw Error("score: " + command.qpos + " has " + std::to_string(predicted.rows()) + " frames, the truth " +
                 truth_file + " has " + std::to_string(truth.frames));

@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "error.hpp"
-#include "score.hpp"
+#include "qpos_file.hpp"
+#include "text.hpp"
 
 namespace kinefit {
 namespace fs = std::filesystem;
@@ -19,12 +20,6 @@ namespace {
 bool isFile(const std::string& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec);
-}
-
-std::string lowerExtension(const std::string& path) {
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
 }
 
 std::string modelKeyframes(const mjModel* m) {
@@ -84,8 +79,7 @@ Eigen::VectorXd keyFromFile(const Model& model, const std::string& path, const s
 Eigen::VectorXd poseFromFile(const Model& model, const std::string& path) {
   const std::string extension = lowerExtension(path);
   if (extension == ".npy" || extension == ".csv") {
-    const QposTrajectory qpos = readQposFile(path, model);
-    return qpos.row(0).transpose();
+    return readQposFile(path, model).qpos.row(0).transpose();
   }
   if (extension == ".xml") return keyFromFile(model, path, "");
   throw Error(path + ": unknown initial pose file type '" + extension +

@@ -295,6 +295,12 @@ NpyArray readNpy(const std::string& path) {
   return array;
 }
 
+std::string shapeText(const std::vector<size_t>& shape) {
+  std::string text = "(";
+  for (size_t i = 0; i < shape.size(); ++i) text += (i ? " x " : "") + std::to_string(shape[i]);
+  return text + ")";
+}
+
 void writeNpy(const std::string& path, const std::vector<size_t>& shape, const std::vector<double>& data) {
   size_t count = 1;
   for (size_t extent : shape) count *= extent;

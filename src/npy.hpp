@@ -17,6 +17,9 @@ struct NpyArray {
 // (bad magic, Fortran order, big-endian or non-float dtype, truncated data).
 NpyArray readNpy(const std::string& path);
 
+// A shape as messages show it: "(3 x 52)", "(35)", "()".
+std::string shapeText(const std::vector<size_t>& shape);
+
 // Writes a float64 C-order .npy file (format 1.0) that numpy.load reads; data.size() must equal
 // the product of shape. Writes to a temporary name and renames, so no partial file is left.
 void writeNpy(const std::string& path, const std::vector<size_t>& shape, const std::vector<double>& data);

@@ -5,176 +5,25 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 
 #include "error.hpp"
 #include "metrics.hpp"
 #include "npy.hpp"
 #include "so3.hpp"
+#include "text.hpp"
 #include "workspace.hpp"
 
 namespace kinefit {
-namespace fs = std::filesystem;
 
 namespace {
 
 constexpr double kDegrees = 180.0 / M_PI;
 
-std::string lowerExtension(const std::string& path) {
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
-std::string trim(const std::string& text) {
-  const size_t begin = text.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const size_t end = text.find_last_not_of(" \t\r");
-  return text.substr(begin, end - begin + 1);
-}
-
-std::vector<std::string> split(const std::string& line, char separator) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, separator)) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == separator) cells.push_back("");
-  return cells;
-}
-
-// Up to `limit` names joined by ", ", then "and N more", so messages stay one readable line.
-std::string nameList(const std::vector<std::string>& names, size_t limit = 12) {
-  std::string text;
-  for (size_t i = 0; i < names.size() && i < limit; ++i) text += (i ? ", " : "") + names[i];
-  if (names.size() > limit) text += " and " + std::to_string(names.size() - limit) + " more";
-  return text;
-}
-
 std::string bodyList(const Model& model) {
   std::vector<std::string> names;
   for (int b = 1; b < model.mj->nbody; ++b) names.push_back(model.bodyName(b));
   return nameList(names, names.size());
-}
-
-bool parseNumber(const std::string& cell, double* value) {
-  if (cell.empty()) return false;
-  char* end = nullptr;
-  *value = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size();
-}
-
-QposTrajectory readQposCsv(const std::string& path, const Model& model) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open for reading");
-  const std::vector<std::string> qpos_names = model.qposNames();
-  std::map<std::string, int> qpos_index;
-  for (size_t i = 0; i < qpos_names.size(); ++i) qpos_index[qpos_names[i]] = static_cast<int>(i);
-
-  std::string line;
-  int line_number = 0;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line)) {
-    ++line_number;
-    if (!trim(line).empty()) header = split(line, ',');
-  }
-  if (header.empty()) throw Error(path + ": empty file, expected a header \"frame,time,<qpos names>\"");
-
-  // column_target[c]: qpos index of column c, or -1 for a frame/time column.
-  std::vector<int> column_target(header.size(), -1);
-  std::vector<char> seen(qpos_names.size(), 0);
-  std::vector<std::string> extra;
-  for (size_t c = 0; c < header.size(); ++c) {
-    const std::string& name = header[c];
-    if (name == "frame" || name == "time") continue;
-    const auto it = qpos_index.find(name);
-    if (it == qpos_index.end()) {
-      extra.push_back(name.empty() ? "(empty name, column " + std::to_string(c + 1) + ")" : name);
-      continue;
-    }
-    if (seen[it->second]) throw Error(path + ":" + std::to_string(line_number) + ": column '" + name + "' appears twice");
-    seen[it->second] = 1;
-    column_target[c] = it->second;
-  }
-  if (!extra.empty()) {
-    throw Error(path + ":" + std::to_string(line_number) + ": " + std::to_string(extra.size()) +
-                " column(s) are not qpos of model " + model.name + " (nq " + std::to_string(qpos_names.size()) +
-                "): " + nameList(extra) + "; is this a trajectory of another model?");
-  }
-  std::vector<std::string> missing;
-  for (size_t i = 0; i < qpos_names.size(); ++i) {
-    if (!seen[i]) missing.push_back(qpos_names[i]);
-  }
-  if (!missing.empty()) {
-    throw Error(path + ":" + std::to_string(line_number) + ": missing " + std::to_string(missing.size()) +
-                " qpos column(s) of model " + model.name + ": " + nameList(missing));
-  }
-
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
-    const std::string where = path + ":" + std::to_string(line_number) + ": ";
-    if (cells.size() != header.size()) {
-      throw Error(where + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
-    }
-    std::vector<double> row(qpos_names.size());
-    for (size_t c = 0; c < cells.size(); ++c) {
-      double value = 0;
-      if (!parseNumber(cells[c], &value)) {
-        throw Error(where + "column '" + header[c] + "': '" + cells[c] + "' is not a number");
-      }
-      if (column_target[c] < 0) continue;
-      if (!std::isfinite(value)) throw Error(where + "column '" + header[c] + "' is not finite (" + cells[c] + ")");
-      row[column_target[c]] = value;
-    }
-    rows.push_back(std::move(row));
-  }
-  if (rows.empty()) throw Error(path + ": no data rows after the header");
-  QposTrajectory qpos(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(qpos_names.size()));
-  for (size_t f = 0; f < rows.size(); ++f) {
-    qpos.row(f) = Eigen::Map<const Eigen::RowVectorXd>(rows[f].data(), rows[f].size());
-  }
-  return qpos;
-}
-
-std::string shapeText(const std::vector<size_t>& shape) {
-  std::string text = "(";
-  for (size_t i = 0; i < shape.size(); ++i) text += (i ? " x " : "") + std::to_string(shape[i]);
-  return text + ")";
-}
-
-QposTrajectory readQposNpy(const std::string& path, const Model& model) {
-  const NpyArray array = readNpy(path);
-  const size_t nq = static_cast<size_t>(model.mj->nq);
-  size_t frames = 0, columns = 0;
-  if (array.shape.size() == 1) {
-    frames = 1;
-    columns = array.shape[0];
-  } else if (array.shape.size() == 2) {
-    frames = array.shape[0];
-    columns = array.shape[1];
-  } else {
-    throw Error(path + ": shape " + shapeText(array.shape) + ", expected (frames x nq) or (nq) with nq " +
-                std::to_string(nq) + " for model " + model.name);
-  }
-  if (columns != nq) {
-    throw Error(path + ": has " + std::to_string(columns) + " columns, model " + model.name + " has nq " +
-                std::to_string(nq));
-  }
-  if (frames == 0) throw Error(path + ": has no frames");
-  QposTrajectory qpos(static_cast<Eigen::Index>(frames), static_cast<Eigen::Index>(nq));
-  for (size_t i = 0; i < array.data.size(); ++i) {
-    if (!std::isfinite(array.data[i])) {
-      throw Error(path + ": frame " + std::to_string(i / nq) + ", " + model.qposNames()[i % nq] + " is not finite");
-    }
-    qpos.data()[i] = array.data[i];
-  }
-  return qpos;
 }
 
 }  // namespace
@@ -198,15 +47,6 @@ RotationTrajectory bodyRotations(const Model& model, const QposTrajectory& qpos)
               rotations.data.begin() + static_cast<size_t>(f) * rotations.bodies * 9);
   }
   return rotations;
-}
-
-QposTrajectory readQposFile(const std::string& path, const Model& model) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such file (expected a qpos .csv or .npy)");
-  const std::string extension = lowerExtension(path);
-  if (extension == ".npy") return readQposNpy(path, model);
-  if (extension == ".csv") return readQposCsv(path, model);
-  throw Error(path + ": unknown qpos file type '" + extension + "'; expected .csv (as kinefit writes qpos.csv) or .npy");
 }
 
 RotationTrajectory readRotationsFile(const std::string& path, const Model& model) {
@@ -248,7 +88,7 @@ std::vector<int> resolveBodySet(const Model& model, const std::string& spec) {
     for (int b = 1; b < m->nbody; ++b) bodies.push_back(b);
     return bodies;
   }
-  for (const std::string& name : split(text, ',')) {
+  for (const std::string& name : splitCells(text, ',')) {
     if (name.empty()) throw Error("joint set '" + spec + "': empty body name in the list");
     const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
     if (id <= 0) {

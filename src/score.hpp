@@ -33,12 +33,6 @@ struct RotationTrajectory {
 // Throws kinefit::Error when qpos does not have nq columns.
 RotationTrajectory bodyRotations(const Model& model, const QposTrajectory& qpos);
 
-// Reads a qpos trajectory (frames x nq): kinefit's qpos.csv (header "frame,time,<qpos names>",
-// columns matched by Model::qposNames, frame and time optional) or an .npy of shape (F x nq) or
-// (nq). Throws kinefit::Error naming the file (and line) for missing or extra columns, wrong cell
-// counts, non-numeric or non-finite cells, and an nq other than the model's.
-QposTrajectory readQposFile(const std::string& path, const Model& model);
-
 // Reads a rotations .npy of shape (F x (nbody-1) x 3 x 3) for this model; throws kinefit::Error
 // for another shape or body count, and for a matrix that is not a rotation (tolerance 1e-3).
 RotationTrajectory readRotationsFile(const std::string& path, const Model& model);

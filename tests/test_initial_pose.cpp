@@ -124,7 +124,7 @@ TEST_F(InitialPoseTest, AnotherModelsPoseIsRejected) {
   const size_t nq = humanoid_->mj->nq;
   writeNpy(dir + "/humanoid.npy", {nq}, std::vector<double>(humanoid_->mj->qpos0, humanoid_->mj->qpos0 + nq));
   const std::string error = errorOf([&] { readInitialPose(*imvip_, dir + "/humanoid.npy"); });
-  EXPECT_TRUE(contains(error, "has " + std::to_string(nq) + " columns, model kinepose_imvip22 has nq 35")) << error;
+  EXPECT_TRUE(contains(error, "has " + std::to_string(nq) + " values, model kinepose_imvip22 has nq 35")) << error;
 }
 
 TEST_F(InitialPoseTest, ZeroQuaternionAndUnknownFileTypesAreErrors) {

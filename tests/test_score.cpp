@@ -1,12 +1,10 @@
-// Scoring: the metric maths on known answers, reading qpos and rotation truths with clear errors,
-// and whole scores of a trajectory against a truth.
+// Scoring: the metric maths on known answers, reading rotation truths with clear errors, and
+// whole scores of a trajectory against a truth (qpos files: test_qpos_file.cpp).
 #include <Eigen/Geometry>
 #include <cmath>
-#include <fstream>
 #include <random>
 
 #include "error.hpp"
-#include "fit_output.hpp"
 #include "layout.hpp"
 #include "metrics.hpp"
 #include "npy.hpp"
@@ -17,8 +15,6 @@
 
 namespace kinefit {
 namespace {
-
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 Eigen::Matrix3Xd randomPoints(int n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -220,95 +216,6 @@ TEST_F(ScoreTest, UnknownBodyIsAnErrorListingTheModelsBodies) {
   EXPECT_TRUE(contains(errorOf([&] { resolveBodySet(*model_, "rotatin"); }), "no body 'rotatin'"));
   EXPECT_TRUE(contains(errorOf([&] { resolveBodySet(*model_, "KneeR,KneeR"); }), "listed twice"));
   EXPECT_TRUE(contains(errorOf([&] { resolveBodySet(*model_, "world"); }), "no body 'world'"));
-}
-
-TEST_F(ScoreTest, QposCsvAsKinefitWritesItReadsBackExactly) {
-  const std::string path = test::makeTempDir() + "/qpos.csv";
-  writeText(path, qposCsv(*model_, motion_.qpos, 30));
-  const QposTrajectory read = readQposFile(path, *model_);
-  EXPECT_EQ(read.rows(), motion_.qpos.rows());
-  EXPECT_EQ((read - motion_.qpos).norm(), 0.0);
-}
-
-TEST_F(ScoreTest, QposCsvColumnsAreMatchedByNameInAnyOrder) {
-  const std::vector<std::string> names = model_->qposNames();
-  std::string text;
-  for (int i = static_cast<int>(names.size()) - 1; i >= 0; --i) text += names[i] + (i ? "," : "\n");
-  for (int i = static_cast<int>(names.size()) - 1; i >= 0; --i) text += std::to_string(i) + (i ? "," : "\n");
-  const std::string path = test::makeTempDir() + "/reversed.csv";
-  writeText(path, text);
-  const QposTrajectory read = readQposFile(path, *model_);
-  ASSERT_EQ(read.rows(), 1);
-  for (int i = 0; i < read.cols(); ++i) EXPECT_EQ(read(0, i), i);
-}
-
-TEST_F(ScoreTest, QposCsvErrorsNameTheFileLineAndColumns) {
-  const std::string dir = test::makeTempDir();
-  const std::string good = qposCsv(*model_, motion_.qpos.topRows(2), 30);
-  const std::string header = good.substr(0, good.find('\n'));
-
-  writeText(dir + "/extra.csv", header + ",elbow_angle\n" + good.substr(good.find('\n') + 1));
-  std::string error = errorOf([&] { readQposFile(dir + "/extra.csv", *model_); });
-  EXPECT_TRUE(contains(error, dir + "/extra.csv:1:")) << error;
-  EXPECT_TRUE(contains(error, "elbow_angle")) << error;
-
-  std::string missing = good;
-  missing.replace(missing.find(",KneeR_y"), 8, "");
-  writeText(dir + "/missing.csv", missing);
-  error = errorOf([&] { readQposFile(dir + "/missing.csv", *model_); });
-  EXPECT_TRUE(contains(error, "missing 1 qpos column(s)")) << error;
-  EXPECT_TRUE(contains(error, "KneeR_y")) << error;
-
-  writeText(dir + "/short.csv", header + "\n0,0,1,2\n");
-  error = errorOf([&] { readQposFile(dir + "/short.csv", *model_); });
-  EXPECT_TRUE(contains(error, "short.csv:2: 4 cells, the header has 37")) << error;
-
-  // The last cell of the second data row (line 3) is the last qpos column.
-  std::string word = good.substr(0, good.size() - 1);
-  word = word.substr(0, word.rfind(',')) + ",oops\n";
-  writeText(dir + "/word.csv", word);
-  error = errorOf([&] { readQposFile(dir + "/word.csv", *model_); });
-  EXPECT_TRUE(contains(error, "word.csv:3: column 'ElbowR_z': 'oops' is not a number")) << error;
-
-  writeText(dir + "/empty.csv", header + "\n");
-  EXPECT_TRUE(contains(errorOf([&] { readQposFile(dir + "/empty.csv", *model_); }), "no data rows"));
-  EXPECT_TRUE(contains(errorOf([&] { readQposFile(dir + "/none.csv", *model_); }), "no such file"));
-  writeText(dir + "/q.json", "{}");
-  EXPECT_TRUE(contains(errorOf([&] { readQposFile(dir + "/q.json", *model_); }), "expected .csv"));
-}
-
-TEST_F(ScoreTest, AnotherModelsQposIsRejectedWithItsColumns) {
-  const auto humanoid = loadModel(test::repoPath("mjcf/humanoid.xml"), layout_);
-  const QposTrajectory q = QposTrajectory::Zero(3, humanoid->mj->nq);
-  const std::string dir = test::makeTempDir();
-  writeText(dir + "/humanoid.csv", qposCsv(*humanoid, q, 30));
-  std::string error = errorOf([&] { readQposFile(dir + "/humanoid.csv", *model_); });
-  EXPECT_TRUE(contains(error, "not qpos of model kinepose_imvip22")) << error;
-  EXPECT_TRUE(contains(error, "lumbar_flexion")) << error;
-  EXPECT_TRUE(contains(error, "another model")) << error;
-
-  writeNpy(dir + "/humanoid.npy", {3, static_cast<size_t>(humanoid->mj->nq)},
-           std::vector<double>(3 * humanoid->mj->nq, 0.0));
-  error = errorOf([&] { readQposFile(dir + "/humanoid.npy", *model_); });
-  EXPECT_TRUE(contains(error, "has " + std::to_string(humanoid->mj->nq) + " columns, model kinepose_imvip22 has nq 35"))
-      << error;
-}
-
-TEST_F(ScoreTest, QposNpyReadsFramesOrASingleRow) {
-  const std::string dir = test::makeTempDir();
-  const size_t nq = model_->mj->nq;
-  writeNpy(dir + "/q.npy", {12, nq}, std::vector<double>(motion_.qpos.data(), motion_.qpos.data() + motion_.qpos.size()));
-  EXPECT_EQ((readQposFile(dir + "/q.npy", *model_) - motion_.qpos).norm(), 0.0);
-  writeNpy(dir + "/row.npy", {nq}, std::vector<double>(motion_.qpos.data(), motion_.qpos.data() + nq));
-  const QposTrajectory row = readQposFile(dir + "/row.npy", *model_);
-  ASSERT_EQ(row.rows(), 1);
-  EXPECT_EQ((row.row(0) - motion_.qpos.row(0)).norm(), 0.0);
-  writeNpy(dir + "/cube.npy", {2, nq, 1}, std::vector<double>(2 * nq, 0.0));
-  EXPECT_TRUE(contains(errorOf([&] { readQposFile(dir + "/cube.npy", *model_); }), "expected (frames x nq) or (nq)"));
-  std::vector<double> bad(2 * nq, 0.0);
-  bad[nq + 3] = std::nan("");
-  writeNpy(dir + "/nan.npy", {2, nq}, bad);
-  EXPECT_TRUE(contains(errorOf([&] { readQposFile(dir + "/nan.npy", *model_); }), "frame 1, root_qw is not finite"));
 }
 
 TEST_F(ScoreTest, RotationFilesRoundTripAndWrongShapesAreErrors) {

@@ -106,8 +106,8 @@ TEST_F(ValidateTest, QposFileWithTheWrongColumnCountIsRefused) {
     runValidate(command(path), out, err);
   });
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_NE(message.find("has 49 qpos columns"), std::string::npos) << message;
-  EXPECT_NE(message.find("nq = 50"), std::string::npos) << message;
+  EXPECT_NE(message.find("short.csv:1: has 49 qpos columns"), std::string::npos) << message;
+  EXPECT_NE(message.find("has nq 50"), std::string::npos) << message;
 }
 
 TEST_F(ValidateTest, NpyOfTheWrongShapeIsRefused) {
@@ -117,8 +117,8 @@ TEST_F(ValidateTest, NpyOfTheWrongShapeIsRefused) {
     std::ostringstream out, err;
     runValidate(command(path), out, err);
   });
-  EXPECT_NE(message.find("shape 3 x 52"), std::string::npos) << message;
-  EXPECT_NE(message.find("nq = 50"), std::string::npos) << message;
+  EXPECT_NE(message.find("shape (3 x 52) has 52 columns"), std::string::npos) << message;
+  EXPECT_NE(message.find("has nq 50"), std::string::npos) << message;
 }
 
 TEST_F(ValidateTest, NpyTrajectoryIsCheckedLikeCsv) {
@@ -223,7 +223,7 @@ TEST_F(ValidateTest, MissingQposFileIsAnError) {
     std::ostringstream out, err;
     runValidate(command(dir_ + "/absent.csv"), out, err);
   });
-  EXPECT_NE(message.find("absent.csv: qpos file not found"), std::string::npos) << message;
+  EXPECT_NE(message.find("absent.csv: no such file (expected a qpos .csv or .npy)"), std::string::npos) << message;
 }
 
 TEST_F(ValidateTest, NonNumericCellNamesItsLine) {
