@@ -12,8 +12,8 @@ namespace kinefit {
 // Reads a starting pose (nq) from spec, tried in this order:
 //  - "file.xml#name": the key called name in a MuJoCo keyframe file
 //    (<mujoco><keyframe><key name=.. qpos=".."/></keyframe></mujoco>, a whole MJCF works too);
-//  - an existing file: .npy of shape (nq) or (F x nq) (first row), .csv as kinefit writes
-//    qpos.csv (first data row), or .xml (its first key);
+//  - an existing file: a .npy or .csv qpos trajectory as readQposFile reads it (its first
+//    frame), or .xml (its first key);
 //  - the name of a keyframe of the model itself (<keyframe> in its MJCF).
 // The root quaternion is normalised. Throws kinefit::Error for a joint outside its range (naming
 // the joint and the range in degrees and radians), a qpos of another length, and for a spec that
