@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   fit_app->add_option("--export", fit.exports, "Extra outputs: mot, poses, velocities, all (comma separated)");
   fit_app->add_option("--keyframe", fit.keyframe, "Also write keyframe_K.xml of frame K (for --init)");
   fit_app->add_option("--algorithm", fit.algorithm,
-                      "1b (each frame from the previous one), 1a (each from the initial pose), 2_M (patches of M frames), frame or sequence (kinefit's Levenberg-Marquardt solver; sequence adds windowed temporal refinement)")
+                      "sequence (kinefit's Levenberg-Marquardt solver with windowed temporal refinement, looking ahead and back), frame (the same solver frame by frame), or the paper's 1b (each frame from the previous one), 1a (each from the initial pose), 2_M (patches of M frames) on NLopt SLSQP")
       ->capture_default_str();
   fit_app->add_option("--lambda", fit.lambda,
                       "Temporal weight of 2_M (paper: 0.7 slow, 0.5 medium, 0.3 fast motion)")

@@ -20,7 +20,7 @@ struct FitCommand {
   double fps = 0;                         // 0: the file's rate (TRC), else 30
   double min_confidence = 0;              // keypoints below this confidence are missing
   std::string frames;                     // "A:B" to fit part of the sequence
-  std::string algorithm = "1b";           // 1a | 1b | 2_M (M >= 2)
+  std::string algorithm = "sequence";     // sequence | frame | 1a | 1b | 2_M (M >= 2)
   double lambda = 0.5;                    // temporal weight of 2_M
   std::string init;                       // initial pose: qpos file, keyframe XML or keyframe name
   std::string scale = "none";             // none | auto | FACTOR | body=factor,...

@@ -64,7 +64,7 @@ TEST(CommandsTest, SynthThenFitWritesTheThreeFilesAndASummary) {
   ASSERT_EQ(synth.status, 0) << synth.output;
   const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit"));
   ASSERT_EQ(fit.status, 0) << fit.output;
-  EXPECT_NE(fit.output.find("fit 1b: 20/20 frames"), std::string::npos) << fit.output;  // progress
+  EXPECT_NE(fit.output.find("fit sequence: 20/20 frames"), std::string::npos) << fit.output;  // progress
   EXPECT_NE(fit.output.find("mean link-direction error"), std::string::npos) << fit.output;
   for (const char* file : {"qpos.csv", "qpos.npy", "fit.json"}) EXPECT_TRUE(fs::exists(dir + "/fit/" + file)) << file;
   const NpyArray qpos = readNpy(dir + "/fit/qpos.npy");
@@ -362,7 +362,10 @@ TEST(CommandsTest, ExportsAndAKeyframeThatInitRoundTrips) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 12 --quiet").status, 0);
   const std::string input = dir + "/keypoints.csv";
-  const CliRun fit = kinefit("fit " + q(input) + " --out " + q(dir + "/a") + " --export all --keyframe 2 --quiet");
+  // Frame by frame (1b): a temporal mode's frame 2 also depends on frames 0 and 1, which the
+  // second fit does not see.
+  const CliRun fit =
+      kinefit("fit " + q(input) + " --out " + q(dir + "/a") + " --algorithm 1b --export all --keyframe 2 --quiet");
   ASSERT_EQ(fit.status, 0) << fit.output;
   for (const char* file : {"joint_angles.mot", "body_poses_global.csv", "body_poses_local.csv", "body_velocities.csv",
                            "site_velocities.csv", "keyframe_2.xml"}) {
@@ -370,7 +373,7 @@ TEST(CommandsTest, ExportsAndAKeyframeThatInitRoundTrips) {
   }
   const NpyArray first = readNpy(dir + "/a/qpos.npy");
   const size_t nq = first.shape[1];
-  const CliRun again = kinefit("fit " + q(input) + " --out " + q(dir + "/b") + " --frames 2: --quiet --init " +
+  const CliRun again = kinefit("fit " + q(input) + " --out " + q(dir + "/b") + " --algorithm 1b --frames 2: --quiet --init " +
                                q(dir + "/a/keyframe_2.xml"));
   ASSERT_EQ(again.status, 0) << again.output;
   const auto json = readJson(dir + "/b/fit.json");
