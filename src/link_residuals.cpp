@@ -57,27 +57,43 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
 
 namespace {
 
+// One link's residual e = u - v at ws's kinematics, its Huber cost and its IRLS row weight;
+// false when the link has no direction (its sites coincide).
+struct LinkResidual {
+  Eigen::Vector3d u, e;  // the model's unit link vector; u minus the observed one
+  double length = 0;     // |m|, the model link's length
+  double cost = 0;       // 0.5 * weight * rho(|e|)
+  double row_weight = 0; // sqrt of the weight of the quadratic model at e
+};
+
+bool linkResidual(const Workspace& ws, const SiteLink& link, const Eigen::Vector3d& target, double weight,
+                  double huber, LinkResidual* r) {
+  if (!modelLinkVector(ws, link, &r->u, &r->length)) return false;
+  r->e = r->u - target;
+  const double s = r->e.norm();
+  const bool outlier = huber > 0 && s > huber;
+  r->cost = 0.5 * weight * (outlier ? 2 * huber * s - huber * huber : s * s);
+  // Iteratively reweighted least squares: beyond the Huber threshold the residual's weight
+  // falls as huber / s, which makes the quadratic model match rho's slope.
+  r->row_weight = std::sqrt(weight * (outlier ? huber / s : 1.0));
+  return true;
+}
+
 double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
                 const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
                 const ResidualOptions& options, ResidualBuffers* buffers) {
   double cost = 0;
-  const double huber = options.huber;
+  LinkResidual lr;
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    Eigen::Vector3d u;
-    double length = 0;
-    if (!modelLinkVector(ws, link, &u, &length)) continue;
-    const Eigen::Vector3d e = u - targets[i];
-    const double s = e.norm();
-    const bool outlier = huber > 0 && s > huber;
-    cost += 0.5 * weight * (outlier ? 2 * huber * s - huber * huber : s * s);
+    if (!linkResidual(ws, link, targets[i], weight, options.huber, &lr)) continue;
+    cost += lr.cost;
     if (!buffers) continue;
-    // Iteratively reweighted least squares: beyond the Huber threshold the residual's weight
-    // falls as huber / s, which makes the quadratic model match rho's slope.
-    const double row_weight = std::sqrt(weight * (outlier ? huber / s : 1.0));
+    const Eigen::Vector3d& u = lr.u;
+    const double row_weight = lr.row_weight, length = lr.length;
     const int row = buffers->rows;
-    buffers->r.segment<3>(row) = row_weight * e;
+    buffers->r.segment<3>(row) = row_weight * lr.e;
     const auto& jac_to = ws.site_jac[link.site_to];
     const auto& jac_from = ws.site_jac[link.site_from];
     for (int c = 0; c < columns.size(); ++c) {
@@ -98,23 +114,18 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
                               const ResidualOptions& options, Eigen::Matrix3Xd& rows, Eigen::MatrixXd* hessian,
                               Eigen::VectorXd* gradient) {
   double cost = 0;
-  const double huber = options.huber;
+  LinkResidual lr;
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    Eigen::Vector3d u;
-    double length = 0;
-    if (!modelLinkVector(ws, link, &u, &length)) continue;
-    const Eigen::Vector3d e = u - targets[i];
-    const double s = e.norm();
-    const bool outlier = huber > 0 && s > huber;
-    cost += 0.5 * weight * (outlier ? 2 * huber * s - huber * huber : s * s);
+    if (!linkResidual(ws, link, targets[i], weight, options.huber, &lr)) continue;
+    cost += lr.cost;
     if (!hessian) continue;
     // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one
     // 3-vector per touched column, stored in rows.
-    const double row_weight = std::sqrt(weight * (outlier ? huber / s : 1.0));
-    const double scale = row_weight / length;
-    const Eigen::Vector3d residual = row_weight * e;
+    const Eigen::Vector3d& u = lr.u;
+    const double scale = lr.row_weight / lr.length;
+    const Eigen::Vector3d residual = lr.row_weight * lr.e;
     const auto& jac_to = ws.site_jac[link.site_to];
     const auto& jac_from = ws.site_jac[link.site_from];
     const std::vector<int>& touched = link_columns[i];
