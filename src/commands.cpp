@@ -30,6 +30,7 @@
 #include "sequence_fit.hpp"
 #include "smoothing.hpp"
 #include "synthetic.hpp"
+#include "text.hpp"
 #include "virtual_keypoints.hpp"
 
 #include <unistd.h>
@@ -44,9 +45,7 @@ namespace {
 ContactFitOptions parseContactTerms(const std::string& text) {
   ContactFitOptions options;
   options.floor = options.self = options.stance = false;
-  std::stringstream items(text);
-  std::string item;
-  while (std::getline(items, item, ',')) {
+  for (const std::string& item : splitCells(text, ',')) {
     if (item == "floor") {
       options.floor = true;
     } else if (item == "self") {
@@ -64,11 +63,7 @@ MotionExportOptions parseExports(const std::string& text, int keyframe) {
   MotionExportOptions options;
   options.mot = options.poses = options.velocities = false;
   options.keyframe = keyframe;
-  std::string rest = text;
-  while (!rest.empty()) {
-    const size_t comma = rest.find(',');
-    const std::string item = rest.substr(0, comma);
-    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  for (const std::string& item : splitCells(text, ',')) {
     if (item == "all") {
       options.mot = options.poses = options.velocities = true;
     } else if (item == "mot") {

@@ -9,7 +9,6 @@
 #include "ground.hpp"
 #include "link_loss.hpp"
 #include "progress.hpp"
-#include "so3.hpp"
 
 namespace kinefit {
 namespace {
@@ -52,15 +51,6 @@ FitColumns contactColumns(const Model& model) {
     columns.upper.push_back(joint.upper);
   }
   return columns;
-}
-
-// Change from a to b over the columns: the root's rotation in a's body frame, then differences.
-void columnChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change) {
-  const Eigen::Quaterniond qa = quaternionFromWxyz(a + model.root_qpos + 3);
-  const Eigen::Quaterniond qb = quaternionFromWxyz(b + model.root_qpos + 3);
-  const Eigen::Vector3d rotation = logQuaternion(qa.conjugate() * qb);
-  for (int k = 0; k < 3; ++k) change[k] = rotation[k];
-  for (int c = 3; c < columns.size(); ++c) change[c] = b[columns.qpos[c]] - a[columns.qpos[c]];
 }
 
 // A row n^T (J_body2(p) - J_body1(p)) over the columns; body 0 (the world) does not move.
@@ -257,26 +247,7 @@ double contactCost(const ContactModel& model, ContactWorkspace& cws, const Conta
   return cost;
 }
 
-void applyContactStep(const ContactModel& model, const double* step, double* qpos) {
-  const Model& fitted = *model.model;
-  const Eigen::Quaterniond root = quaternionFromWxyz(qpos + fitted.root_qpos + 3);
-  quaternionToWxyz((root * expQuaternion(Eigen::Vector3d(step[0], step[1], step[2]))).normalized(),
-                   qpos + fitted.root_qpos + 3);
-  const FitColumns& columns = model.columns;
-  for (int c = 3; c < columns.size(); ++c) {
-    double& q = qpos[columns.qpos[c]];
-    q = std::clamp(q + step[c], columns.lower[c], columns.upper[c]);
-  }
-}
-
 namespace {
-
-// A joint at a bound whose gradient points out of its range is held there this iteration.
-bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient) {
-  if (c < 6) return false;
-  const double q = qpos[columns.qpos[c]];
-  return (q <= columns.lower[c] + 1e-12 && gradient > 0) || (q >= columns.upper[c] - 1e-12 && gradient < 0);
-}
 
 // Levenberg-Marquardt on one frame from *qpos; returns the iterations.
 int solveContactFrame(const ContactModel& model, ContactWorkspace& cws, const ContactFrame& frame, double* qpos) {
@@ -309,7 +280,7 @@ int solveContactFrame(const ContactModel& model, ContactWorkspace& cws, const Co
       cws.factor.compute(cws.system);
       cws.step = cws.factor.solve(cws.rhs);
       cws.trial = Eigen::Map<const Eigen::VectorXd>(qpos, nq);
-      applyContactStep(model, cws.step.data(), cws.trial.data());
+      applyColumnStep(*model.model, model.columns, cws.step.data(), cws.trial.data());
       trial_cost = contactCost(model, cws, frame, cws.trial.data(), false);
       if (trial_cost < cost) {
         accepted = true;

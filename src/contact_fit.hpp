@@ -108,10 +108,6 @@ struct ContactFrame {
 double contactCost(const ContactModel& model, ContactWorkspace& cws, const ContactFrame& frame, const double* qpos,
                    bool jacobians);
 
-// qpos moved by step (over model.columns): the root turned in its body frame and translated,
-// the joints moved and clamped into their ranges.
-void applyContactStep(const ContactModel& model, const double* step, double* qpos);
-
 struct ContactFitReport {
   int frames_refined = 0;
   long iterations = 0;

@@ -52,17 +52,6 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
 
 namespace {
 
-// qpos moved by step: the root turned in its body frame, joints moved and clamped into range.
-void applyStep(const Model& model, const FitColumns& columns, const double* step, double* qpos) {
-  const Eigen::Quaterniond root = quaternionFromWxyz(qpos + model.root_qpos + 3);
-  quaternionToWxyz((root * expQuaternion(Eigen::Vector3d(step[0], step[1], step[2]))).normalized(),
-                   qpos + model.root_qpos + 3);
-  for (int c = 3; c < columns.size(); ++c) {
-    double& q = qpos[columns.qpos[c]];
-    q = std::clamp(q + step[c], columns.lower[c], columns.upper[c]);
-  }
-}
-
 // Data cost of one frame at qpos from the site positions alone (mj_kinematics): what a trial
 // point needs before it is known to be accepted.
 double frameCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
@@ -81,24 +70,7 @@ void frameNormalEquations(const Model& model, Workspace& ws, const FrameTargets&
   linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, hessian, gradient);
 }
 
-// A variable at a bound whose gradient points out of the range is held there this iteration.
-bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient) {
-  if (c < 3) return false;
-  const double q = qpos[columns.qpos[c]];
-  return (q <= columns.lower[c] + 1e-12 && gradient > 0) || (q >= columns.upper[c] - 1e-12 && gradient < 0);
-}
 
-// Change from frame a to frame b of every variable: the root's relative rotation (in a's body
-// frame) and the joint differences.
-void variableChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change) {
-  const Eigen::Quaterniond qa = quaternionFromWxyz(a + model.root_qpos + 3);
-  const Eigen::Quaterniond qb = quaternionFromWxyz(b + model.root_qpos + 3);
-  const Eigen::Vector3d rotation = logQuaternion(qa.conjugate() * qb);
-  change[0] = rotation.x();
-  change[1] = rotation.y();
-  change[2] = rotation.z();
-  for (int c = 3; c < columns.size(); ++c) change[c] = b[columns.qpos[c]] - a[columns.qpos[c]];
-}
 
 // The damped normal equations of one frame, with every variable held at a bound removed (its
 // row and column replaced by the identity, its right-hand side zero), factorised in place.
@@ -144,7 +116,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
   const double pull_weight = options.start_pull;
   // The pull towards the start: 0.5 w |change|^2, gradient w change, curvature w.
   auto pullCost = [&](const double* q) {
-    variableChange(model, columns, scratch.start.data(), q, scratch.change.data());
+    columnChange(model, columns, scratch.start.data(), q, scratch.change.data());
     return 0.5 * pull_weight * scratch.change.squaredNorm();
   };
   auto equations = [&] {
@@ -163,7 +135,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
     if (factored) {
       solveFrameSystem(scratch, scratch.frame_matrix, &step);
       scratch.qpos = *qpos;
-      applyStep(model, columns, step.data(), scratch.qpos.data());
+      applyColumnStep(model, columns, step.data(), scratch.qpos.data());
       const double trial_cost = frameCost(model, ws, targets, columns, options, scratch, scratch.qpos.data()) +
                                 pullCost(scratch.qpos.data());
       accepted = trial_cost < cost;
@@ -216,7 +188,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   }
   Eigen::VectorXd& change = scratch.change;
   auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
-    variableChange(model, columns, a, b, change.data());
+    columnChange(model, columns, a, b, change.data());
     cost += 0.5 * lambda * change.squaredNorm();
     if (!equations) return;
     if (frame_a >= 0) (*equations->gradient)[frame_a] -= lambda * change;
@@ -283,7 +255,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
       for (int f = 0; f < frames; ++f) {
         scratch.trial.row(f) = qpos.row(f);
         scratch.step = t * system.solution[f];
-        applyStep(model, columns, scratch.step.data(), scratch.trial.row(f).data());
+        applyColumnStep(model, columns, scratch.step.data(), scratch.trial.row(f).data());
       }
       // The full step is usually taken: assemble its normal equations while its kinematics are
       // at hand rather than running them again after the step is accepted.

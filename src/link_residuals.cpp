@@ -1,8 +1,10 @@
 #include "link_residuals.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "so3.hpp"
 #include "synthetic.hpp"
 
 namespace kinefit {
@@ -24,6 +26,30 @@ FitColumns fitColumns(const Model& model) {
     columns.upper.push_back(sj.upper);
   }
   return columns;
+}
+
+void applyColumnStep(const Model& model, const FitColumns& columns, const double* step, double* qpos) {
+  const Eigen::Quaterniond root = quaternionFromWxyz(qpos + model.root_qpos + 3);
+  quaternionToWxyz((root * expQuaternion(Eigen::Vector3d(step[0], step[1], step[2]))).normalized(),
+                   qpos + model.root_qpos + 3);
+  for (int c = 3; c < columns.size(); ++c) {
+    double& q = qpos[columns.qpos[c]];
+    q = std::clamp(q + step[c], columns.lower[c], columns.upper[c]);
+  }
+}
+
+void columnChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change) {
+  const Eigen::Quaterniond qa = quaternionFromWxyz(a + model.root_qpos + 3);
+  const Eigen::Quaterniond qb = quaternionFromWxyz(b + model.root_qpos + 3);
+  const Eigen::Vector3d rotation = logQuaternion(qa.conjugate() * qb);
+  for (int k = 0; k < 3; ++k) change[k] = rotation[k];
+  for (int c = 3; c < columns.size(); ++c) change[c] = b[columns.qpos[c]] - a[columns.qpos[c]];
+}
+
+bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient) {
+  if (c < 3) return false;
+  const double q = qpos[columns.qpos[c]];
+  return (q <= columns.lower[c] + 1e-12 && gradient > 0) || (q >= columns.upper[c] - 1e-12 && gradient < 0);
 }
 
 ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) {

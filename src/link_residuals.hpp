@@ -14,17 +14,29 @@
 
 namespace kinefit {
 
-// The variables the fast solver moves: the root's rotation (3 body-frame tangent columns) and
-// the scalar joints that some link can see (the others keep their value).
+// The variables a Gauss-Newton solver moves: first the root's rotation (3 body-frame tangent
+// columns), then scalar qpos entries: the joints that some link can see for the fit (the others
+// keep their value), also the root position and every joint for the contact stage.
 struct FitColumns {
   std::vector<int> dofs;             // Jacobian column (dof) of each variable
   std::vector<int> qpos;             // qpos address, -1 for the root rotation
-  std::vector<double> lower, upper;  // bounds; +-inf for the root rotation
+  std::vector<double> lower, upper;  // bounds; +-inf for the root rotation and position
   int size() const { return static_cast<int>(dofs.size()); }
 };
 
 // Columns for model: root rotation, then every observable scalar joint (observableJoints).
 FitColumns fitColumns(const Model& model);
+
+// qpos moved by step (one value per column): the root turned in its body frame, the other
+// columns moved and clamped into their bounds.
+void applyColumnStep(const Model& model, const FitColumns& columns, const double* step, double* qpos);
+
+// Change from configuration a to b per column: the root's relative rotation (in a's body frame),
+// then differences.
+void columnChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change);
+
+// Column c sits at a bound and its gradient points out of the range: a solver holds it there.
+bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient);
 
 struct ResidualOptions {
   // Chord length beyond which a residual counts linearly (0 = plain least squares). Off by

@@ -73,6 +73,23 @@ class ContactFitTest : public test::MujocoFixture {
     return "?";
   }
 
+  // The options with only the named terms on.
+  static ContactFitOptions only(bool floor, bool self, bool stance) {
+    ContactFitOptions options;
+    options.floor = floor;
+    options.self = self;
+    options.stance = stance;
+    return options;
+  }
+
+  // The same, for a frame whose only reference is q itself.
+  void expectRowsMatchFiniteDifferences(const Eigen::VectorXd& q, const ContactFitOptions& options, int min_rows) {
+    const ContactModel cm(model_, physics_, options);
+    ContactFrame frame;
+    frame.fitted = q.data();
+    expectRowsMatchFiniteDifferences(cm, q, frame, min_rows);
+  }
+
   // Central differences of the contact rows along every column, against their Jacobian.
   void expectRowsMatchFiniteDifferences(const ContactModel& cm, const Eigen::VectorXd& q, const ContactFrame& frame,
                                         int min_rows) {
@@ -88,9 +105,9 @@ class ContactFitTest : public test::MujocoFixture {
       Eigen::VectorXd plus = q, minus = q;
       step.setZero();
       step[c] = h;
-      applyContactStep(cm, step.data(), plus.data());
+      applyColumnStep(*cm.model, cm.columns, step.data(), plus.data());
       step[c] = -h;
-      applyContactStep(cm, step.data(), minus.data());
+      applyColumnStep(*cm.model, cm.columns, step.data(), minus.data());
       contactCost(cm, cws, frame, plus.data(), false);
       ASSERT_EQ(cws.rows, rows) << "column " << c;
       const Eigen::VectorXd rp = cws.r.head(rows);
@@ -115,12 +132,7 @@ TEST_F(ContactFitTest, FloorRowsMatchFiniteDifferences) {
   std::mt19937 random(3);                   // (there the depth has a kink and only one-sided
   std::uniform_real_distribution<double> tilt(-0.08, 0.08);  // derivatives)
   for (const ScalarJoint& joint : model_->scalar_joints) q[joint.qpos] = std::clamp(tilt(random), joint.lower, joint.upper);
-  ContactFitOptions options;
-  options.self = false;
-  const ContactModel cm(model_, physics_, options);
-  ContactFrame frame;
-  frame.fitted = q.data();
-  expectRowsMatchFiniteDifferences(cm, q, frame, 4);
+  expectRowsMatchFiniteDifferences(q, only(true, false, true), 4);
 }
 
 TEST_F(ContactFitTest, SelfRowsMatchFiniteDifferences) {
@@ -130,20 +142,13 @@ TEST_F(ContactFitTest, SelfRowsMatchFiniteDifferences) {
   q[qposOf("hip_l_adduction")] = 0.28;
   q[qposOf("hip_r_flexion")] = 0.15;
   q[qposOf("knee_r_flexion")] = 0.4;
-  ContactFitOptions options;
-  options.floor = false;
-  const ContactModel cm(model_, physics_, options);
-  ContactFrame frame;
-  frame.fitted = q.data();
-  expectRowsMatchFiniteDifferences(cm, q, frame, 1);
+  expectRowsMatchFiniteDifferences(q, only(false, true, true), 1);
 }
 
 TEST_F(ContactFitTest, StanceRowsMatchFiniteDifferences) {
   Eigen::VectorXd q = rest();
   q[qposOf("hip_r_flexion")] = 0.1;
-  ContactFitOptions options;
-  options.floor = options.self = false;
-  const ContactModel cm(model_, physics_, options);
+  const ContactModel cm(model_, physics_, only(false, false, true));
   ContactFrame frame;
   frame.fitted = q.data();
   for (int g : cm.foot_geoms) {
