@@ -390,8 +390,9 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
       report.frames_with_floor_terms += cws.floor_rows > 0;
       report.frames_with_self_terms += cws.self_rows > 0;
       report.frames_with_stance += !frame.stance_geoms.empty();
-    } else {
-      contactCost(model, cws, frame, qpos->row(f).data(), false);
+    } else {  // kept as fitted: only its geom positions are needed, for the next frame's stance
+      cws.ws.qpos = qpos->row(f).transpose();
+      updateKinematics(fitted, cws.ws);
     }
     columnChange(fitted, model.columns, original.row(f).data(), qpos->row(f).data(), previous_correction.data());
     previous_moved = previous_correction.norm() > model.options.changed;
