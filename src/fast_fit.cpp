@@ -50,16 +50,14 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
   }
 }
 
-namespace {
-
-// Data cost of one frame at qpos from the site positions alone (mj_kinematics): what a trial
-// point needs before it is known to be accepted.
-double frameCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
-                 const FastFitOptions& options, FastScratch& scratch, const double* qpos) {
+double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const FastFitOptions& options, FastScratch& scratch, const double* qpos) {
   ws.qpos = Eigen::Map<const Eigen::VectorXd>(qpos, model.mj->nq);
   updateSitePositions(model, ws);
   return linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, nullptr, nullptr);
 }
+
+namespace {
 
 // The frame's J^T J and J^T r at the pose of the last frameCost, without redoing its kinematics.
 void frameNormalEquations(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
@@ -124,7 +122,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
     hessian.diagonal().array() += pull_weight;
     gradient += pull_weight * scratch.change;  // change of the last pullCost, at this pose
   };
-  double cost = frameCost(model, ws, targets, columns, options, scratch, qpos->data()) + pullCost(qpos->data());
+  double cost = frameDataCost(model, ws, targets, columns, options, scratch, qpos->data()) + pullCost(qpos->data());
   equations();
   double damping = 1e-9;
   for (result.iterations = 0; result.iterations < options.max_iterations;) {
@@ -136,7 +134,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
       solveFrameSystem(scratch, scratch.frame_matrix, &step);
       scratch.qpos = *qpos;
       applyColumnStep(model, columns, step.data(), scratch.qpos.data());
-      const double trial_cost = frameCost(model, ws, targets, columns, options, scratch, scratch.qpos.data()) +
+      const double trial_cost = frameDataCost(model, ws, targets, columns, options, scratch, scratch.qpos.data()) +
                                 pullCost(scratch.qpos.data());
       accepted = trial_cost < cost;
       if (accepted) {
@@ -160,6 +158,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
       }
     }
   }
+  result.data_cost = cost - pullCost(qpos->data());
   return result;
 }
 
@@ -179,7 +178,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
                       const double* previous, const WindowEquations* equations) {
   double cost = 0;
   for (int f = 0; f < frames; ++f) {
-    scratch.data_cost[f] = frameCost(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data());
+    scratch.data_cost[f] = frameDataCost(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data());
     cost += scratch.data_cost[f];
     if (equations) {
       frameNormalEquations(model, ws, scratch.targets[f], columns, options, scratch, &(*equations->hessian)[f],

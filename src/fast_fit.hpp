@@ -71,7 +71,12 @@ struct FastScratch {
 struct FastFrameResult {
   int iterations = 0;
   bool converged = false;
+  double data_cost = 0;  // the link terms' cost at the solution, without the pull to the start
 };
+
+// The link terms' least-squares cost of one frame at qpos (runs mj_kinematics in ws).
+double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const FastFitOptions& options, FastScratch& scratch, const double* qpos);
 
 // Fits one frame from *qpos (in place): Levenberg-Marquardt with bounds.
 FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTargets& targets,

@@ -78,6 +78,7 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"seconds", fit.seconds},
       {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
       {"root_scale", fit.scale},
+      {"limb_restarts", fit.limb_restarts},
   };
   nlohmann::json report = {{"kinefit_version", KINEFIT_VERSION},
           {"input", keypoints.source},

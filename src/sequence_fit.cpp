@@ -9,6 +9,7 @@
 #include <random>
 
 #include "error.hpp"
+#include "limb_restart.hpp"
 #include "patch_fit.hpp"
 #include "progress.hpp"
 #include "root_alignment.hpp"
@@ -195,6 +196,8 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
   FastFitOptions cold = options.fast;
   cold.start_pull = 0;
   std::vector<int> iterations(keypoints.frames, 0);
+  LimbWatch watch(model);
+  int first_fitted = -1;
   Progress progress("fit frames", keypoints.frames, options.quiet, log);
   for (int f = 0; f < keypoints.frames; ++f) {
     observedTargets(model, keypoints, f, &targets);
@@ -220,6 +223,13 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
     report.fit.status = targets.empty() ? "empty" : (result.converged ? "converged" : "max_iterations");
     if (targets.empty()) fit->empty_frames.push_back(f);
     fit->qpos.row(f) = qpos.transpose();
+    if (first_fitted < 0 && !targets.empty()) first_fitted = f;
+    if (options.restart_stuck_limbs &&
+        recoverStuckLimbs(model, ws, keypoints, columns, options.fast, scratch, targets, f, first_fitted, &watch,
+                          &fit->qpos) > 0) {
+      qpos = fit->qpos.row(f).transpose();
+      ++fit->limb_restarts;
+    }
     progress.update(f + 1);
   }
   progress.finish();

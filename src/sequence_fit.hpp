@@ -37,6 +37,8 @@ struct SequenceFitOptions {
   bool quiet = false;            // no progress on stderr
   // Fit the first frame from several starts (bestFirstFrameStart) when starting from rest.
   bool multi_start = true;
+  // frame and sequence: restart a limb that gets stuck in a wrong basin (limb_restart.hpp).
+  bool restart_stuck_limbs = true;
 };
 
 struct FrameReport {
@@ -51,6 +53,7 @@ struct SequenceFit {
   double scale = 1;                 // the root-translation scale used
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
   double seconds = 0;               // wall time of the fit
+  int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
 };
 
 // Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by
