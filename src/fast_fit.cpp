@@ -16,6 +16,8 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       trial_hessian(window, Eigen::MatrixXd::Zero(columns.size(), columns.size())),
       trial_gradient(window, Eigen::VectorXd::Zero(columns.size())),
       data_cost(window, 0.0),
+      temporal_weight(window, Eigen::VectorXd::Ones(columns.size())),
+      trial_temporal_weight(window, Eigen::VectorXd::Ones(columns.size())),
       targets(window),
       trial(window, model.mj->nq),
       step(Eigen::VectorXd::Zero(columns.size())),
@@ -169,13 +171,34 @@ namespace {
 struct WindowEquations {
   std::vector<Eigen::MatrixXd>* hessian;
   std::vector<Eigen::VectorXd>* gradient;
+  std::vector<Eigen::VectorXd>* temporal_weight;
 };
 
-// Cost of a window: data terms of every frame plus 0.5 lambda |change|^2 between neighbours and
-// from the fixed frame before the window. With equations non-null, also fills them.
+// The temporal term of a window: weight lambda and Huber threshold (0: quadratic).
+struct Temporal {
+  double lambda = 0;
+  double huber = 0;
+};
+
+// Huber's rho of one change: d^2 up to the threshold h, 2 h |d| - h^2 beyond; *weight gets the
+// IRLS weight rho'(d) / 2d, 1 in the quadratic part.
+double huberTerm(double change, double threshold, double* weight) {
+  const double size = std::abs(change);
+  if (threshold <= 0 || size <= threshold) {
+    *weight = 1;
+    return change * change;
+  }
+  *weight = threshold / size;
+  return 2 * threshold * size - threshold * threshold;
+}
+
+// Cost of a window: data terms of every frame plus 0.5 lambda rho(change) of every variable
+// between neighbours and from the fixed frame before the window. With equations non-null, also
+// fills them.
 double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
-                      double lambda, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                      const Temporal& temporal_term, FastScratch& scratch, const QposTrajectory& qpos, int frames,
                       const double* previous, const WindowEquations* equations) {
+  const double lambda = temporal_term.lambda;
   double cost = 0;
   for (int f = 0; f < frames; ++f) {
     scratch.data_cost[f] = frameDataCost(model, ws, scratch.targets[f], columns, options, scratch, qpos.row(f).data());
@@ -188,7 +211,14 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   Eigen::VectorXd& change = scratch.change;
   auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
     columnChange(model, columns, a, b, change.data());
-    cost += 0.5 * lambda * change.squaredNorm();
+    double weight = 1, sum = 0;
+    for (int c = 0; c < columns.size(); ++c) {
+      sum += huberTerm(change[c], temporal_term.huber, &weight);
+      if (!equations) continue;
+      (*equations->temporal_weight)[frame_b][c] = weight;
+      change[c] *= weight;  // now rho'(change) / 2
+    }
+    cost += 0.5 * lambda * sum;
     if (!equations) return;
     if (frame_a >= 0) (*equations->gradient)[frame_a] -= lambda * change;
     (*equations->gradient)[frame_b] += lambda * change;
@@ -198,7 +228,9 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   return cost;
 }
 
-// The window's Gauss-Newton system in scratch.system, variables held at a bound removed.
+// The window's Gauss-Newton system in scratch.system, variables held at a bound removed. The
+// temporal terms enter with their IRLS weights: a Huber term's curvature w lambda lies below its
+// quadratic bound's, which keeps every step a descent direction.
 void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& scratch, const QposTrajectory& qpos,
                        int frames, bool has_previous) {
   const int n = columns.size();
@@ -212,13 +244,14 @@ void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& sc
     const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
     Eigen::MatrixXd& a = system.diagonal[f];
     a = scratch.hessian[f];
-    const double links = (f > 0 || has_previous ? 1 : 0) + (f + 1 < frames ? 1 : 0);
     // A ridge far below any curvature that matters keeps a window that is extended throughout
     // (no frame pins the twist) solvable.
-    a.diagonal().array() += lambda * links + 1e-12;
+    a.diagonal().array() += 1e-12;
+    if (f > 0 || has_previous) a.diagonal() += lambda * scratch.temporal_weight[f];
+    if (f + 1 < frames) a.diagonal() += lambda * scratch.temporal_weight[f + 1];
     system.rhs[f] = -scratch.gradient[f];
     for (int c = 0; c < n; ++c) {
-      system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda : 0.0;
+      system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda * scratch.temporal_weight[f + 1][c] : 0.0;
       if (!fixed[c]) continue;
       a.row(c).setZero();
       a.col(c).setZero();
@@ -233,10 +266,11 @@ void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& sc
 // any damping larger than that would freeze the twist instead of carrying it over from the bent
 // frames; the temporal term keeps the system positive definite wherever a frame is bent.
 int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
-                double lambda, FastScratch& scratch, QposTrajectory& qpos, int frames, const double* previous) {
-  const WindowEquations current{&scratch.hessian, &scratch.gradient};
-  const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient};
-  double cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, &current);
+                const Temporal& temporal, FastScratch& scratch, QposTrajectory& qpos, int frames, const double* previous) {
+  const WindowEquations current{&scratch.hessian, &scratch.gradient, &scratch.temporal_weight};
+  const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient, &scratch.trial_temporal_weight};
+  const double lambda = temporal.lambda;
+  double cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
   int iterations = 0;
   BlockTridiagonal& system = scratch.system;
   while (iterations < options.max_iterations) {
@@ -259,7 +293,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
       // The full step is usually taken: assemble its normal equations while its kinematics are
       // at hand rather than running them again after the step is accepted.
       have_equations = t == 1.0 && !last;
-      const double trial_cost = evaluateWindow(model, ws, columns, options, lambda, scratch, scratch.trial, frames,
+      const double trial_cost = evaluateWindow(model, ws, columns, options, temporal, scratch, scratch.trial, frames,
                                                previous, have_equations ? &trial : nullptr);
       if (trial_cost < cost) {
         decrease = cost - trial_cost;
@@ -275,9 +309,10 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
       for (int f = 0; f < frames; ++f) {
         scratch.hessian[f].swap(scratch.trial_hessian[f]);
         scratch.gradient[f].swap(scratch.trial_gradient[f]);
+        scratch.temporal_weight[f].swap(scratch.trial_temporal_weight[f]);
       }
     } else {
-      cost = evaluateWindow(model, ws, columns, options, lambda, scratch, qpos, frames, previous, &current);
+      cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
     }
   }
   return iterations;
@@ -286,8 +321,9 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
 }  // namespace
 
 void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, double lambda,
+                        const FitColumns& columns, const FastFitOptions& options, double lambda, double huber,
                         FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
+  const Temporal temporal{lambda, huber};
   const int total = static_cast<int>(qpos->rows());
   const int window = std::min<int>(options.window, static_cast<int>(scratch.targets.size()));
   const int lookahead = std::min(options.lookahead, window - 1);
@@ -299,7 +335,7 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
     const int keep = end == total ? frames : std::max(1, frames - lookahead);
     for (int k = 0; k < frames; ++k) observedTargets(model, keypoints, start + k, &scratch.targets[k]);
     block = qpos->middleRows(start, frames);
-    const int used = solveWindow(model, ws, columns, options, lambda, scratch, block, frames,
+    const int used = solveWindow(model, ws, columns, options, temporal, scratch, block, frames,
                                  start > 0 ? previous.data() : nullptr);
     // The frames past keep are solved again by the next window: start it from this window's
     // solution for them, which is already close, rather than from the frame-by-frame result.
@@ -310,7 +346,7 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
   }
 }
 
-double autoLambda(const Model& model, const KeypointSequence& keypoints) {
+MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints) {
   std::vector<double> steps, wiggles;
   const int frames = keypoints.frames;
   Eigen::Vector3d d[5];
@@ -330,23 +366,37 @@ double autoLambda(const Model& model, const KeypointSequence& keypoints) {
       wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
     }
   }
-  if (steps.size() < 3) return 1e-3;
+  MotionStatistics stats;
+  stats.samples = steps.size();
+  if (steps.empty()) return stats;
   auto median = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  const double step = median(steps);
+  stats.step = median(steps);
   // Fourth differences: white noise has sqrt(70) times its deviation there, while smooth motion
   // of angular frequency w per frame shrinks by w^4, so real motion barely leaks into the
   // estimate. The norm of a 2-D Gaussian (a direction's noise lies in its tangent plane) has
   // median 1.177 sigma.
-  const double noise = median(wiggles) / (1.177 * std::sqrt(70.0));
+  stats.noise = median(wiggles) / (1.177 * std::sqrt(70.0));
+  return stats;
+}
+
+double autoLambda(const Model& model, const KeypointSequence& keypoints) {
+  const MotionStatistics stats = measureMotion(model, keypoints);
+  if (stats.samples < 3) return 1e-3;
   const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
-  if (!(step > 1e-12)) return 10.0;  // no motion at all: hold still
+  if (!(stats.step > 1e-12)) return 10.0;  // no motion at all: hold still
   // The floor matters more than the estimate on clean data: a limb that is straight in the truth
   // is fitted very slightly bent, and that spurious bend must not decide its twist, which the
   // temporal term should carry over from the bent frames. 3e-3 did best on the paper's protocol.
-  return std::clamp(link_weight * noise * noise / (step * step), 3e-3, 10.0);
+  return std::clamp(link_weight * stats.noise * stats.noise / (stats.step * stats.step), 3e-3, 10.0);
+}
+
+double autoTemporalHuber(const Model& model, const KeypointSequence& keypoints) {
+  const MotionStatistics stats = measureMotion(model, keypoints);
+  if (stats.samples < 3) return 0.0;  // too short to tell a jump from motion: quadratic
+  return std::max(4 * stats.step + 3 * stats.noise, 0.02);
 }
 
 }  // namespace kinefit

@@ -23,6 +23,12 @@ namespace kinefit {
 struct FastFitOptions {
   ResidualOptions residual;
   double lambda = -1;        // temporal weight (per squared radian of change); < 0: autoLambda
+  // Change of one variable between neighbouring frames [rad] beyond which the temporal term
+  // grows linearly instead of quadratically (Huber): a knee snapping straight in one frame then
+  // costs in proportion to the jump, and is not spread over its neighbours, while smooth motion
+  // stays in the quadratic part that interpolates an unseen twist. < 0: autoTemporalHuber;
+  // 0: quadratic everywhere.
+  double temporal_huber = -1;
   int window = 64;           // frames solved jointly
   int lookahead = 24;        // frames a window solves past the ones it keeps
   int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
@@ -55,6 +61,9 @@ struct FastScratch {
   std::vector<Eigen::MatrixXd> trial_hessian;   // the same at a window's trial point
   std::vector<Eigen::VectorXd> trial_gradient;
   std::vector<double> data_cost;
+  // Per window frame f: IRLS weight of each variable's temporal term between frames f-1 and f
+  // (frame 0: the fixed frame before the window), at the current and at the trial point.
+  std::vector<Eigen::VectorXd> temporal_weight, trial_temporal_weight;
   std::vector<FrameTargets> targets;
   QposTrajectory trial;
   Eigen::VectorXd step, change, qpos;
@@ -86,8 +95,18 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
 // Refines rows of *qpos (a frame-by-frame result) with the temporal term, window by window;
 // iterations[f] receives the iterations of the window that committed frame f.
 void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, double lambda,
+                        const FitColumns& columns, const FastFitOptions& options, double lambda, double huber,
                         FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
+
+// What autoLambda and autoTemporalHuber read from the keypoints: the median change of an
+// observed local link direction per frame (central difference) and the noise of one direction
+// from its fourth differences [rad]; samples = how many 5-frame stretches had the link.
+struct MotionStatistics {
+  double step = 0;
+  double noise = 0;
+  size_t samples = 0;
+};
+MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
 
 // The temporal weight from the data (see the README, "Automatic temporal weight"): a MAP
 // reading of the least-squares problem, lambda = c * s_noise^2 / s_step^2, where s_step is the
@@ -96,5 +115,12 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
 // direction estimated from its fourth differences (white noise has 70 times its variance there,
 // smooth motion almost nothing), and c the mean weight of one link; clamped to [3e-3, 10].
 double autoLambda(const Model& model, const KeypointSequence& keypoints);
+
+// The Huber threshold of the temporal term (FastFitOptions::temporal_huber) from the data: four
+// times the median link step plus three times the noise, at least 0.02 rad. Joints move
+// about as fast as the link directions they turn, so ordinary motion, noise included, stays
+// quadratic, and a change several times the typical one (a limb snapping straight, a
+// phase change) counts linearly.
+double autoTemporalHuber(const Model& model, const KeypointSequence& keypoints);
 
 }  // namespace kinefit

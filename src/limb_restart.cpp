@@ -81,33 +81,44 @@ bool restartLimb(const Model& model, Workspace& ws, const FrameTargets& targets,
   return true;
 }
 
-LimbWatch::LimbWatch(const Model& model) : limbs(findLimbs(model)), previous(limbs.size(), -1.0) {}
+LimbWatch::LimbWatch(const Model& model) : limbs(findLimbs(model)), previous(limbs.size(), -1.0) {
+  for (const ScalarJoint& sj : model.scalar_joints) {
+    if (isBendJoint(model, sj)) bend_qpos.push_back(sj.qpos);
+  }
+}
 
-namespace {
-
-// Solves frames first..f-1 again, backwards, each from the frame after it (recoverStuckLimbs).
 void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
-                      const FastFitOptions& options, FastScratch& scratch, int f, int first, QposTrajectory* qpos) {
+                      const FastFitOptions& options, FastScratch& scratch, const LimbWatch& watch, int f, int first,
+                      bool stop_when_agreeing, QposTrajectory* qpos) {
   FrameTargets targets;
   Eigen::VectorXd solved, old;
   for (int g = f - 1; g >= first; --g) {
     observedTargets(model, keypoints, g, &targets);
-    if (targets.empty()) break;
+    if (targets.empty()) {
+      if (stop_when_agreeing) break;
+      continue;
+    }
     old = qpos->row(g).transpose();
+    // Start from the next frame with this frame's own bend: the keypoints see the bend, so it
+    // was right, and from there the solve has nothing to change. Started with the next frame's
+    // bend instead, straightening an elbow would swing the shoulder round by a radian and more
+    // (nothing but a pull of 3e-6 prefers one twist of an extended arm over another).
     solved = qpos->row(g + 1).transpose();
+    for (int address : watch.bend_qpos) solved[address] = old[address];
     const double old_cost = frameDataCost(model, ws, targets, columns, options, scratch, old.data());
     const double new_cost = solveFrameFast(model, ws, targets, columns, options, scratch, &solved).data_cost;
     // An extended limb's twist costs nothing either way; "as well" allows for where the two
     // solves stopped (0.4% apart on the paper's protocol), not for a worse basin.
-    if (!(new_cost <= old_cost * 1.05 + 1e-10)) break;
+    if (!(new_cost <= old_cost * 1.05 + 1e-10)) {
+      if (stop_when_agreeing) break;
+      continue;
+    }
     qpos->row(g) = solved.transpose();
     double change = 0;
     for (const ScalarJoint& sj : model.scalar_joints) change = std::max(change, std::abs(solved[sj.qpos] - old[sj.qpos]));
-    if (change < 1e-4) break;  // the two passes agree from here on
+    if (stop_when_agreeing && change < 1e-4) break;  // the two passes agree from here on
   }
 }
-
-}  // namespace
 
 int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                       const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
@@ -131,7 +142,7 @@ int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence&
   for (size_t l = 0; l < watch->limbs.size(); ++l) watch->previous[l] = limbLinkAngle(ws, model, targets, watch->limbs[l]);
   if (restarted == 0) return 0;
   qpos->row(f) = pose.transpose();
-  resolveBackwards(model, ws, keypoints, columns, options, scratch, f, first, qpos);
+  resolveBackwards(model, ws, keypoints, columns, options, scratch, *watch, f, first, true, qpos);
   return restarted;
 }
 

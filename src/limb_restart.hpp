@@ -54,6 +54,7 @@ struct LimbWatch {
   explicit LimbWatch(const Model& model);
   std::vector<Limb> limbs;
   std::vector<double> previous;
+  std::vector<int> bend_qpos;  // qpos addresses of the bend joints (isBendJoint)
 };
 
 // Called after frame f of a frame-by-frame pass has been solved into qpos->row(f), with targets
@@ -65,5 +66,16 @@ struct LimbWatch {
 int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                       const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
                       const FrameTargets& targets, int f, int first, LimbWatch* watch, QposTrajectory* qpos);
+
+// Solves frames f-1 down to first again, each from the frame after it (with its own bend
+// joints), and keeps a new solution
+// where it fits the frame as well as the old one (within 5%: where two solves of the same
+// minimum stop, not another basin). What the keypoints leave open in a frame (an extended
+// limb's twist) then comes from the frame after it rather than the one before. With
+// stop_when_agreeing the pass ends at the first frame it does not improve or barely changes
+// (recoverStuckLimbs); without, it runs through (a whole backward pass).
+void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
+                      const FastFitOptions& options, FastScratch& scratch, const LimbWatch& watch, int f, int first,
+                      bool stop_when_agreeing, QposTrajectory* qpos);
 
 }  // namespace kinefit

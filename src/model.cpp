@@ -1,6 +1,8 @@
 #include "model.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -131,6 +133,39 @@ void findRootJoint(const mjModel* m, const std::string& mjcf_path, Model& model)
   }
 }
 
+// The bend joints (synthetic.hpp, isBendJoint), from the rest pose's geometry. Once per model:
+// an mjData costs megabytes to clear, and the fits ask for every joint of every sequence.
+void markBendJoints(Model* model) {
+  const mjModel* m = model->mj.get();
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  using V = Eigen::Map<const Eigen::Vector3d>;
+  for (ScalarJoint& joint : model->scalar_joints) {
+    joint.bend = false;
+    if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper) || !(joint.upper > joint.lower)) continue;
+    if (joint.lower > 0 || joint.upper < 0) continue;  // zero outside the range: never straight
+    const double width = joint.upper - joint.lower;
+    if (-joint.lower > 0.1 * width && joint.upper > 0.1 * width) continue;
+    if (m->jnt_type[joint.joint] != mjJNT_HINGE) continue;
+    const int body = m->jnt_bodyid[joint.joint];
+    int child = -1;
+    for (int b = body + 1; b < m->nbody && child < 0; ++b) {
+      if (m->body_parentid[b] == body) child = b;
+    }
+    if (child < 0) continue;
+    const Eigen::Vector3d a = V(d->xpos + 3 * m->body_parentid[body]);
+    const Eigen::Vector3d p = V(d->xpos + 3 * body);
+    const Eigen::Vector3d c = V(d->xpos + 3 * child);
+    const Eigen::Vector3d axis = V(d->xaxis + 3 * joint.joint);
+    const Eigen::Vector3d upper = p - a, lower = c - p;
+    if (upper.norm() < 1e-6 || lower.norm() < 1e-6) continue;
+    const bool collinear = upper.normalized().dot(lower.normalized()) > std::cos(10 * M_PI / 180);
+    const bool perpendicular = std::abs(axis.normalized().dot((c - a).normalized())) < std::sin(10 * M_PI / 180);
+    joint.bend = collinear && perpendicular;
+  }
+  mj_deleteData(d);
+}
+
 }  // namespace
 
 std::vector<std::string> Model::qposNames() const {
@@ -165,6 +200,7 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   const mjModel* m = model->mj.get();
   model->name = m->names ? std::string(m->names) : std::string();
   findRootJoint(m, mjcf_path, *model);
+  markBendJoints(model.get());
 
   model->layout = layout;
   model->mapping = chooseMapping(m, model->name, mjcf_path, layout);

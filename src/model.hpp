@@ -27,6 +27,7 @@ struct ScalarJoint {
   int qpos = 0;   // address in qpos
   int dof = 0;    // address in qvel / Jacobian columns
   double lower = 0, upper = 0;  // range (rad or m); +-inf when the joint is not limited
+  bool bend = false;  // straightens a limb at zero (a knee, an elbow): see isBendJoint
 };
 
 struct Model {

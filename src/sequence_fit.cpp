@@ -234,9 +234,16 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
   }
   progress.finish();
   if (options.algorithm == Algorithm::FastSequence && static_cast<int>(fit->empty_frames.size()) < keypoints.frames) {
+    // A backward pass: twist the opening frames could not see comes from the first frames that
+    // show it, before the windows refine (SPEC.md, boundary case 2).
+    resolveBackwards(model, ws, keypoints, columns, options.fast, scratch, watch, keypoints.frames - 1, 0, false,
+                     &fit->qpos);
     fit->lambda = options.fast.lambda >= 0 ? options.fast.lambda : autoLambda(model, keypoints);
     Progress refine("fit sequence", keypoints.frames, options.quiet, log);
-    refineSequenceFast(model, ws, keypoints, columns, options.fast, fit->lambda, scratch, &fit->qpos, &iterations);
+    fit->temporal_huber =
+        options.fast.temporal_huber >= 0 ? options.fast.temporal_huber : autoTemporalHuber(model, keypoints);
+    refineSequenceFast(model, ws, keypoints, columns, options.fast, fit->lambda, fit->temporal_huber, scratch,
+                       &fit->qpos, &iterations);
     refine.finish();
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
   }

@@ -52,6 +52,7 @@ struct SequenceFit {
   std::vector<int> empty_frames;    // frames with no link to fit: they keep the previous pose
   double scale = 1;                 // the root-translation scale used
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
+  double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
   double seconds = 0;               // wall time of the fit
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
 };

@@ -19,33 +19,7 @@ void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos,
   }
 }
 
-bool isBendJoint(const Model& model, const ScalarJoint& joint) {
-  if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper) || !(joint.upper > joint.lower)) return false;
-  if (joint.lower > 0 || joint.upper < 0) return false;  // zero outside the range: never straight
-  const double width = joint.upper - joint.lower;
-  if (-joint.lower > 0.1 * width && joint.upper > 0.1 * width) return false;
-  const mjModel* m = model.mj.get();
-  if (m->jnt_type[joint.joint] != mjJNT_HINGE) return false;
-  const int body = m->jnt_bodyid[joint.joint];
-  int child = -1;
-  for (int b = body + 1; b < m->nbody && child < 0; ++b) {
-    if (m->body_parentid[b] == body) child = b;
-  }
-  if (child < 0) return false;
-  mjData* d = mj_makeData(m);
-  mj_kinematics(m, d);
-  using V = Eigen::Map<const Eigen::Vector3d>;
-  const Eigen::Vector3d a = V(d->xpos + 3 * m->body_parentid[body]);
-  const Eigen::Vector3d p = V(d->xpos + 3 * body);
-  const Eigen::Vector3d c = V(d->xpos + 3 * child);
-  const Eigen::Vector3d axis = V(d->xaxis + 3 * joint.joint);
-  mj_deleteData(d);
-  const Eigen::Vector3d upper = p - a, lower = c - p;
-  if (upper.norm() < 1e-6 || lower.norm() < 1e-6) return false;
-  const bool collinear = upper.normalized().dot(lower.normalized()) > std::cos(10 * M_PI / 180);
-  const bool perpendicular = std::abs(axis.normalized().dot((c - a).normalized())) < std::sin(10 * M_PI / 180);
-  return collinear && perpendicular;
-}
+bool isBendJoint(const Model& /*model*/, const ScalarJoint& joint) { return joint.bend; }
 
 namespace {
 

@@ -36,7 +36,8 @@ struct SyntheticMotion {
 // joint and the next joint down the chain are collinear and the hinge axis is perpendicular to
 // that line, and zero lies within 10% of the range from one end (knee -5..135 deg; not hip
 // flexion -30..120, not the shoulder, whose upper arm is not in line with the clavicle). At zero
-// the limb is extended and its twist is invisible.
+// the limb is extended and its twist is invisible. Decided once when the model is loaded
+// (ScalarJoint::bend).
 bool isBendJoint(const Model& model, const ScalarJoint& joint);
 
 // Which scalar joints the layout's link vectors can see: moving the joint changes at least one

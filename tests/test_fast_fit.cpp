@@ -20,9 +20,11 @@ class FastFitTest : public test::MujocoFixture {
   std::shared_ptr<const Model> load(const std::string& mjcf) {
     return loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
   }
-  SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm) {
+  SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm,
+                  double temporal_huber = -1) {
     SequenceFitOptions options;
     parseAlgorithm(algorithm, &options);
+    options.fast.temporal_huber = temporal_huber;
     options.quiet = true;
     std::ostringstream log;
     return fitSequence(model, keypoints, options, log);
@@ -68,8 +70,56 @@ TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
         scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "frame").qpos), truth, bodies, extended).mpjas;
     const double sequence =
         scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence").qpos), truth, bodies, extended).mpjas;
-    EXPECT_LT(sequence, 0.5 * frame_by_frame) << "frame " << frame_by_frame << " sequence " << sequence;
+    // The backward pass hands the first bent frame's twist to the extended frames before it;
+    // what remains is the twist's own motion over those three frames.
+    EXPECT_LT(sequence, 0.1 * frame_by_frame) << "frame " << frame_by_frame << " sequence " << sequence;
   }
+}
+
+TEST_F(FastFitTest, HuberTemporalTermLeavesTheFramesBesideAJumpAlone) {
+  // Boundary case 2 at speed b: the knees and elbows jump from straight to bent between frames 3
+  // and 4. A quadratic temporal term spreads the jump over its neighbours, so the first bent
+  // frame comes out half bent; the Huber term counts it linearly and keeps that frame exact.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
+    if (s.boundary_case != 2 || s.speed != 'b') continue;
+    const RotationTrajectory truth = bodyRotations(*model, s.motion.qpos);
+    const auto bodies = rotatingBodies(*model);
+    const std::vector<int> first_bent{3};
+    const double quadratic =
+        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence", 0).qpos), truth, bodies, first_bent)
+            .mpjas;
+    const double huber =
+        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence").qpos), truth, bodies, first_bent)
+            .mpjas;
+    EXPECT_LT(huber, 0.2 * quadratic) << "quadratic " << quadratic << " huber " << huber;
+    EXPECT_LT(huber, 0.01);  // all 14 bodies, the unseen spine and clavicles included
+  }
+}
+
+TEST_F(FastFitTest, HuberThresholdFollowsTheMotionAndTheNoise) {
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 60;
+  SyntheticMotion slow = synthesizeMotion(*model, synth);
+  synth.max_step *= 4;
+  const SyntheticMotion fast = synthesizeMotion(*model, synth);
+  const double slow_threshold = autoTemporalHuber(*model, slow.keypoints);
+  const double fast_threshold = autoTemporalHuber(*model, fast.keypoints);
+  EXPECT_GE(slow_threshold, 0.02);
+  EXPECT_GT(fast_threshold, 2 * slow_threshold);
+  // It is four median steps plus three noise deviations.
+  const MotionStatistics stats = measureMotion(*model, fast.keypoints);
+  EXPECT_NEAR(fast_threshold, std::max(4 * stats.step + 3 * stats.noise, 0.02), 1e-15);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.02);
+  for (double& v : slow.keypoints.xyz) v += noise(rng);
+  EXPECT_GT(autoTemporalHuber(*model, slow.keypoints), 2 * slow_threshold);
+  // Too short to tell a jump from motion (no 5-frame stretch): quadratic.
+  synth.frames = 4;
+  EXPECT_EQ(autoTemporalHuber(*model, synthesizeMotion(*model, synth).keypoints), 0.0);
 }
 
 TEST_F(FastFitTest, AutomaticTemporalWeightGrowsWithKeypointNoise) {
