@@ -29,8 +29,8 @@ struct FastFitOptions {
   // stays in the quadratic part that interpolates an unseen twist. < 0: autoTemporalHuber;
   // 0: quadratic everywhere.
   double temporal_huber = -1;
-  int window = 64;           // frames solved jointly
-  int lookahead = 24;        // frames a window solves past the ones it keeps
+  int window = 96;           // frames solved jointly
+  int lookahead = 16;        // frames a window solves past the ones it keeps
   int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
   // The iterations end when the cost falls by less than tolerance * cost + cost_tolerance, or
   // no variable moves by step_tolerance [rad]. On exact data the cost falls towards rounding

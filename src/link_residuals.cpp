@@ -18,7 +18,7 @@ FitColumns fitColumns(const Model& model) {
     columns.lower.push_back(-inf);
     columns.upper.push_back(inf);
   }
-  for (int j : observableJoints(model)) {
+  for (int j : model.observable_joints) {
     const ScalarJoint& sj = model.scalar_joints[j];
     columns.dofs.push_back(sj.dof);
     columns.qpos.push_back(sj.qpos);

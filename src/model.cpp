@@ -9,6 +9,7 @@
 
 #include "error.hpp"
 #include "paths.hpp"
+#include "synthetic.hpp"
 
 namespace kinefit {
 
@@ -224,6 +225,7 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   }
   model->root_keypoint = layout.keypointIndex(mapping.root_keypoint);
   model->root_site = model->keypoint_site[model->root_keypoint];
+  model->observable_joints = observableJoints(*model);
   return model;
 }
 

@@ -51,6 +51,9 @@ struct Model {
   int root_qpos = 0;
   int root_dof = 0;
   std::vector<ScalarJoint> scalar_joints;  // every hinge and slide, in MuJoCo's joint order
+  // Indices into scalar_joints of the joints the layout's links can see (observableJoints in
+  // synthetic.hpp), found once at load: each search clears a fresh mjData (12 MB here).
+  std::vector<int> observable_joints;
 
   // Fit variables: 3 root rotation components (a rotation vector applied in the root body frame
   // to the starting orientation), then one per scalar joint (its qpos value).

@@ -19,9 +19,15 @@
 namespace kinefit {
 
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints) {
+  Workspace ws(model);
+  return estimateKeypointScale(model, ws, keypoints);
+}
+
+double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints) {
   const mjModel* m = model.mj.get();
-  mjData* d = mj_makeData(m);
-  mj_kinematics(m, d);
+  ws.qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  updateSitePositions(model, ws);
+  const mjData* d = ws.data.get();
   double model_sum = 0, keypoint_sum = 0;
   std::vector<double> lengths;
   for (const SiteLink& link : model.local_links) {
@@ -44,7 +50,6 @@ double estimateKeypointScale(const Model& model, const KeypointSequence& keypoin
     const Eigen::Map<const Eigen::Vector3d> b(d->site_xpos + 3 * link.site_to);
     model_sum += (b - a).norm();
   }
-  mj_deleteData(d);
   return keypoint_sum > 0 ? model_sum / keypoint_sum : 1.0;
 }
 
@@ -314,10 +319,10 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   SequenceFit fit;
   fit.qpos.resize(keypoints.frames, m->nq);
   fit.frames.resize(keypoints.frames);
-  fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, keypoints);
   const auto started = std::chrono::steady_clock::now();
-
   Workspace ws(model);
+  fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, ws, keypoints);
+
   if (options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence) {
     fitFast(model, keypoints, options, ws, &fit, log);
   } else {

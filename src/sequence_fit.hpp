@@ -62,6 +62,8 @@ struct SequenceFit {
 // the local links whose model sites are their keypoints' own sites.
 // Returns 1 when no link has data.
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
+// The same with the kinematics run in ws (one mjData less to clear).
+double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints);
 
 // Parses "frame", "sequence", "1a", "1b" or "2_M" into options->algorithm and patch_frames;
 // throws kinefit::Error.

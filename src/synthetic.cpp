@@ -79,7 +79,7 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   SyntheticMotion motion;
-  motion.moving_joints = observableJoints(model);
+  motion.moving_joints = model.observable_joints;
   const int frames = options.frames;
   const double dt = 1.0 / options.fps;
 
