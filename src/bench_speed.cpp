@@ -46,9 +46,13 @@ void batchSize(const std::string& algorithm, double scale, int* sequences, int* 
   parseSpeedAlgorithm(algorithm, &options);
   int base = 50;
   *sequences = 4;
+  // The fast modes get eight sequences each long enough (a second or two per run) that a
+  // sequence's fixed costs (the first frame's several starts, the set-up) and the uneven ends of
+  // the threads' shares do not decide the threads' speed-up: with 4 x 500 frames (0.2 s) frame
+  // mode gained only 1.07x on two threads, with 8 x 2000 it gains 1.8x.
   switch (options.algorithm) {
-    case Algorithm::FastFrames: base = 500; break;
-    case Algorithm::FastSequence: base = 250; break;
+    case Algorithm::FastFrames: base = 2000, *sequences = 8; break;
+    case Algorithm::FastSequence: base = 500, *sequences = 8; break;
     case Algorithm::Patches: base = 10, *sequences = 2; break;
     default: base = 50; break;
   }

@@ -101,7 +101,7 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   const std::string md = speedBenchMarkdown(command, result);
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
                            "## kinefit validate on 20 frames", "wall clock", "cores (std::thread::hardware_concurrency)",
-                           "| kinefit_humanoid | frame | 4 x 10 |", "| kinepose_imvip22 | frame |"}) {
+                           "| kinefit_humanoid | frame | 8 x 40 |", "| kinepose_imvip22 | frame |"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
   EXPECT_EQ(err.str(), "");
