@@ -22,7 +22,8 @@ struct BenchCommand {
   std::string protocol = "kinepose";                          // the only protocol so far
   std::string model = "mjcf/kinepose_imvip22.xml";
   std::string layout = "h36m17";
-  std::vector<std::string> algorithms = {"1a", "1b", "2_3", "2_5"};  // parseAlgorithm names
+  // parseAlgorithm names; the protocol suite runs the paper's algorithms beside kinefit's modes.
+  std::vector<std::string> algorithms = {"1a", "1b", "2_3", "2_5", "frame", "sequence"};
   uint64_t seed = 1;                                          // ProtocolOptions::seed
   int sequences_per_speed = 4;                                // bent/extbent pairs per speed (paper: 4)
   double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)

@@ -79,6 +79,10 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
       {"root_scale", fit.scale},
       {"limb_restarts", fit.limb_restarts},
+      // The temporal term the fit used (2_M: --lambda per turn; sequence: autoLambda per
+      // squared radian and autoTemporalHuber), 0 when there was none.
+      {"temporal_lambda", fit.lambda},
+      {"temporal_huber_rad", fit.temporal_huber},
   };
   nlohmann::json report = {{"kinefit_version", KINEFIT_VERSION},
           {"input", keypoints.source},

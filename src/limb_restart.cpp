@@ -132,10 +132,8 @@ int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence&
     const Limb& limb = watch->limbs[l];
     const double angle = limbLinkAngle(ws, model, targets, limb);
     const double previous = watch->previous[l];
-    if (previous >= 0 && angle > kStuckLimbAngle && angle > kStuckLimbGrowth * previous &&
-        restartLimb(model, ws, targets, columns, options, scratch, limb, 1000003ULL * f + l, &pose)) {
-      ++restarted;
-    }
+    if (previous < 0 || angle <= kStuckLimbAngle || angle <= kStuckLimbGrowth * previous) continue;
+    if (restartLimb(model, ws, targets, columns, options, scratch, limb, 1000003ULL * f + l, &pose)) ++restarted;
     ws.qpos = pose;
     updateSitePositions(model, ws);  // restartLimb leaves ws at its last trial
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cstdlib>
 #include <functional>
 #include <cmath>
 #include <limits>

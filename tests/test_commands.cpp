@@ -93,6 +93,12 @@ TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
   const auto json = nlohmann::json::parse(std::ifstream(dir + "/fit/fit.json"));
   EXPECT_EQ(json["totals"]["empty_frames"], nlohmann::json::array({2}));
   EXPECT_EQ(json["frames"][2]["status"], "empty");
+  // The default sequence fit reports the temporal term it used: this input is too short for
+  // autoLambda and autoTemporalHuber to measure the motion (no 5-frame stretch with every
+  // link), so the fallbacks: lambda 1e-3 and a quadratic term.
+  EXPECT_EQ(json["totals"]["temporal_lambda"].get<double>(), 1e-3);
+  EXPECT_EQ(json["totals"]["temporal_huber_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["limb_restarts"], 0);
 }
 
 TEST(CommandsTest, MissingInputFileIsNamed) {
