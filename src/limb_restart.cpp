@@ -128,16 +128,22 @@ int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence&
   ws.qpos = pose;
   updateSitePositions(model, ws);
   int restarted = 0;
+  bool tried = false;
   for (size_t l = 0; l < watch->limbs.size(); ++l) {
     const Limb& limb = watch->limbs[l];
     const double angle = limbLinkAngle(ws, model, targets, limb);
     const double previous = watch->previous[l];
+    watch->previous[l] = angle;
     if (previous < 0 || angle <= kStuckLimbAngle || angle <= kStuckLimbGrowth * previous) continue;
     if (restartLimb(model, ws, targets, columns, options, scratch, limb, 1000003ULL * f + l, &pose)) ++restarted;
+    tried = true;
     ws.qpos = pose;
     updateSitePositions(model, ws);  // restartLimb leaves ws at its last trial
   }
-  for (size_t l = 0; l < watch->limbs.size(); ++l) watch->previous[l] = limbLinkAngle(ws, model, targets, watch->limbs[l]);
+  // A restart moves limbs already measured: measure them all again at the pose kept.
+  if (tried) {
+    for (size_t l = 0; l < watch->limbs.size(); ++l) watch->previous[l] = limbLinkAngle(ws, model, targets, watch->limbs[l]);
+  }
   if (restarted == 0) return 0;
   qpos->row(f) = pose.transpose();
   resolveBackwards(model, ws, keypoints, columns, options, scratch, *watch, f, first, true, qpos);

@@ -77,17 +77,17 @@ Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const Key
   // Only the limbs are drawn: the bodies from the parent of each bend joint (knee, elbow) down.
   // The trunk is decided by the root alignment, and drawing it would leave a random split of
   // the bend between pelvis and spine, which the keypoints cannot see.
-  std::vector<char> limb(m->nbody, 0);
-  for (const ScalarJoint& sj : model.scalar_joints) {
-    if (isBendJoint(model, sj)) limb[m->body_parentid[m->jnt_bodyid[sj.joint]]] = 1;
+  std::vector<char> in_limb(model.scalar_joints.size(), 0);
+  for (const Limb& limb : findLimbs(model)) {
+    for (int j : limb.joints) in_limb[j] = 1;
   }
-  for (int b = 1; b < m->nbody; ++b) limb[b] = limb[b] || limb[m->body_parentid[b]];  // parents come first
   std::mt19937_64 rng(20221);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < 6; ++k) {
     Eigen::VectorXd q = starts.front();
-    for (const ScalarJoint& sj : model.scalar_joints) {
-      if (!limb[m->jnt_bodyid[sj.joint]] || !std::isfinite(sj.lower) || !std::isfinite(sj.upper)) continue;
+    for (size_t j = 0; j < model.scalar_joints.size(); ++j) {
+      const ScalarJoint& sj = model.scalar_joints[j];
+      if (!in_limb[j] || !std::isfinite(sj.lower) || !std::isfinite(sj.upper)) continue;
       const double mid = 0.5 * (sj.lower + sj.upper), half = 0.5 * (sj.upper - sj.lower);
       q[sj.qpos] = mid + 0.6 * half * (2 * unit(rng) - 1);
     }
