@@ -88,28 +88,40 @@ void subtractGramLower(const Eigen::MatrixXd& x, Eigen::MatrixXd* s) {
 
 }  // namespace
 
-bool BlockTridiagonal::solve(int frames) {
-  // Forward elimination: S_f = A_f - C S_{f-1}^-1 C, y_f = b_f - C S_{f-1}^-1 y_{f-1} with C the
-  // diagonal coupling of frames f-1 and f. With S_{f-1} = L L^T, C S^-1 C = X^T X for the lower
-  // triangular X = L^-1 C: one forward substitution instead of an inverse. Each S_f is
-  // factorised in place.
+bool BlockTridiagonal::factor(int frames) {
+  // Forward elimination: S_f = A_f - C S_{f-1}^-1 C with C the diagonal coupling of frames f-1
+  // and f. With S_{f-1} = L L^T, C S^-1 C = X^T X for the lower triangular X = L^-1 C: one
+  // forward substitution instead of an inverse. Each S_f is factorised in place.
   for (int f = 0; f < frames; ++f) {
     if (f > 0) {
-      const Eigen::VectorXd& c = coupling[f - 1];
-      solveLowerDiagonal(diagonal[f - 1], c, &scaled_);
+      solveLowerDiagonal(diagonal[f - 1], coupling[f - 1], &scaled_);
       subtractGramLower(scaled_, &diagonal[f]);
-      temp_ = rhs[f - 1];
-      choleskySolveInPlace(diagonal[f - 1], &temp_);
-      rhs[f] -= c.cwiseProduct(temp_);
     }
     if (!choleskyInPlace(&diagonal[f])) return false;
   }
-  // Back substitution: x_f = S_f^-1 (y_f - C_f x_{f+1}).
-  for (int f = frames - 1; f >= 0; --f) {
-    solution[f] = rhs[f];
-    if (f < frames - 1) solution[f] -= coupling[f].cwiseProduct(solution[f + 1]);
-    choleskySolveInPlace(diagonal[f], &solution[f]);
+  return true;
+}
+
+void BlockTridiagonal::substitute(int frames, const std::vector<Eigen::VectorXd>& b,
+                                  std::vector<Eigen::VectorXd>* x) {
+  std::vector<Eigen::VectorXd>& y = *x;
+  // Forward: y_f = b_f - C S_{f-1}^-1 y_{f-1}; back: x_f = S_f^-1 (y_f - C_f x_{f+1}).
+  for (int f = 0; f < frames; ++f) {
+    y[f] = b[f];
+    if (f == 0) continue;
+    temp_ = y[f - 1];
+    choleskySolveInPlace(diagonal[f - 1], &temp_);
+    y[f] -= coupling[f - 1].cwiseProduct(temp_);
   }
+  for (int f = frames - 1; f >= 0; --f) {
+    if (f < frames - 1) y[f] -= coupling[f].cwiseProduct(y[f + 1]);
+    choleskySolveInPlace(diagonal[f], &y[f]);
+  }
+}
+
+bool BlockTridiagonal::solve(int frames) {
+  if (!factor(frames)) return false;
+  substitute(frames, rhs, &solution);
   return true;
 }
 

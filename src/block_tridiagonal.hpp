@@ -40,9 +40,13 @@ struct BlockTridiagonal {
   std::vector<Eigen::VectorXd> rhs;
   std::vector<Eigen::VectorXd> solution;
   // Solves for the first frames blocks; returns false when a pivot block is not positive
-  // definite. Overwrites rhs, and the lower triangle of each diagonal block with the Cholesky
-  // factor of its pivot (the upper triangles are left alone).
+  // definite. Overwrites the lower triangle of each diagonal block with the Cholesky factor of
+  // its pivot (the upper triangles are left alone).
   bool solve(int frames);
+  // The two halves of solve: factor once, then substitute for as many right-hand sides as
+  // needed (x may alias b).
+  bool factor(int frames);
+  void substitute(int frames, const std::vector<Eigen::VectorXd>& b, std::vector<Eigen::VectorXd>* x);
 
  private:
   Eigen::MatrixXd scaled_;  // L^-1 C of the previous pivot
