@@ -53,8 +53,7 @@ KeypointTree keypointTree(const Model& model) {
   KeypointTree tree;
   tree.parent.assign(count, -1);
   for (const SiteLink& link : model.local_links) {
-    const int k = link.keypoint_to;
-    if (k != model.root_keypoint && tree.parent[k] < 0 && link.keypoint_from != k) tree.parent[k] = link.keypoint_from;
+    if (link.bone) tree.parent[link.keypoint_to] = link.keypoint_from;
   }
   // Parents first: repeatedly take keypoints whose parent is already placed (or has none). A
   // cycle in a hand-written layout leaves its members out rather than looping.

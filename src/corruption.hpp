@@ -21,9 +21,8 @@ void addKeypointNoise(KeypointSequence& keypoints, double sigma, uint64_t seed);
 // probability share, independently per frame and keypoint. Returns how many were dropped.
 long dropKeypoints(KeypointSequence& keypoints, double share, uint64_t seed);
 
-// The keypoint tree the bone-length corruption walks: parent[k] = the keypoint_from of the first
-// local link (model.local_links) that ends at k, -1 for the root keypoint and for keypoints no
-// link reaches; order lists every keypoint with a parent after that parent.
+// The keypoint tree the bone-length corruption walks: parent[k] = the keypoint_from of the bone
+// (SiteLink::bone) that ends at k, -1 for the root keypoint and for keypoints no bone reaches; order lists every keypoint with a parent after that parent.
 struct KeypointTree {
   std::vector<int> parent;  // per keypoint
   std::vector<int> order;   // keypoints with a parent, parents first

@@ -18,10 +18,13 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       data_cost(window, 0.0),
       temporal_weight(window, Eigen::VectorXd::Ones(columns.size())),
       trial_temporal_weight(window, Eigen::VectorXd::Ones(columns.size())),
+      acceleration_weight(window, Eigen::VectorXd::Ones(columns.size())),
+      trial_acceleration_weight(window, Eigen::VectorXd::Ones(columns.size())),
       targets(window),
       trial(window, model.mj->nq),
       step(Eigen::VectorXd::Zero(columns.size())),
       change(Eigen::VectorXd::Zero(columns.size())),
+      earlier_change(Eigen::VectorXd::Zero(columns.size())),
       qpos(Eigen::VectorXd::Zero(model.mj->nq)),
       start(Eigen::VectorXd::Zero(model.mj->nq)),
       frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
@@ -172,12 +175,13 @@ struct WindowEquations {
   std::vector<Eigen::MatrixXd>* hessian;
   std::vector<Eigen::VectorXd>* gradient;
   std::vector<Eigen::VectorXd>* temporal_weight;
+  std::vector<Eigen::VectorXd>* acceleration_weight;
 };
 
-// The temporal term of a window: weight lambda and Huber threshold (0: quadratic).
-struct Temporal {
-  double lambda = 0;
-  double huber = 0;
+// The committed frames just before a window, which its temporal terms reach (null: none).
+struct FixedFrames {
+  const double* previous = nullptr;  // frame -1
+  const double* earlier = nullptr;   // frame -2
 };
 
 // Huber's rho of one change: d^2 up to the threshold h, 2 h |d| - h^2 beyond; *weight gets the
@@ -192,12 +196,14 @@ double huberTerm(double change, double threshold, double* weight) {
   return 2 * threshold * size - threshold * threshold;
 }
 
-// Cost of a window: data terms of every frame plus 0.5 lambda rho(change) of every variable
-// between neighbours and from the fixed frame before the window. With equations non-null, also
-// fills them.
+// Cost of a window: data terms of every frame, 0.5 lambda rho(change) of every variable between
+// neighbours and from the fixed frame before the window, and 0.5 mu rho(second difference) over
+// every three consecutive frames that reach at least one window frame. With equations non-null,
+// also fills them.
 double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
-                      const Temporal& temporal_term, FastScratch& scratch, const QposTrajectory& qpos, int frames,
-                      const double* previous, const WindowEquations* equations) {
+                      const TemporalTerms& temporal_term, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                      const FixedFrames& fixed_frames, const WindowEquations* equations) {
+  const double* previous = fixed_frames.previous;
   const double lambda = temporal_term.lambda;
   double cost = 0;
   for (int f = 0; f < frames; ++f) {
@@ -225,23 +231,50 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   };
   if (previous) temporal(previous, qpos.row(0).data(), -1, 0);
   for (int f = 0; f + 1 < frames; ++f) temporal(qpos.row(f).data(), qpos.row(f + 1).data(), f, f + 1);
+  if (temporal_term.acceleration <= 0) return cost;
+  // Second differences (x_{k-2} - 2 x_{k-1} + x_k), filed under their last frame k; frames
+  // before the window are fixed.
+  const double mu = temporal_term.acceleration;
+  auto row = [&](int k) -> const double* {
+    return k >= 0 ? qpos.row(k).data() : k == -1 ? fixed_frames.previous : fixed_frames.earlier;
+  };
+  Eigen::VectorXd& earlier = scratch.earlier_change;
+  for (int k = 0; k < frames; ++k) {
+    const double *a = row(k - 2), *b = row(k - 1), *c = row(k);
+    if (!a || !b) continue;
+    columnChange(model, columns, a, b, earlier.data());
+    columnChange(model, columns, b, c, change.data());
+    change -= earlier;
+    double weight = 1, sum = 0;
+    for (int j = 0; j < columns.size(); ++j) {
+      sum += huberTerm(change[j], temporal_term.acceleration_huber, &weight);
+      if (!equations) continue;
+      (*equations->acceleration_weight)[k][j] = weight;
+      change[j] *= weight;
+    }
+    cost += 0.5 * mu * sum;
+    if (!equations) continue;
+    (*equations->gradient)[k] += mu * change;
+    if (k >= 1) (*equations->gradient)[k - 1] -= 2 * mu * change;
+    if (k >= 2) (*equations->gradient)[k - 2] += mu * change;
+  }
   return cost;
 }
 
 // The window's Gauss-Newton system in scratch.system, variables held at a bound removed. The
 // temporal terms enter with their IRLS weights: a Huber term's curvature w lambda lies below its
 // quadratic bound's, which keeps every step a descent direction.
-void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& scratch, const QposTrajectory& qpos,
-                       int frames, bool has_previous) {
+void buildWindowSystem(const FitColumns& columns, const TemporalTerms& temporal, FastScratch& scratch,
+                       const QposTrajectory& qpos, int frames, const FixedFrames& fixed_frames) {
   const int n = columns.size();
-  BlockTridiagonal& system = scratch.system;
+  const double lambda = temporal.lambda;
+  const bool has_previous = fixed_frames.previous != nullptr;
+  BlockPentadiagonal& system = scratch.system;
   for (int f = 0; f < frames; ++f) {
     char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
     for (int c = 0; c < n; ++c) fixed[c] = heldAtBound(columns, qpos.row(f).data(), c, scratch.gradient[f][c]);
   }
   for (int f = 0; f < frames; ++f) {
-    const char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
-    const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
     Eigen::MatrixXd& a = system.diagonal[f];
     a = scratch.hessian[f];
     // A ridge far below any curvature that matters keeps a window that is extended throughout
@@ -250,9 +283,40 @@ void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& sc
     if (f > 0 || has_previous) a.diagonal() += lambda * scratch.temporal_weight[f];
     if (f + 1 < frames) a.diagonal() += lambda * scratch.temporal_weight[f + 1];
     system.rhs[f] = -scratch.gradient[f];
+    system.near[f].setZero();
+    system.far[f].setZero();
+    if (f + 1 < frames) system.near[f] = -lambda * scratch.temporal_weight[f + 1];
+  }
+  if (temporal.acceleration > 0) {
+    // v (x_i - 2 x_j + x_l)^2 / 2 for the frames (i, j, l) = (k-2, k-1, k) that lie in the window.
+    for (int k = 0; k < frames; ++k) {
+      if (k < 2 && !(k == 1 ? has_previous : fixed_frames.earlier != nullptr)) continue;
+      for (int c = 0; c < n; ++c) {
+        const double v = temporal.acceleration * scratch.acceleration_weight[k][c];
+        system.diagonal[k](c, c) += v;
+        if (k >= 1) {
+          system.diagonal[k - 1](c, c) += 4 * v;
+          system.near[k - 1][c] -= 2 * v;
+        }
+        if (k >= 2) {
+          system.diagonal[k - 2](c, c) += v;
+          system.near[k - 2][c] -= 2 * v;
+          system.far[k - 2][c] += v;
+        }
+      }
+    }
+  }
+  for (int f = 0; f < frames; ++f) {
+    const char* fixed = &scratch.fixed[static_cast<size_t>(f) * n];
+    const char* next = f + 1 < frames ? &scratch.fixed[static_cast<size_t>(f + 1) * n] : nullptr;
+    const char* after_next = f + 2 < frames ? &scratch.fixed[static_cast<size_t>(f + 2) * n] : nullptr;
+    Eigen::MatrixXd& a = system.diagonal[f];
     for (int c = 0; c < n; ++c) {
-      system.coupling[f][c] = (next && !fixed[c] && !next[c]) ? -lambda * scratch.temporal_weight[f + 1][c] : 0.0;
+      if (!next || next[c]) system.near[f][c] = 0;
+      if (!after_next || after_next[c]) system.far[f][c] = 0;
       if (!fixed[c]) continue;
+      system.near[f][c] = 0;
+      system.far[f][c] = 0;
       a.row(c).setZero();
       a.col(c).setZero();
       a(c, c) = 1;
@@ -266,17 +330,19 @@ void buildWindowSystem(const FitColumns& columns, double lambda, FastScratch& sc
 // any damping larger than that would freeze the twist instead of carrying it over from the bent
 // frames; the temporal term keeps the system positive definite wherever a frame is bent.
 int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
-                const Temporal& temporal, FastScratch& scratch, QposTrajectory& qpos, int frames, const double* previous) {
-  const WindowEquations current{&scratch.hessian, &scratch.gradient, &scratch.temporal_weight};
-  const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient, &scratch.trial_temporal_weight};
-  const double lambda = temporal.lambda;
+                const TemporalTerms& temporal, FastScratch& scratch, QposTrajectory& qpos, int frames,
+                const FixedFrames& previous) {
+  const WindowEquations current{&scratch.hessian, &scratch.gradient, &scratch.temporal_weight,
+                                &scratch.acceleration_weight};
+  const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient, &scratch.trial_temporal_weight,
+                              &scratch.trial_acceleration_weight};
   double cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
   int iterations = 0;
-  BlockTridiagonal& system = scratch.system;
+  BlockPentadiagonal& system = scratch.system;
   while (iterations < options.max_iterations) {
     ++iterations;
-    buildWindowSystem(columns, lambda, scratch, qpos, frames, previous != nullptr);
-    if (!system.solve(frames)) break;
+    buildWindowSystem(columns, temporal, scratch, qpos, frames, previous);
+    if (system.solve(frames, options.linear_iterations, options.linear_tolerance) < 0) break;
     double largest = 0;
     for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());
     if (largest < 1e-12) break;
@@ -310,6 +376,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
         scratch.hessian[f].swap(scratch.trial_hessian[f]);
         scratch.gradient[f].swap(scratch.trial_gradient[f]);
         scratch.temporal_weight[f].swap(scratch.trial_temporal_weight[f]);
+        scratch.acceleration_weight[f].swap(scratch.trial_acceleration_weight[f]);
       }
     } else {
       cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
@@ -318,16 +385,26 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
   return iterations;
 }
 
+// Some bend joint (a knee, an elbow) lies within straight of zero in some frame of qpos.
+bool anyLimbStraight(const Model& model, const QposTrajectory& qpos, int frames, double straight) {
+  for (const ScalarJoint& joint : model.scalar_joints) {
+    if (!joint.bend) continue;
+    for (int f = 0; f < frames; ++f) {
+      if (std::abs(qpos(f, joint.qpos)) < straight) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, double lambda, double huber,
+                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
                         FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
-  const Temporal temporal{lambda, huber};
   const int total = static_cast<int>(qpos->rows());
   const int window = std::min<int>(options.window, static_cast<int>(scratch.targets.size()));
   const int lookahead = std::min(options.lookahead, window - 1);
-  Eigen::VectorXd previous;
+  Eigen::VectorXd previous, earlier;
   QposTrajectory block;
   for (int start = 0; start < total;) {
     const int end = std::min(total, start + window);
@@ -335,68 +412,23 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
     const int keep = end == total ? frames : std::max(1, frames - lookahead);
     for (int k = 0; k < frames; ++k) observedTargets(model, keypoints, start + k, &scratch.targets[k]);
     block = qpos->middleRows(start, frames);
-    const int used = solveWindow(model, ws, columns, options, temporal, scratch, block, frames,
-                                 start > 0 ? previous.data() : nullptr);
+    FixedFrames fixed;
+    if (start > 0) fixed.previous = previous.data();
+    if (start > 1) fixed.earlier = earlier.data();
+    // Second differences only where a limb is straight: only there does a twist go unseen for
+    // frames on end. Elsewhere the first differences smooth as well, and the conjugate gradients
+    // would cost a third more time.
+    TemporalTerms window_terms = temporal;
+    if (!anyLimbStraight(model, block, frames, options.straight_bend)) window_terms.acceleration = 0;
+    const int used = solveWindow(model, ws, columns, options, window_terms, scratch, block, frames, fixed);
     // The frames past keep are solved again by the next window: start it from this window's
     // solution for them, which is already close, rather than from the frame-by-frame result.
     qpos->middleRows(start, frames) = block;
     for (int k = 0; k < keep; ++k) (*iterations)[start + k] = used;
     previous = qpos->row(start + keep - 1).transpose();
+    if (start + keep >= 2) earlier = qpos->row(start + keep - 2).transpose();
     start += keep;
   }
-}
-
-MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints) {
-  std::vector<double> steps, wiggles;
-  const int frames = keypoints.frames;
-  Eigen::Vector3d d[5];
-  for (const SiteLink& link : model.local_links) {
-    auto direction = [&](int f, Eigen::Vector3d* out) {
-      if (!keypoints.present(f, link.keypoint_from) || !keypoints.present(f, link.keypoint_to)) return false;
-      const Eigen::Vector3d v = keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from);
-      if (!(v.norm() > 1e-9)) return false;
-      *out = v.normalized();
-      return true;
-    };
-    for (int f = 2; f + 2 < frames; ++f) {
-      bool ok = true;
-      for (int k = 0; k < 5 && ok; ++k) ok = direction(f - 2 + k, &d[k]);
-      if (!ok) continue;
-      steps.push_back((d[3] - d[1]).norm() / 2);
-      wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
-    }
-  }
-  MotionStatistics stats;
-  stats.samples = steps.size();
-  if (steps.empty()) return stats;
-  auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  stats.step = median(steps);
-  // Fourth differences: white noise has sqrt(70) times its deviation there, while smooth motion
-  // of angular frequency w per frame shrinks by w^4, so real motion barely leaks into the
-  // estimate. The norm of a 2-D Gaussian (a direction's noise lies in its tangent plane) has
-  // median 1.177 sigma.
-  stats.noise = median(wiggles) / (1.177 * std::sqrt(70.0));
-  return stats;
-}
-
-double autoLambda(const Model& model, const KeypointSequence& keypoints) {
-  const MotionStatistics stats = measureMotion(model, keypoints);
-  if (stats.samples < 3) return 1e-3;
-  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
-  if (!(stats.step > 1e-12)) return 10.0;  // no motion at all: hold still
-  // The floor matters more than the estimate on clean data: a limb that is straight in the truth
-  // is fitted very slightly bent, and that spurious bend must not decide its twist, which the
-  // temporal term should carry over from the bent frames. 3e-3 did best on the paper's protocol.
-  return std::clamp(link_weight * stats.noise * stats.noise / (stats.step * stats.step), 3e-3, 10.0);
-}
-
-double autoTemporalHuber(const Model& model, const KeypointSequence& keypoints) {
-  const MotionStatistics stats = measureMotion(model, keypoints);
-  if (stats.samples < 3) return 0.0;  // too short to tell a jump from motion: quadratic
-  return std::max(4 * stats.step + 3 * stats.noise, 0.02);
 }
 
 }  // namespace kinefit

@@ -1,20 +1,22 @@
 // kinefit's own solver for the KinePose losses: Levenberg-Marquardt on the least-squares form of
 // the link-direction terms (link_residuals.hpp), joint ranges as an active set, analytic
-// Jacobians from MuJoCo, and for sequences a temporal term (squared change of every variable
-// between neighbouring frames) solved over overlapping windows as one block-tridiagonal system,
-// so that a frame sees the frames after it as well as before (the twist of an extended limb
-// comes from the nearest bent frames on either side) and cost grows linearly with length.
+// Jacobians from MuJoCo, and for sequences temporal terms (temporal_terms.hpp: first and second
+// differences of every variable between frames) solved over overlapping windows as one banded
+// system (block_pentadiagonal.hpp), so that a frame sees the frames after it as well as before
+// (the twist of an extended limb comes from the nearest bent frames on either side) and cost
+// grows linearly with length.
 #pragma once
 
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
 
-#include "block_tridiagonal.hpp"
+#include "block_pentadiagonal.hpp"
 #include "keypoints.hpp"
 #include "link_loss.hpp"
 #include "link_residuals.hpp"
 #include "model.hpp"
+#include "temporal_terms.hpp"
 #include "trajectory.hpp"
 #include "workspace.hpp"
 
@@ -22,12 +24,12 @@ namespace kinefit {
 
 struct FastFitOptions {
   ResidualOptions residual;
-  double lambda = -1;        // temporal weight (per squared radian of change); < 0: autoLambda
+  double lambda = -1;        // temporal weight (per squared radian of change); < 0: automatic
   // Change of one variable between neighbouring frames [rad] beyond which the temporal term
   // grows linearly instead of quadratically (Huber): a knee snapping straight in one frame then
   // costs in proportion to the jump, and is not spread over its neighbours, while smooth motion
-  // stays in the quadratic part that interpolates an unseen twist. < 0: autoTemporalHuber;
-  // 0: quadratic everywhere.
+  // stays in the quadratic part that interpolates an unseen twist. < 0: automatic; 0: quadratic
+  // everywhere. (Automatic: autoTemporalTerms, motion_statistics.hpp.)
   double temporal_huber = -1;
   int window = 96;           // frames solved jointly
   int lookahead = 16;        // frames a window solves past the ones it keeps
@@ -49,13 +51,22 @@ struct FastFitOptions {
   // lag in weakly seen joints of smooth motion (the humanoid's lumbar/thorax split: about 1 deg
   // on its own synthetic motion, 1e-5 doubled that).
   double start_pull = 3e-6;
+  // Weight (per squared radian) of the second difference of every variable over three frames
+  // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
+  // where some bend joint comes within straight_bend [rad] of straight in the frame pass.
+  double acceleration = -1;
+  double straight_bend = 0.1;
+  // The window's linear solve (block_pentadiagonal.hpp): conjugate-gradient iterations at most,
+  // and the residual reduction that ends them.
+  int linear_iterations = 10;
+  double linear_tolerance = 1e-8;
 };
 
 // Everything the solver writes while it works, allocated once for a model.
 struct FastScratch {
   FastScratch(const Model& model, const FitColumns& columns, int window);
   ResidualBuffers residuals;
-  BlockTridiagonal system;
+  BlockPentadiagonal system;
   std::vector<Eigen::MatrixXd> hessian;   // per window frame: data J^T J
   std::vector<Eigen::VectorXd> gradient;  // per window frame: data + temporal gradient
   std::vector<Eigen::MatrixXd> trial_hessian;   // the same at a window's trial point
@@ -64,9 +75,11 @@ struct FastScratch {
   // Per window frame f: IRLS weight of each variable's temporal term between frames f-1 and f
   // (frame 0: the fixed frame before the window), at the current and at the trial point.
   std::vector<Eigen::VectorXd> temporal_weight, trial_temporal_weight;
+  // Per window frame k: IRLS weight of each variable's second difference over frames k-2..k.
+  std::vector<Eigen::VectorXd> acceleration_weight, trial_acceleration_weight;
   std::vector<FrameTargets> targets;
   QposTrajectory trial;
-  Eigen::VectorXd step, change, qpos;
+  Eigen::VectorXd step, change, earlier_change, qpos;
   Eigen::VectorXd start;                  // a frame's starting qpos
   Eigen::MatrixXd frame_matrix;            // one frame's damped normal equations, then their factor
   std::vector<char> fixed;                // per window frame x column: held at a bound
@@ -95,32 +108,7 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
 // Refines rows of *qpos (a frame-by-frame result) with the temporal term, window by window;
 // iterations[f] receives the iterations of the window that committed frame f.
 void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, double lambda, double huber,
+                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
                         FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
-
-// What autoLambda and autoTemporalHuber read from the keypoints: the median change of an
-// observed local link direction per frame (central difference) and the noise of one direction
-// from its fourth differences [rad]; samples = how many 5-frame stretches had the link.
-struct MotionStatistics {
-  double step = 0;
-  double noise = 0;
-  size_t samples = 0;
-};
-MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
-
-// The temporal weight from the data (see the README, "Automatic temporal weight"): a MAP
-// reading of the least-squares problem, lambda = c * s_noise^2 / s_step^2, where s_step is the
-// median change of the observed link directions from one frame to the next (the motion per
-// frame: at a higher frame rate it is smaller and lambda larger), s_noise the noise of one
-// direction estimated from its fourth differences (white noise has 70 times its variance there,
-// smooth motion almost nothing), and c the mean weight of one link; clamped to [3e-3, 10].
-double autoLambda(const Model& model, const KeypointSequence& keypoints);
-
-// The Huber threshold of the temporal term (FastFitOptions::temporal_huber) from the data: four
-// times the median link step plus three times the noise, at least 0.02 rad. Joints move
-// about as fast as the link directions they turn, so ordinary motion, noise included, stays
-// quadratic, and a change several times the typical one (a limb snapping straight, a
-// phase change) counts linearly.
-double autoTemporalHuber(const Model& model, const KeypointSequence& keypoints);
 
 }  // namespace kinefit

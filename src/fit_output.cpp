@@ -79,10 +79,13 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
       {"root_scale", fit.scale},
       {"limb_restarts", fit.limb_restarts},
-      // The temporal term the fit used (2_M: --lambda per turn; sequence: autoLambda per
-      // squared radian and autoTemporalHuber), 0 when there was none.
+      // The temporal term the fit used (2_M: --lambda per turn; sequence: autoTemporalWeights
+      // per squared radian), 0 when there was none.
       {"temporal_lambda", fit.lambda},
       {"temporal_huber_rad", fit.temporal_huber},
+      {"temporal_acceleration", fit.temporal_acceleration},
+      // frame and sequence: the weight of the links that are not bones (unsteadyLinkWeight).
+      {"unsteady_link_weight", fit.unsteady_link_weight},
   };
   nlohmann::json report = {{"kinefit_version", KINEFIT_VERSION},
           {"input", keypoints.source},

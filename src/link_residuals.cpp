@@ -113,7 +113,8 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], weight, options.huber, &lr)) continue;
+    const double link_weight = link.bone ? weight : weight * options.unsteady_link_weight;
+    if (!linkResidual(ws, link, targets[i], link_weight, options.huber, &lr)) continue;
     cost += lr.cost;
     if (!buffers) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -144,7 +145,8 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], weight, options.huber, &lr)) continue;
+    const double link_weight = link.bone ? weight : weight * options.unsteady_link_weight;
+    if (!linkResidual(ws, link, targets[i], link_weight, options.huber, &lr)) continue;
     cost += lr.cost;
     if (!hessian) continue;
     // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one

@@ -46,6 +46,9 @@ struct ResidualOptions {
   // Weight of (q - qpos0)^2 per fitted joint. The temporal term already decides what the
   // keypoints leave open; a pull towards rest would bias weakly seen joints (the spine).
   double neutral_weight = 0;
+  // Weight of the links that are not bones (SiteLink::bone) relative to the bones. 1 for rigid
+  // input; unsteadyLinkWeight lowers it when the keypoints' bone lengths wobble.
+  double unsteady_link_weight = 1;
 };
 
 // Preallocated buffers: rows = 3 * links + fitted joints.

@@ -214,6 +214,13 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   }
   for (const auto& link : mapping.local_links) model->local_links.push_back(resolveLink(m, link));
   for (const auto& link : mapping.global_links) model->global_links.push_back(resolveLink(m, link));
+  model->root_keypoint = layout.keypointIndex(mapping.root_keypoint);
+  std::vector<char> reached(layout.keypoints.size(), 0);
+  for (SiteLink& link : model->local_links) {
+    const int k = link.keypoint_to;
+    link.bone = k != model->root_keypoint && link.keypoint_from != k && !reached[k];
+    if (link.bone) reached[k] = 1;
+  }
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const auto& link : *links) {
       for (int site : {link.site_from, link.site_to}) {
@@ -223,7 +230,6 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
       }
     }
   }
-  model->root_keypoint = layout.keypointIndex(mapping.root_keypoint);
   model->root_site = model->keypoint_site[model->root_keypoint];
   model->observable_joints = observableJoints(*model);
   return model;

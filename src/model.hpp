@@ -19,6 +19,11 @@ struct SiteLink {
   int site_to = 0;
   int keypoint_from = 0;
   int keypoint_to = 0;
+  // A bone of the keypoint tree: the first local link that reaches its keypoint_to from another
+  // keypoint (not the root). A bone's direction does not depend on any bone's length; the other
+  // links' (a shoulder-to-shoulder link, every root-to-limb link) tilt when a lifter estimates a
+  // bone longer or shorter (ResidualOptions::unsteady_link_weight).
+  bool bone = false;
 };
 
 // One scalar (hinge or slide) joint the fit drives.

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <chrono>
-#include <cstdlib>
 #include <functional>
 #include <cmath>
 #include <limits>
@@ -11,6 +10,7 @@
 
 #include "error.hpp"
 #include "limb_restart.hpp"
+#include "motion_statistics.hpp"
 #include "patch_fit.hpp"
 #include "progress.hpp"
 #include "root_alignment.hpp"
@@ -188,8 +188,8 @@ void refineInPatches(const Model& model, const KeypointSequence& keypoints, cons
 
 // kinefit's solver frame by frame, each frame from the previous result; then, for the sequence
 // mode, the windowed temporal refinement.
-void fitFast(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options, Workspace& ws,
-             SequenceFit* fit, std::ostream& log) {
+void fitFast(const Model& model, const KeypointSequence& keypoints, const MotionStatistics& motion,
+             const SequenceFitOptions& options, Workspace& ws, SequenceFit* fit, std::ostream& log) {
   const mjModel* m = model.mj.get();
   const FitColumns columns = fitColumns(model);
   FastScratch scratch(model, columns, std::max(options.fast.window, 2));
@@ -244,12 +244,16 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Sequen
     // show it, before the windows refine (SPEC.md, boundary case 2).
     resolveBackwards(model, ws, keypoints, columns, options.fast, scratch, watch, keypoints.frames - 1, 0, false,
                      &fit->qpos);
-    fit->lambda = options.fast.lambda >= 0 ? options.fast.lambda : autoLambda(model, keypoints);
+    // The automatic terms, each replaced by the options' value where that is set.
+    TemporalTerms temporal = autoTemporalTerms(model, motion);
+    if (options.fast.lambda >= 0) temporal.lambda = options.fast.lambda;
+    if (options.fast.temporal_huber >= 0) temporal.huber = temporal.acceleration_huber = options.fast.temporal_huber;
+    if (options.fast.acceleration >= 0) temporal.acceleration = options.fast.acceleration;
+    fit->lambda = temporal.lambda;
+    fit->temporal_huber = temporal.huber;
+    fit->temporal_acceleration = temporal.acceleration;
     Progress refine("fit sequence", keypoints.frames, options.quiet, log);
-    fit->temporal_huber =
-        options.fast.temporal_huber >= 0 ? options.fast.temporal_huber : autoTemporalHuber(model, keypoints);
-    refineSequenceFast(model, ws, keypoints, columns, options.fast, fit->lambda, fit->temporal_huber, scratch,
-                       &fit->qpos, &iterations);
+    refineSequenceFast(model, ws, keypoints, columns, options.fast, temporal, scratch, &fit->qpos, &iterations);
     refine.finish();
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
   }
@@ -325,7 +329,12 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, ws, keypoints);
 
   if (options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence) {
-    fitFast(model, keypoints, options, ws, &fit, log);
+    // The keypoints' motion, noise and bone-length wobble set the weights of the fit's terms.
+    const MotionStatistics motion = measureMotion(model, keypoints);
+    SequenceFitOptions weighed = options;
+    if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
+    fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
+    fitFast(model, keypoints, motion, weighed, ws, &fit, log);
   } else {
     fitFrameByFrame(model, keypoints, options, ws, &fit, log);
   }

@@ -39,6 +39,9 @@ struct SequenceFitOptions {
   bool multi_start = true;
   // frame and sequence: restart a limb that gets stuck in a wrong basin (limb_restart.hpp).
   bool restart_stuck_limbs = true;
+  // frame and sequence: weigh the links that are not bones by how much the keypoints' bone
+  // lengths wobble (unsteadyLinkWeight, motion_statistics.hpp); false: fast.residual's weight.
+  bool weigh_unsteady_links = true;
 };
 
 struct FrameReport {
@@ -53,6 +56,9 @@ struct SequenceFit {
   double scale = 1;                 // the root-translation scale used
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
   double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
+  double temporal_acceleration = 0; // sequence: weight of the second-difference term, 0 if none
+  // frame and sequence: weight of the links that are not bones (unsteadyLinkWeight), 1 if none
+  double unsteady_link_weight = 1;
   double seconds = 0;               // wall time of the fit
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
 };

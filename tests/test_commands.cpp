@@ -93,11 +93,14 @@ TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
   const auto json = nlohmann::json::parse(std::ifstream(dir + "/fit/fit.json"));
   EXPECT_EQ(json["totals"]["empty_frames"], nlohmann::json::array({2}));
   EXPECT_EQ(json["frames"][2]["status"], "empty");
-  // The default sequence fit reports the temporal term it used: this input is too short for
-  // autoLambda and autoTemporalHuber to measure the motion (no 5-frame stretch with every
-  // link), so the fallbacks: lambda 1e-3 and a quadratic term.
+  // The default sequence fit reports the temporal terms it used: this input is too short for
+  // autoTemporalTerms to measure the motion (no 5-frame stretch with every link), so the
+  // fallbacks: lambda 1e-3, a quadratic term and no second differences; and with no bone length
+  // to measure, the links that are not bones keep their weight.
   EXPECT_EQ(json["totals"]["temporal_lambda"].get<double>(), 1e-3);
   EXPECT_EQ(json["totals"]["temporal_huber_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["temporal_acceleration"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["unsteady_link_weight"].get<double>(), 1.0);
   EXPECT_EQ(json["totals"]["limb_restarts"], 0);
 }
 

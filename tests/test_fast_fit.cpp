@@ -1,8 +1,11 @@
 // kinefit's own solver: recovery on the model's own motion, the temporal refinement carrying an
-// extended limb's twist over from later bent frames, and the automatic temporal weight.
+// extended limb's twist over from later bent frames.
+#include <algorithm>
+#include <functional>
 #include <random>
 #include <sstream>
 
+#include "corruption.hpp"
 #include "fast_fit.hpp"
 #include "layout.hpp"
 #include "metrics.hpp"
@@ -22,12 +25,25 @@ class FastFitTest : public test::MujocoFixture {
   }
   SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm,
                   double temporal_huber = -1) {
+    return fitWith(model, keypoints, algorithm, [&](SequenceFitOptions* o) { o->fast.temporal_huber = temporal_huber; });
+  }
+  SequenceFit fitWith(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm,
+                      const std::function<void(SequenceFitOptions*)>& adjust) {
     SequenceFitOptions options;
     parseAlgorithm(algorithm, &options);
-    options.fast.temporal_huber = temporal_huber;
     options.quiet = true;
+    adjust(&options);
     std::ostringstream log;
     return fitSequence(model, keypoints, options, log);
+  }
+  // MPJAS over the rotating bodies at the listed frames (all when empty).
+  double error(const Model& model, const SequenceFit& result, const ProtocolSequence& s, std::vector<int> frames = {}) {
+    if (frames.empty()) {
+      for (int f = 0; f < s.motion.keypoints.frames; ++f) frames.push_back(f);
+    }
+    return scoreAngles(bodyRotations(model, result.qpos), bodyRotations(model, s.motion.qpos), rotatingBodies(model),
+                       frames)
+        .mpjas;
   }
 };
 
@@ -99,41 +115,86 @@ TEST_F(FastFitTest, HuberTemporalTermLeavesTheFramesBesideAJumpAlone) {
   }
 }
 
-TEST_F(FastFitTest, HuberThresholdFollowsTheMotionAndTheNoise) {
-  const auto model = load("mjcf/humanoid.xml");
-  SyntheticOptions synth;
-  synth.frames = 60;
-  SyntheticMotion slow = synthesizeMotion(*model, synth);
-  synth.max_step *= 4;
-  const SyntheticMotion fast = synthesizeMotion(*model, synth);
-  const double slow_threshold = autoTemporalHuber(*model, slow.keypoints);
-  const double fast_threshold = autoTemporalHuber(*model, fast.keypoints);
-  EXPECT_GE(slow_threshold, 0.02);
-  EXPECT_GT(fast_threshold, 2 * slow_threshold);
-  // It is four median steps plus three noise deviations.
-  const MotionStatistics stats = measureMotion(*model, fast.keypoints);
-  EXPECT_NEAR(fast_threshold, std::max(4 * stats.step + 3 * stats.noise, 0.02), 1e-15);
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> noise(0, 0.02);
-  for (double& v : slow.keypoints.xyz) v += noise(rng);
-  EXPECT_GT(autoTemporalHuber(*model, slow.keypoints), 2 * slow_threshold);
-  // Too short to tell a jump from motion (no 5-frame stretch): quadratic.
-  synth.frames = 4;
-  EXPECT_EQ(autoTemporalHuber(*model, synthesizeMotion(*model, synth).keypoints), 0.0);
+TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
+  // Boundary case 2 again: with first differences alone the opening frames keep the first bent
+  // frame's twist; the second differences let it go on moving as the bent frames show.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  // The limbs: the bodies of the bend joints and their parents (shoulders, hips).
+  std::vector<int> limbs;
+  const mjModel* m = model->mj.get();
+  for (const ScalarJoint& joint : model->scalar_joints) {
+    if (!joint.bend) continue;
+    const int body = m->jnt_bodyid[joint.joint];
+    for (int b : {body, m->body_parentid[body]}) {
+      if (std::find(limbs.begin(), limbs.end(), b) == limbs.end()) limbs.push_back(b);
+    }
+  }
+  ASSERT_EQ(limbs.size(), 8u);
+  auto limbError = [&](const SequenceFit& result, const ProtocolSequence& s) {
+    return scoreAngles(bodyRotations(*model, result.qpos), bodyRotations(*model, s.motion.qpos), limbs, {0, 1, 2})
+        .mpjas;
+  };
+  double with = 0, without = 0;
+  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
+    if (s.boundary_case != 2) continue;
+    with += limbError(fit(*model, s.motion.keypoints, "sequence"), s);
+    without += limbError(
+        fitWith(*model, s.motion.keypoints, "sequence", [](SequenceFitOptions* o) { o->fast.acceleration = 0; }), s);
+  }
+  EXPECT_LT(with, 0.5 * without) << "with " << with << " without " << without;
 }
 
-TEST_F(FastFitTest, AutomaticTemporalWeightGrowsWithKeypointNoise) {
+TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
+  // The model's own motion keeps every knee and elbow bent by at least 0.35 rad: no window has a
+  // straight limb, so the second differences are left out and the fit is the first-order one.
   const auto model = load("mjcf/humanoid.xml");
   SyntheticOptions synth;
-  synth.frames = 60;
-  SyntheticMotion motion = synthesizeMotion(*model, synth);
-  const double clean = autoLambda(*model, motion.keypoints);
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> noise(0, 0.02);
-  for (double& v : motion.keypoints.xyz) v += noise(rng);
-  const double noisy = autoLambda(*model, motion.keypoints);
-  EXPECT_GE(clean, 3e-3);
-  EXPECT_GT(noisy, 3 * clean);
+  synth.frames = 40;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SequenceFit with = fit(*model, motion.keypoints, "sequence");
+  EXPECT_GT(with.temporal_acceleration, 0.0);
+  const SequenceFit without =
+      fitWith(*model, motion.keypoints, "sequence", [](SequenceFitOptions* o) { o->fast.acceleration = 0; });
+  EXPECT_EQ((with.qpos - without.qpos).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
+  // Bone lengths drawn anew every frame (+-10%) leave the bones' directions alone but tilt the
+  // shoulder-to-shoulder and root-to-limb links; weighed down, they no longer bend the spine.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  double weighed = 0, unweighed = 0;
+  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
+    if (s.boundary_case != 0 || s.speed != 'b') continue;
+    EXPECT_EQ(fit(*model, s.motion.keypoints, "sequence").unsteady_link_weight, 1.0);
+    KeypointSequence wobbly = s.motion.keypoints;
+    varyBoneLengths(*model, wobbly, 0.1, 9);
+    const SequenceFit result = fit(*model, wobbly, "sequence");
+    EXPECT_LT(result.unsteady_link_weight, 0.05);
+    weighed += error(*model, result, s);
+    unweighed += error(*model, fitWith(*model, wobbly, "sequence",
+                                       [](SequenceFitOptions* o) { o->weigh_unsteady_links = false; }),
+                       s);
+  }
+  EXPECT_LT(weighed, 0.7 * unweighed) << "weighed " << weighed << " unweighed " << unweighed;
+}
+
+TEST_F(FastFitTest, SequenceModeSmoothsTwoCentimetresOfNoise) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  double sequence = 0, frame = 0;
+  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
+    if (s.boundary_case != 0 || s.speed != 'b') continue;
+    KeypointSequence noisy = s.motion.keypoints;
+    addKeypointNoise(noisy, 0.02, 4);
+    sequence += error(*model, fit(*model, noisy, "sequence"), s);
+    frame += error(*model, fit(*model, noisy, "frame"), s);
+  }
+  EXPECT_LT(sequence, 0.5 * frame) << "sequence " << sequence << " frame " << frame;
 }
 
 }  // namespace

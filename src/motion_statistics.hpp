@@ -1,0 +1,50 @@
+// What a sequence's keypoints say about how to weigh the fit's terms, measured before fitting:
+// how far the link directions move per frame, how noisy they are, and whether the bones keep
+// their lengths; and the rules that turn these into the temporal terms' weights and the weight
+// of the links that depend on bone lengths. The README's "Automatic weights" section gives the
+// reasoning and the measurements behind the constants.
+#pragma once
+
+#include <cstddef>
+
+#include "keypoints.hpp"
+#include "model.hpp"
+#include "temporal_terms.hpp"
+
+namespace kinefit {
+
+struct MotionStatistics {
+  // Median change of an observed local link direction per frame [rad], from its change over
+  // three frames with the noise's share taken out, so that noise alone does not pass for motion.
+  double step = 0;
+  // Deviation of one link direction's noise per tangent component [rad], from fourth
+  // differences: white noise has 70 times its variance there, smooth motion almost nothing.
+  double noise = 0;
+  size_t samples = 0;  // 5-frame stretches in which a local link was seen
+  // Relative frame-to-frame wobble of the bones' lengths (SiteLink::bone) beyond what the noise
+  // explains (fourth differences, the same way): a monocular lifter's bone lengths, not noise.
+  double length_wobble = 0;
+};
+MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
+
+// The temporal terms of the sequence mode (temporal_terms.hpp) from the keypoints. A MAP
+// reading of the fit's cost, c/2 |link residuals|^2 + lambda/2 rho_h(change), with c the
+// weight of one link and link directions of noise sigma:
+// - ordinary motion (changes up to the typical step s) is Gaussian: lambda = c sigma^2 / s^2;
+// - larger changes (a limb snapping straight, a phase change) count linearly from h = s, at
+//   least 0.02 rad: there the cost is Laplacian with slope lambda h;
+// - that slope is held at or below 3 c sigma, a Laplace scale of a third of the noise: when the
+//   noise swamps the motion, s is a small difference of two large numbers, and trusting it
+//   would freeze every jump;
+// - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and threshold h.
+// Too short an input (under three 5-frame stretches) gets a weak quadratic first-order term
+// (lambda 1e-3, h = 0) and no acceleration term.
+TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);
+
+// ResidualOptions::unsteady_link_weight: a link that is not a bone tilts when bone lengths
+// wobble by w (relative) and is then as good as a bone of noise sqrt(sigma^2 + w^2), so it gets
+// (sigma^2 + e^2) / (sigma^2 + e^2 + w^2), e = 0.005 standing for what no model matches. Rigid
+// input keeps weight 1; a lifter whose lengths wobble by 6% leaves these links 1/145.
+double unsteadyLinkWeight(const MotionStatistics& stats);
+
+}  // namespace kinefit

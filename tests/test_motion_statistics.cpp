@@ -1,0 +1,122 @@
+// What the keypoints say about motion, noise and bone lengths, and the weights the fit takes
+// from it: known answers on the model's own motion with known corruptions.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "corruption.hpp"
+#include "layout.hpp"
+#include "motion_statistics.hpp"
+#include "synthetic.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+class MotionStatisticsTest : public test::MujocoFixture {
+ protected:
+  void SetUp() override {
+    test::MujocoFixture::SetUp();
+    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+  }
+  SyntheticMotion motion(double max_step_scale = 1, int frames = 120) {
+    SyntheticOptions synth;
+    synth.frames = frames;
+    synth.max_step *= max_step_scale;
+    return synthesizeMotion(*model, synth);
+  }
+  std::shared_ptr<const Model> model;
+};
+
+TEST_F(MotionStatisticsTest, OnlyTheShoulderToShoulderLinkIsNotABone) {
+  // The humanoid's mapping has no shoulder-to-shoulder link, the paper's chain has one.
+  for (const char* mjcf : {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"}) {
+    const auto m = loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+    int across = 0;
+    for (const SiteLink& link : m->local_links) {
+      const bool shoulders = m->layout.keypoints[link.keypoint_from] == "shoulder_l" &&
+                             m->layout.keypoints[link.keypoint_to] == "shoulder_r";
+      EXPECT_EQ(link.bone, !shoulders) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
+                                       << m->layout.keypoints[link.keypoint_to];
+      across += shoulders;
+    }
+    EXPECT_EQ(across, std::string(mjcf) == "mjcf/humanoid.xml" ? 0 : 1) << mjcf;
+    for (const SiteLink& link : m->global_links) EXPECT_FALSE(link.bone);
+  }
+}
+
+TEST_F(MotionStatisticsTest, StepIsTheMotionEvenUnderNoise) {
+  const SyntheticMotion clean = motion();
+  const MotionStatistics c = measureMotion(*model, clean.keypoints);
+  EXPECT_GT(c.step, 0.005);
+  EXPECT_LT(c.noise, 0.1 * c.step);
+  EXPECT_EQ(c.length_wobble, 0.0);
+  // Twice the speed, about twice the step (joints with narrow ranges are capped in frequency).
+  EXPECT_NEAR(measureMotion(*model, motion(2).keypoints).step / c.step, 2.0, 0.3);
+  // 1 cm of noise moves the directions by more than the motion does; the step stays the motion's.
+  KeypointSequence noisy = clean.keypoints;
+  addKeypointNoise(noisy, 0.01, 3);
+  const MotionStatistics n = measureMotion(*model, noisy);
+  EXPECT_GT(n.noise, 1.5 * c.step);
+  EXPECT_NEAR(n.step / c.step, 1.0, 0.35);
+  // Twice the noise, twice the estimate.
+  KeypointSequence noisier = clean.keypoints;
+  addKeypointNoise(noisier, 0.02, 3);
+  EXPECT_NEAR(measureMotion(*model, noisier).noise / n.noise, 2.0, 0.2);
+}
+
+TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
+  const SyntheticMotion clean = motion();
+  KeypointSequence wobbly = clean.keypoints;
+  varyBoneLengths(*model, wobbly, 0.1, 5);  // uniform +-10%: deviation 0.1 / sqrt(3) = 0.058
+  const MotionStatistics w = measureMotion(*model, wobbly);
+  EXPECT_NEAR(w.length_wobble, 0.1 / std::sqrt(3.0), 0.015);
+  EXPECT_LT(w.noise, 0.01);  // the directions are untouched
+  for (double sigma : {0.01, 0.02}) {
+    KeypointSequence noisy = clean.keypoints;
+    addKeypointNoise(noisy, sigma, 11);
+    EXPECT_LT(measureMotion(*model, noisy).length_wobble, 0.25 * w.length_wobble) << sigma;
+  }
+}
+
+TEST_F(MotionStatisticsTest, UnsteadyLinksLoseWeightOnlyToWobble) {
+  MotionStatistics rigid;
+  EXPECT_DOUBLE_EQ(unsteadyLinkWeight(rigid), 1.0);
+  MotionStatistics wobbly;
+  wobbly.length_wobble = 0.06;
+  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 0.005 * 0.005 / (0.005 * 0.005 + 0.06 * 0.06), 1e-15);
+  // Under noise the same wobble matters less: the links are no worse than the bones.
+  wobbly.noise = 0.1;
+  EXPECT_GT(unsteadyLinkWeight(wobbly), 0.7);
+}
+
+TEST_F(MotionStatisticsTest, TemporalTermsFollowTheRule) {
+  const double c = 1.0 / model->local_links.size();
+  for (double sigma : {0.0, 0.005, 0.02}) {
+    KeypointSequence keypoints = motion().keypoints;
+    addKeypointNoise(keypoints, sigma, 2);
+    const MotionStatistics s = measureMotion(*model, keypoints);
+    const TemporalTerms t = autoTemporalTerms(*model, s);
+    EXPECT_DOUBLE_EQ(t.huber, std::max(s.step, 0.02));
+    EXPECT_DOUBLE_EQ(t.acceleration_huber, t.huber);
+    EXPECT_DOUBLE_EQ(t.acceleration, 1e-3);
+    const double expected =
+        std::clamp(std::min(c * s.noise * s.noise / (s.step * s.step), 3 * c * s.noise / t.huber), 3e-5, 10.0);
+    EXPECT_NEAR(t.lambda, expected, 1e-12 * expected) << sigma;
+  }
+  // Noise raises the weight; faster motion lowers it at the same noise.
+  KeypointSequence slow = motion().keypoints, fast = motion(4).keypoints;
+  addKeypointNoise(slow, 0.005, 2);
+  addKeypointNoise(fast, 0.005, 2);
+  const double slow_lambda = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
+  EXPECT_GT(slow_lambda, 10 * autoTemporalTerms(*model, measureMotion(*model, motion().keypoints)).lambda);
+  EXPECT_LT(autoTemporalTerms(*model, measureMotion(*model, fast)).lambda, 0.5 * slow_lambda);
+  // Too short to tell a jump from motion (no 5-frame stretch): weak, quadratic, first order.
+  const TemporalTerms short_terms = autoTemporalTerms(*model, measureMotion(*model, motion(1, 4).keypoints));
+  EXPECT_EQ(short_terms.lambda, 1e-3);
+  EXPECT_EQ(short_terms.huber, 0.0);
+  EXPECT_EQ(short_terms.acceleration, 0.0);
+}
+
+}  // namespace
+}  // namespace kinefit
