@@ -8,9 +8,11 @@
 // c to both diagonals leaves a matrix M >= A (M - A is a sum of c (x_f - x_{f+2})^2) that is
 // block tridiagonal and factorised exactly in O(frames n^3) (block_tridiagonal.hpp). The
 // eigenvalues of M^-1 A lie in (0, 1], near 1 wherever the data terms or first differences
-// outweigh the second differences, so a few iterations, each one substitution with M's factor
-// (O(frames n^2)), reach the tolerance. Eliminating the pentadiagonal system directly (frames
-// paired into blocks of 2n) would cost several times the factorisation instead.
+// outweigh the second differences; there a few iterations, each one substitution with M's
+// factor (O(frames n^2)), reach the tolerance. Along a variable no data term sees they fall to
+// lambda / (lambda + 4 mu) for slow modes, and convergence is slow: callers cap the iterations
+// (FastFitOptions::linear_iterations). Eliminating the pentadiagonal system directly (frames
+// paired into blocks of 2n) would cost several times the factorisation.
 #pragma once
 
 #include <Eigen/Core>

@@ -196,6 +196,19 @@ double huberTerm(double change, double threshold, double* weight) {
   return 2 * threshold * size - threshold * threshold;
 }
 
+// Sum of rho over the entries of *changes; with weights non-null, also stores each entry's IRLS
+// weight there and scales *changes by it (to rho'(change) / 2, the gradient's factor).
+double huberTerms(double threshold, Eigen::VectorXd* changes, Eigen::VectorXd* weights) {
+  double weight = 1, sum = 0;
+  for (Eigen::Index c = 0; c < changes->size(); ++c) {
+    sum += huberTerm((*changes)[c], threshold, &weight);
+    if (!weights) continue;
+    (*weights)[c] = weight;
+    (*changes)[c] *= weight;
+  }
+  return sum;
+}
+
 // Cost of a window: data terms of every frame, 0.5 lambda rho(change) of every variable between
 // neighbours and from the fixed frame before the window, and 0.5 mu rho(second difference) over
 // every three consecutive frames that reach at least one window frame. With equations non-null,
@@ -217,14 +230,8 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   Eigen::VectorXd& change = scratch.change;
   auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
     columnChange(model, columns, a, b, change.data());
-    double weight = 1, sum = 0;
-    for (int c = 0; c < columns.size(); ++c) {
-      sum += huberTerm(change[c], temporal_term.huber, &weight);
-      if (!equations) continue;
-      (*equations->temporal_weight)[frame_b][c] = weight;
-      change[c] *= weight;  // now rho'(change) / 2
-    }
-    cost += 0.5 * lambda * sum;
+    cost += 0.5 * lambda *
+            huberTerms(temporal_term.huber, &change, equations ? &(*equations->temporal_weight)[frame_b] : nullptr);
     if (!equations) return;
     if (frame_a >= 0) (*equations->gradient)[frame_a] -= lambda * change;
     (*equations->gradient)[frame_b] += lambda * change;
@@ -245,14 +252,9 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
     columnChange(model, columns, a, b, earlier.data());
     columnChange(model, columns, b, c, change.data());
     change -= earlier;
-    double weight = 1, sum = 0;
-    for (int j = 0; j < columns.size(); ++j) {
-      sum += huberTerm(change[j], temporal_term.acceleration_huber, &weight);
-      if (!equations) continue;
-      (*equations->acceleration_weight)[k][j] = weight;
-      change[j] *= weight;
-    }
-    cost += 0.5 * mu * sum;
+    cost += 0.5 * mu *
+            huberTerms(temporal_term.acceleration_huber, &change,
+                       equations ? &(*equations->acceleration_weight)[k] : nullptr);
     if (!equations) continue;
     (*equations->gradient)[k] += mu * change;
     if (k >= 1) (*equations->gradient)[k - 1] -= 2 * mu * change;
@@ -331,17 +333,17 @@ void buildWindowSystem(const FitColumns& columns, const TemporalTerms& temporal,
 // frames; the temporal term keeps the system positive definite wherever a frame is bent.
 int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
                 const TemporalTerms& temporal, FastScratch& scratch, QposTrajectory& qpos, int frames,
-                const FixedFrames& previous) {
+                const FixedFrames& fixed_frames) {
   const WindowEquations current{&scratch.hessian, &scratch.gradient, &scratch.temporal_weight,
                                 &scratch.acceleration_weight};
   const WindowEquations trial{&scratch.trial_hessian, &scratch.trial_gradient, &scratch.trial_temporal_weight,
                               &scratch.trial_acceleration_weight};
-  double cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
+  double cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, fixed_frames, &current);
   int iterations = 0;
   BlockPentadiagonal& system = scratch.system;
   while (iterations < options.max_iterations) {
     ++iterations;
-    buildWindowSystem(columns, temporal, scratch, qpos, frames, previous);
+    buildWindowSystem(columns, temporal, scratch, qpos, frames, fixed_frames);
     if (system.solve(frames, options.linear_iterations, options.linear_tolerance) < 0) break;
     double largest = 0;
     for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());
@@ -360,7 +362,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
       // at hand rather than running them again after the step is accepted.
       have_equations = t == 1.0 && !last;
       const double trial_cost = evaluateWindow(model, ws, columns, options, temporal, scratch, scratch.trial, frames,
-                                               previous, have_equations ? &trial : nullptr);
+                                               fixed_frames, have_equations ? &trial : nullptr);
       if (trial_cost < cost) {
         decrease = cost - trial_cost;
         cost = trial_cost;
@@ -379,11 +381,25 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
         scratch.acceleration_weight[f].swap(scratch.trial_acceleration_weight[f]);
       }
     } else {
-      cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, previous, &current);
+      cost = evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, fixed_frames, &current);
     }
   }
   return iterations;
 }
+
+}  // namespace
+
+double windowCost(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
+                  const TemporalTerms& temporal, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                  const double* previous, const double* earlier, bool with_gradient) {
+  const FixedFrames fixed{previous, earlier};
+  const WindowEquations equations{&scratch.hessian, &scratch.gradient, &scratch.temporal_weight,
+                                  &scratch.acceleration_weight};
+  return evaluateWindow(model, ws, columns, options, temporal, scratch, qpos, frames, fixed,
+                        with_gradient ? &equations : nullptr);
+}
+
+namespace {
 
 // Some bend joint (a knee, an elbow) lies within straight of zero in some frame of qpos.
 bool anyLimbStraight(const Model& model, const QposTrajectory& qpos, int frames, double straight) {
@@ -398,9 +414,10 @@ bool anyLimbStraight(const Model& model, const QposTrajectory& qpos, int frames,
 
 }  // namespace
 
-void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
-                        FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
+int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+                       const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
+                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
+  int with_acceleration = 0;
   const int total = static_cast<int>(qpos->rows());
   const int window = std::min<int>(options.window, static_cast<int>(scratch.targets.size()));
   const int lookahead = std::min(options.lookahead, window - 1);
@@ -415,11 +432,13 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
     FixedFrames fixed;
     if (start > 0) fixed.previous = previous.data();
     if (start > 1) fixed.earlier = earlier.data();
-    // Second differences only where a limb is straight: only there does a twist go unseen for
-    // frames on end. Elsewhere the first differences smooth as well, and the conjugate gradients
-    // would cost a third more time.
+    // Second differences only where a limb is straight (in the window's start: the frame pass,
+    // or the previous window's result for the frames it looked ahead at): only there does a
+    // twist go unseen for frames on end. Elsewhere the first differences smooth as well, and
+    // the conjugate gradients would cost a third more time.
     TemporalTerms window_terms = temporal;
     if (!anyLimbStraight(model, block, frames, options.straight_bend)) window_terms.acceleration = 0;
+    with_acceleration += window_terms.acceleration > 0;
     const int used = solveWindow(model, ws, columns, options, window_terms, scratch, block, frames, fixed);
     // The frames past keep are solved again by the next window: start it from this window's
     // solution for them, which is already close, rather than from the frame-by-frame result.
@@ -429,6 +448,7 @@ void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequenc
     if (start + keep >= 2) earlier = qpos->row(start + keep - 2).transpose();
     start += keep;
   }
+  return with_acceleration;
 }
 
 }  // namespace kinefit

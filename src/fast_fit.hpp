@@ -53,11 +53,14 @@ struct FastFitOptions {
   double start_pull = 3e-6;
   // Weight (per squared radian) of the second difference of every variable over three frames
   // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
-  // where some bend joint comes within straight_bend [rad] of straight in the frame pass.
+  // where some bend joint starts within straight_bend [rad] of straight.
   double acceleration = -1;
   double straight_bend = 0.1;
   // The window's linear solve (block_pentadiagonal.hpp): conjugate-gradient iterations at most,
-  // and the residual reduction that ends them.
+  // and the residual reduction that ends them. Where no keypoint sees a joint the iterations
+  // converge slowly and stop at the cap: the step is still a descent direction (it starts from
+  // the majorant's solution and only improves on it), and on the protocol 3, 6, 10 and 20
+  // iterations gave the same E to 1e-4 rad, while fewer than 6 cost more Gauss-Newton iterations.
   int linear_iterations = 10;
   double linear_tolerance = 1e-8;
 };
@@ -105,10 +108,19 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
                                const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
                                Eigen::VectorXd* qpos);
 
-// Refines rows of *qpos (a frame-by-frame result) with the temporal term, window by window;
-// iterations[f] receives the iterations of the window that committed frame f.
-void refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+// The cost the windows minimise over frames 0..frames-1 of qpos, with the link targets in
+// scratch.targets and the committed frames before the window (previous = frame -1, earlier =
+// frame -2; null: none); with_gradient also fills scratch.gradient (per frame, per column, for
+// steps as applyColumnStep takes them) and scratch.hessian (the link terms' J^T J).
+double windowCost(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
+                  const TemporalTerms& temporal, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                  const double* previous, const double* earlier, bool with_gradient);
+
+// Refines rows of *qpos (a frame-by-frame result) with the temporal terms, window by window;
+// iterations[f] receives the iterations of the window that committed frame f. Returns how many
+// windows used the second differences (see FastFitOptions::straight_bend).
+int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                         const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
-                        FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
+                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
 
 }  // namespace kinefit

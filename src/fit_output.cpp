@@ -79,7 +79,7 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
       {"root_scale", fit.scale},
       {"limb_restarts", fit.limb_restarts},
-      // The temporal term the fit used (2_M: --lambda per turn; sequence: autoTemporalWeights
+      // The temporal terms the fit used (2_M: --lambda per turn; sequence: autoTemporalTerms,
       // per squared radian), 0 when there was none.
       {"temporal_lambda", fit.lambda},
       {"temporal_huber_rad", fit.temporal_huber},

@@ -105,6 +105,11 @@ bool linkResidual(const Workspace& ws, const SiteLink& link, const Eigen::Vector
   return true;
 }
 
+// A link's weight in its term set: the set's, lowered for a link that is not a bone.
+double linkWeight(const SiteLink& link, double weight, const ResidualOptions& options) {
+  return link.bone ? weight : weight * options.unsteady_link_weight;
+}
+
 double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
                 const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
                 const ResidualOptions& options, ResidualBuffers* buffers) {
@@ -113,8 +118,7 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    const double link_weight = link.bone ? weight : weight * options.unsteady_link_weight;
-    if (!linkResidual(ws, link, targets[i], link_weight, options.huber, &lr)) continue;
+    if (!linkResidual(ws, link, targets[i], linkWeight(link, weight, options), options.huber, &lr)) continue;
     cost += lr.cost;
     if (!buffers) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -145,8 +149,7 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    const double link_weight = link.bone ? weight : weight * options.unsteady_link_weight;
-    if (!linkResidual(ws, link, targets[i], link_weight, options.huber, &lr)) continue;
+    if (!linkResidual(ws, link, targets[i], linkWeight(link, weight, options), options.huber, &lr)) continue;
     cost += lr.cost;
     if (!hessian) continue;
     // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one

@@ -19,8 +19,8 @@ struct SiteLink {
   int site_to = 0;
   int keypoint_from = 0;
   int keypoint_to = 0;
-  // A bone of the keypoint tree: the first local link that reaches its keypoint_to from another
-  // keypoint (not the root). A bone's direction does not depend on any bone's length; the other
+  // A bone of the keypoint tree: the first local link that reaches its keypoint_to (which is not
+  // the root keypoint) from another keypoint. A bone's direction does not depend on any bone's length; the other
   // links' (a shoulder-to-shoulder link, every root-to-limb link) tilt when a lifter estimates a
   // bone longer or shorter (ResidualOptions::unsteady_link_weight).
   bool bone = false;

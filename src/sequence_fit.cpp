@@ -251,9 +251,10 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     if (options.fast.acceleration >= 0) temporal.acceleration = options.fast.acceleration;
     fit->lambda = temporal.lambda;
     fit->temporal_huber = temporal.huber;
-    fit->temporal_acceleration = temporal.acceleration;
     Progress refine("fit sequence", keypoints.frames, options.quiet, log);
-    refineSequenceFast(model, ws, keypoints, columns, options.fast, temporal, scratch, &fit->qpos, &iterations);
+    const int with_acceleration =
+        refineSequenceFast(model, ws, keypoints, columns, options.fast, temporal, scratch, &fit->qpos, &iterations);
+    fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
     refine.finish();
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
   }

@@ -56,7 +56,7 @@ struct SequenceFit {
   double scale = 1;                 // the root-translation scale used
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
   double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
-  double temporal_acceleration = 0; // sequence: weight of the second-difference term, 0 if none
+  double temporal_acceleration = 0; // sequence: weight of the second differences, 0 if no window used them
   // frame and sequence: weight of the links that are not bones (unsteadyLinkWeight), 1 if none
   double unsteady_link_weight = 1;
   double seconds = 0;               // wall time of the fit

@@ -139,11 +139,65 @@ TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
   double with = 0, without = 0;
   for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
     if (s.boundary_case != 2) continue;
-    with += limbError(fit(*model, s.motion.keypoints, "sequence"), s);
+    const SequenceFit result = fit(*model, s.motion.keypoints, "sequence");
+    EXPECT_EQ(result.temporal_acceleration, 1e-3);
+    with += limbError(result, s);
     without += limbError(
         fitWith(*model, s.motion.keypoints, "sequence", [](SequenceFitOptions* o) { o->fast.acceleration = 0; }), s);
   }
   EXPECT_LT(with, 0.5 * without) << "with " << with << " without " << without;
+}
+
+TEST_F(FastFitTest, WindowGradientMatchesFiniteDifferences) {
+  // Both temporal terms in their quadratic and their linear (Huber) parts, with two committed
+  // frames before the window, against central differences of the window's cost.
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 8;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const FitColumns columns = fitColumns(*model);
+  const int frames = 6;
+  FastScratch scratch(*model, columns, frames);
+  for (int k = 0; k < frames; ++k) observedTargets(*model, motion.keypoints, k + 2, &scratch.targets[k]);
+  QposTrajectory window = motion.qpos.middleRows(2, frames);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0, 0.05);
+  for (int k = 0; k < frames; ++k) {
+    for (int j = 0; j < model->mj->nq; ++j) {
+      if (j >= model->root_qpos + 3 && j < model->root_qpos + 7) continue;  // keep the quaternion unit
+      window(k, j) += normal(rng);
+    }
+    // Inside the ranges, where applyColumnStep does not clamp the finite-difference steps.
+    for (int c = 3; c < columns.size(); ++c) {
+      double& q = window(k, columns.qpos[c]);
+      q = std::clamp(q, columns.lower[c] + 1e-3, columns.upper[c] - 1e-3);
+    }
+  }
+  const Eigen::VectorXd earlier = motion.qpos.row(0).transpose(), previous = motion.qpos.row(1).transpose();
+  FastFitOptions options;
+  Workspace ws(*model);
+  for (double huber : {0.0, 0.03}) {
+    const TemporalTerms terms{0.01, huber, 0.02, huber};
+    windowCost(*model, ws, columns, options, terms, scratch, window, frames, previous.data(), earlier.data(), true);
+    const std::vector<Eigen::VectorXd> gradient = scratch.gradient;
+    const double h = 1e-6;
+    for (int k = 0; k < frames; ++k) {
+      for (int c = 3; c < columns.size(); c += 5) {
+        Eigen::VectorXd step = Eigen::VectorXd::Zero(columns.size());
+        double cost[2];
+        for (int side = 0; side < 2; ++side) {
+          QposTrajectory moved = window;
+          step[c] = side == 0 ? h : -h;
+          applyColumnStep(*model, columns, step.data(), moved.row(k).data());
+          cost[side] = windowCost(*model, ws, columns, options, terms, scratch, moved, frames, previous.data(),
+                                  earlier.data(), false);
+        }
+        const double numeric = (cost[0] - cost[1]) / (2 * h);
+        EXPECT_NEAR(gradient[k][c], numeric, 1e-6 * (1 + std::abs(numeric)))
+            << "huber " << huber << " frame " << k << " column " << c;
+      }
+    }
+  }
 }
 
 TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
@@ -153,8 +207,11 @@ TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
   SyntheticOptions synth;
   synth.frames = 40;
   const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  for (const ScalarJoint& joint : model->scalar_joints) {
+    if (joint.bend) EXPECT_GT(motion.qpos.col(joint.qpos).cwiseAbs().minCoeff(), 0.3) << model->jointName(joint.joint);
+  }
   const SequenceFit with = fit(*model, motion.keypoints, "sequence");
-  EXPECT_GT(with.temporal_acceleration, 0.0);
+  EXPECT_EQ(with.temporal_acceleration, 0.0);  // no window used them
   const SequenceFit without =
       fitWith(*model, motion.keypoints, "sequence", [](SequenceFitOptions* o) { o->fast.acceleration = 0; });
   EXPECT_EQ((with.qpos - without.qpos).cwiseAbs().maxCoeff(), 0.0);

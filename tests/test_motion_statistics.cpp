@@ -90,32 +90,48 @@ TEST_F(MotionStatisticsTest, UnsteadyLinksLoseWeightOnlyToWobble) {
   EXPECT_GT(unsteadyLinkWeight(wobbly), 0.7);
 }
 
-TEST_F(MotionStatisticsTest, TemporalTermsFollowTheRule) {
-  const double c = 1.0 / model->local_links.size();
-  for (double sigma : {0.0, 0.005, 0.02}) {
-    KeypointSequence keypoints = motion().keypoints;
-    addKeypointNoise(keypoints, sigma, 2);
-    const MotionStatistics s = measureMotion(*model, keypoints);
-    const TemporalTerms t = autoTemporalTerms(*model, s);
-    EXPECT_DOUBLE_EQ(t.huber, std::max(s.step, 0.02));
-    EXPECT_DOUBLE_EQ(t.acceleration_huber, t.huber);
-    EXPECT_DOUBLE_EQ(t.acceleration, 1e-3);
-    const double expected =
-        std::clamp(std::min(c * s.noise * s.noise / (s.step * s.step), 3 * c * s.noise / t.huber), 3e-5, 10.0);
-    EXPECT_NEAR(t.lambda, expected, 1e-12 * expected) << sigma;
-  }
-  // Noise raises the weight; faster motion lowers it at the same noise.
-  KeypointSequence slow = motion().keypoints, fast = motion(4).keypoints;
-  addKeypointNoise(slow, 0.005, 2);
-  addKeypointNoise(fast, 0.005, 2);
-  const double slow_lambda = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
-  EXPECT_GT(slow_lambda, 10 * autoTemporalTerms(*model, measureMotion(*model, motion().keypoints)).lambda);
-  EXPECT_LT(autoTemporalTerms(*model, measureMotion(*model, fast)).lambda, 0.5 * slow_lambda);
+TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
+  const double c = 1.0 / model->local_links.size();  // 1/16 for the humanoid's h36m17 mapping
+  ASSERT_EQ(model->local_links.size(), 16u);
+  MotionStatistics s;
+  s.samples = 100;
+  // Clean and moving: no noise, so the weight is the floor; h is the step.
+  s.step = 0.03;
+  TemporalTerms t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.lambda, 3e-5);
+  EXPECT_EQ(t.huber, 0.03);
+  EXPECT_EQ(t.acceleration_huber, 0.03);
+  EXPECT_EQ(t.acceleration, 1e-3);
+  // Some noise, motion well above it: Gaussian, c sigma^2 / s^2 = (1/16) 0.01^2 / 0.03^2.
+  s.noise = 0.01;
+  EXPECT_NEAR(autoTemporalTerms(*model, s).lambda, 0.0625 / 9, 1e-15);
+  // Slow motion under the same noise: the Gaussian weight (1/16) 1e-4 / 1e-6 = 6.25 would give a
+  // slope of 0.125 at h = 0.02; held at 3 c sigma = 0.001875, lambda = 0.09375.
+  s.step = 0.001;
+  t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.huber, 0.02);
+  EXPECT_NEAR(t.lambda, 0.09375, 1e-15);
+  // Noise alone (the step is all noise): the slope bound decides.
+  s.step = 0;
+  EXPECT_NEAR(autoTemporalTerms(*model, s).lambda, 3 * c * 0.01 / 0.02, 1e-15);
+  // Neither motion nor noise: hold still.
+  s.noise = 0;
+  EXPECT_EQ(autoTemporalTerms(*model, s).lambda, 10.0);
   // Too short to tell a jump from motion (no 5-frame stretch): weak, quadratic, first order.
   const TemporalTerms short_terms = autoTemporalTerms(*model, measureMotion(*model, motion(1, 4).keypoints));
   EXPECT_EQ(short_terms.lambda, 1e-3);
   EXPECT_EQ(short_terms.huber, 0.0);
   EXPECT_EQ(short_terms.acceleration, 0.0);
+}
+
+TEST_F(MotionStatisticsTest, NoiseRaisesTheTemporalWeightAndSpeedLowersIt) {
+  KeypointSequence slow = motion().keypoints, fast = motion(2).keypoints;
+  const double clean = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
+  addKeypointNoise(slow, 0.005, 2);
+  addKeypointNoise(fast, 0.005, 2);
+  const double slow_lambda = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
+  EXPECT_GT(slow_lambda, 10 * clean);
+  EXPECT_LT(autoTemporalTerms(*model, measureMotion(*model, fast)).lambda, 0.5 * slow_lambda);
 }
 
 }  // namespace
