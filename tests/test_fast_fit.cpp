@@ -36,6 +36,17 @@ class FastFitTest : public test::MujocoFixture {
     std::ostringstream log;
     return fitSequence(model, keypoints, options, log);
   }
+  // The protocol's sequences (one per kind and speed) of the given boundary case (0: the main
+  // ones) and speed ('*': every speed).
+  std::vector<ProtocolSequence> protocol(const Model& model, int boundary_case, char speed = '*') {
+    ProtocolOptions options;
+    options.sequences_per_speed = 1;
+    std::vector<ProtocolSequence> chosen;
+    for (ProtocolSequence& s : kineposeProtocol(model, options)) {
+      if (s.boundary_case == boundary_case && (speed == '*' || s.speed == speed)) chosen.push_back(std::move(s));
+    }
+    return chosen;
+  }
   // MPJAS over the rotating bodies at the listed frames (all when empty).
   double error(const Model& model, const SequenceFit& result, const ProtocolSequence& s, std::vector<int> frames = {}) {
     if (frames.empty()) {
@@ -119,8 +130,6 @@ TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
   // Boundary case 2 again: with first differences alone the opening frames keep the first bent
   // frame's twist; the second differences let it go on moving as the bent frames show.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  ProtocolOptions options;
-  options.sequences_per_speed = 1;
   // The limbs: the bodies of the bend joints and their parents (shoulders, hips).
   std::vector<int> limbs;
   const mjModel* m = model->mj.get();
@@ -137,8 +146,7 @@ TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
         .mpjas;
   };
   double with = 0, without = 0;
-  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
-    if (s.boundary_case != 2) continue;
+  for (const ProtocolSequence& s : protocol(*model, 2)) {
     const SequenceFit result = fit(*model, s.motion.keypoints, "sequence");
     EXPECT_EQ(result.temporal_acceleration, 1e-3);
     with += limbError(result, s);
@@ -221,11 +229,8 @@ TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
   // Bone lengths drawn anew every frame (+-10%) leave the bones' directions alone but tilt the
   // shoulder-to-shoulder and root-to-limb links; weighed down, they no longer bend the spine.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  ProtocolOptions options;
-  options.sequences_per_speed = 1;
   double weighed = 0, unweighed = 0;
-  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
-    if (s.boundary_case != 0 || s.speed != 'b') continue;
+  for (const ProtocolSequence& s : protocol(*model, 0, 'b')) {
     EXPECT_EQ(fit(*model, s.motion.keypoints, "sequence").unsteady_link_weight, 1.0);
     KeypointSequence wobbly = s.motion.keypoints;
     varyBoneLengths(*model, wobbly, 0.1, 9);
@@ -241,11 +246,8 @@ TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
 
 TEST_F(FastFitTest, SequenceModeSmoothsTwoCentimetresOfNoise) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  ProtocolOptions options;
-  options.sequences_per_speed = 1;
   double sequence = 0, frame = 0;
-  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
-    if (s.boundary_case != 0 || s.speed != 'b') continue;
+  for (const ProtocolSequence& s : protocol(*model, 0, 'b')) {
     KeypointSequence noisy = s.motion.keypoints;
     addKeypointNoise(noisy, 0.02, 4);
     sequence += error(*model, fit(*model, noisy, "sequence"), s);
