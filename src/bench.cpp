@@ -101,13 +101,13 @@ std::vector<int> everyFrame(int frames) {
   return all;
 }
 
-// Bodies of the bend joints (knees, elbows) and their parent bodies (hips, shoulders), in body
-// order; lower: the pairs whose parent body hangs from the root body (the legs).
+}  // namespace
+
 void limbBodies(const Model& model, std::vector<int>* limbs, std::vector<int>* lower) {
   const mjModel* m = model.mj.get();
   std::set<int> all, legs;
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (!isBendJoint(model, sj)) continue;
+    if (!sj.bend) continue;
     const int body = m->jnt_bodyid[sj.joint];
     const int parent = m->body_parentid[body];
     all.insert(body);
@@ -120,8 +120,6 @@ void limbBodies(const Model& model, std::vector<int>* limbs, std::vector<int>* l
   limbs->assign(all.begin(), all.end());
   lower->assign(legs.begin(), legs.end());
 }
-
-}  // namespace
 
 const PaperFigures* paperFigures(const std::string& algorithm) {
   for (const PaperFigures& row : kPaper) {

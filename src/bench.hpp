@@ -57,6 +57,10 @@ struct PaperFigures {
 // The paper's figures for "1a", "1b", "2_3" or "2_5"; null for any other algorithm.
 const PaperFigures* paperFigures(const std::string& algorithm);
 
+// Bodies of the bend joints (knees, elbows) and their parent bodies (hips, shoulders), in body
+// order; lower: the pairs whose parent body hangs from the root body (the legs).
+void limbBodies(const Model& model, std::vector<int>* limbs, std::vector<int>* lower);
+
 // The paper's temporal weight of 2_M at a protocol speed: 0.7 at 'a' (slow), 0.5 at 'b', 0.3 at
 // 'c' (fast). Throws kinefit::Error for another speed.
 double paperLambda(char speed);
@@ -114,7 +118,7 @@ struct BenchResult {
   double lambda = -1;                       // as in BenchCommand (negative = the paper's per speed)
   std::vector<int> bodies;                  // rotatingBodies (the paper's 14 on IMVIP22)
   std::vector<std::string> body_names;
-  std::vector<int> limb_bodies;             // bodies of bend joints (isBendJoint) and their parents
+  std::vector<int> limb_bodies;             // bodies of bend joints (ScalarJoint::bend) and their parents
   std::vector<std::string> limb_body_names;
   std::vector<int> lower_limb_bodies;       // limb bodies whose upper body hangs from the root body
   std::vector<std::string> lower_limb_body_names;

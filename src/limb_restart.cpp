@@ -13,7 +13,7 @@ std::vector<Limb> findLimbs(const Model& model) {
   std::vector<Limb> limbs;
   std::vector<int> limb_of_body(m->nbody, -1);
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (!isBendJoint(model, sj)) continue;
+    if (!sj.bend) continue;
     const int top = m->body_parentid[m->jnt_bodyid[sj.joint]];
     if (top <= 0 || limb_of_body[top] >= 0) continue;
     limb_of_body[top] = static_cast<int>(limbs.size());
@@ -83,7 +83,7 @@ bool restartLimb(const Model& model, Workspace& ws, const FrameTargets& targets,
 
 LimbWatch::LimbWatch(const Model& model) : limbs(findLimbs(model)), previous(limbs.size(), -1.0) {
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (isBendJoint(model, sj)) bend_qpos.push_back(sj.qpos);
+    if (sj.bend) bend_qpos.push_back(sj.qpos);
   }
 }
 

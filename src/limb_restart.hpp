@@ -21,7 +21,7 @@
 
 namespace kinefit {
 
-// A limb: the body above a bend joint (isBendJoint: the thigh above a knee, the upper arm above
+// A limb: the body above a bend joint (ScalarJoint::bend: the thigh above a knee, the upper arm above
 // an elbow) and everything below it.
 struct Limb {
   std::string name;         // the limb's top body
@@ -54,7 +54,7 @@ struct LimbWatch {
   explicit LimbWatch(const Model& model);
   std::vector<Limb> limbs;
   std::vector<double> previous;
-  std::vector<int> bend_qpos;  // qpos addresses of the bend joints (isBendJoint)
+  std::vector<int> bend_qpos;  // qpos addresses of the bend joints (ScalarJoint::bend)
 };
 
 // Called after frame f of a frame-by-frame pass has been solved into qpos->row(f), with targets

@@ -134,7 +134,7 @@ void findRootJoint(const mjModel* m, const std::string& mjcf_path, Model& model)
   }
 }
 
-// The bend joints (synthetic.hpp, isBendJoint), from the rest pose's geometry. Once per model:
+// The bend joints (ScalarJoint::bend), from the rest pose's geometry. Once per model:
 // an mjData costs megabytes to clear, and the fits ask for every joint of every sequence.
 void markBendJoints(Model* model) {
   const mjModel* m = model->mj.get();

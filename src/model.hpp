@@ -32,7 +32,12 @@ struct ScalarJoint {
   int qpos = 0;   // address in qpos
   int dof = 0;    // address in qvel / Jacobian columns
   double lower = 0, upper = 0;  // range (rad or m); +-inf when the joint is not limited
-  bool bend = false;  // straightens a limb at zero (a knee, an elbow): see isBendJoint
+  // Straightens a limb at zero (knee, elbow): at the rest pose the parent joint, this joint and
+  // the next joint down the chain are collinear and the hinge axis is perpendicular to that
+  // line, and zero lies within 10% of the range from one end (knee -5..135 deg; not hip flexion
+  // -30..120, not the shoulder, whose upper arm is not in line with the clavicle). At zero the
+  // limb is extended and its twist is invisible. Decided once when the model is loaded.
+  bool bend = false;
 };
 
 struct Model {

@@ -112,7 +112,7 @@ SyntheticMotion baseMotion(const Model& model, int frames, uint64_t seed, double
 // Multiplies every bend joint by factor[f] (0 extends the limb, 1 keeps the base motion).
 void scaleBendJoints(const Model& model, const std::vector<double>& factor, SyntheticMotion* motion) {
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (!isBendJoint(model, sj)) continue;
+    if (!sj.bend) continue;
     for (Eigen::Index f = 0; f < motion->qpos.rows(); ++f) motion->qpos(f, sj.qpos) *= factor[f];
   }
   recomputeKeypoints(model, motion);

@@ -19,8 +19,6 @@ void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos,
   }
 }
 
-bool isBendJoint(const Model& /*model*/, const ScalarJoint& joint) { return joint.bend; }
-
 namespace {
 
 // Link directions of the current kinematics, concatenated (local then global).
@@ -42,7 +40,7 @@ Eigen::VectorXd bentReferencePose(const Model& model) {
   const mjModel* m = model.mj.get();
   Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
   for (const ScalarJoint& sj : model.scalar_joints) {
-    if (isBendJoint(model, sj)) qpos[sj.qpos] = 0.5 * (sj.lower + sj.upper);
+    if (sj.bend) qpos[sj.qpos] = 0.5 * (sj.lower + sj.upper);
   }
   return qpos;
 }
@@ -91,7 +89,7 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
     const ScalarJoint& sj = model.scalar_joints[j];
     double lo = std::isfinite(sj.lower) ? sj.lower : -M_PI;
     double hi = std::isfinite(sj.upper) ? sj.upper : M_PI;
-    if (isBendJoint(model, sj)) {
+    if (sj.bend) {
       // Bend towards the wide side of the range, at least min_bend.
       if (hi > -lo) lo = std::max(lo, options.min_bend);
       else hi = std::min(hi, -options.min_bend);

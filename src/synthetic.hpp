@@ -17,7 +17,7 @@ struct SyntheticOptions {
   uint64_t seed = 1;
   // Largest change of any joint angle from one frame to the next [rad].
   double max_step = M_PI / 100;
-  // Bend joints (isBendJoint: knees, elbows) stay at least this far from zero, so limbs are
+  // Bend joints (ScalarJoint::bend: knees, elbows) stay at least this far from zero, so limbs are
   // bent and every limb's twist is visible in the keypoints [rad].
   double min_bend = 0.35;
   // No joint oscillates faster than one period in this many frames [frames].
@@ -32,13 +32,6 @@ struct SyntheticMotion {
   std::vector<int> moving_joints;  // indices into model.scalar_joints that move
 };
 
-// A joint that straightens a limb at zero (knee, elbow): at the rest pose the parent joint, this
-// joint and the next joint down the chain are collinear and the hinge axis is perpendicular to
-// that line, and zero lies within 10% of the range from one end (knee -5..135 deg; not hip
-// flexion -30..120, not the shoulder, whose upper arm is not in line with the clavicle). At zero
-// the limb is extended and its twist is invisible. Decided once when the model is loaded
-// (ScalarJoint::bend).
-bool isBendJoint(const Model& model, const ScalarJoint& joint);
 
 // Which scalar joints the layout's link vectors can see: moving the joint changes at least one
 // link direction at the rest pose or at a bent reference pose. Joints beyond the last keypoint of

@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 
+#include "bench.hpp"
 #include "corruption.hpp"
 #include "fast_fit.hpp"
 #include "layout.hpp"
@@ -47,13 +48,14 @@ class FastFitTest : public test::MujocoFixture {
     }
     return chosen;
   }
-  // MPJAS over the rotating bodies at the listed frames (all when empty).
-  double error(const Model& model, const SequenceFit& result, const ProtocolSequence& s, std::vector<int> frames = {}) {
+  // MPJAS over bodies (empty: the rotating bodies) at the listed frames (empty: all).
+  double error(const Model& model, const SequenceFit& result, const ProtocolSequence& s, std::vector<int> frames = {},
+               const std::vector<int>& bodies = {}) {
     if (frames.empty()) {
       for (int f = 0; f < s.motion.keypoints.frames; ++f) frames.push_back(f);
     }
-    return scoreAngles(bodyRotations(model, result.qpos), bodyRotations(model, s.motion.qpos), rotatingBodies(model),
-                       frames)
+    return scoreAngles(bodyRotations(model, result.qpos), bodyRotations(model, s.motion.qpos),
+                       bodies.empty() ? rotatingBodies(model) : bodies, frames)
         .mpjas;
   }
 };
@@ -83,20 +85,13 @@ TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
   // Boundary case 2: limbs extended in the first three frames. Frame by frame nothing fixes
   // their twist; the windowed temporal solve sees the bent frames after them.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  ProtocolOptions options;
-  options.sequences_per_speed = 1;
-  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
-    if (s.boundary_case != 2 || s.speed != 'b') continue;
+  for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
     std::vector<int> extended;
     for (size_t f = 0; f < s.extended.size(); ++f) {
       if (s.extended[f]) extended.push_back(static_cast<int>(f));
     }
-    const RotationTrajectory truth = bodyRotations(*model, s.motion.qpos);
-    const auto bodies = rotatingBodies(*model);
-    const double frame_by_frame =
-        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "frame").qpos), truth, bodies, extended).mpjas;
-    const double sequence =
-        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence").qpos), truth, bodies, extended).mpjas;
+    const double frame_by_frame = error(*model, fit(*model, s.motion.keypoints, "frame"), s, extended);
+    const double sequence = error(*model, fit(*model, s.motion.keypoints, "sequence"), s, extended);
     // The backward pass hands the first bent frame's twist to the extended frames before it;
     // what remains is the twist's own motion over those three frames.
     EXPECT_LT(sequence, 0.1 * frame_by_frame) << "frame " << frame_by_frame << " sequence " << sequence;
@@ -108,19 +103,10 @@ TEST_F(FastFitTest, HuberTemporalTermLeavesTheFramesBesideAJumpAlone) {
   // and 4. A quadratic temporal term spreads the jump over its neighbours, so the first bent
   // frame comes out half bent; the Huber term counts it linearly and keeps that frame exact.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  ProtocolOptions options;
-  options.sequences_per_speed = 1;
-  for (const ProtocolSequence& s : kineposeProtocol(*model, options)) {
-    if (s.boundary_case != 2 || s.speed != 'b') continue;
-    const RotationTrajectory truth = bodyRotations(*model, s.motion.qpos);
-    const auto bodies = rotatingBodies(*model);
+  for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
     const std::vector<int> first_bent{3};
-    const double quadratic =
-        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence", 0).qpos), truth, bodies, first_bent)
-            .mpjas;
-    const double huber =
-        scoreAngles(bodyRotations(*model, fit(*model, s.motion.keypoints, "sequence").qpos), truth, bodies, first_bent)
-            .mpjas;
+    const double quadratic = error(*model, fit(*model, s.motion.keypoints, "sequence", 0), s, first_bent);
+    const double huber = error(*model, fit(*model, s.motion.keypoints, "sequence"), s, first_bent);
     EXPECT_LT(huber, 0.2 * quadratic) << "quadratic " << quadratic << " huber " << huber;
     EXPECT_LT(huber, 0.01);  // all 14 bodies, the unseen spine and clavicles included
   }
@@ -130,20 +116,11 @@ TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
   // Boundary case 2 again: with first differences alone the opening frames keep the first bent
   // frame's twist; the second differences let it go on moving as the bent frames show.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  // The limbs: the bodies of the bend joints and their parents (shoulders, hips).
-  std::vector<int> limbs;
-  const mjModel* m = model->mj.get();
-  for (const ScalarJoint& joint : model->scalar_joints) {
-    if (!joint.bend) continue;
-    const int body = m->jnt_bodyid[joint.joint];
-    for (int b : {body, m->body_parentid[body]}) {
-      if (std::find(limbs.begin(), limbs.end(), b) == limbs.end()) limbs.push_back(b);
-    }
-  }
+  std::vector<int> limbs, legs;
+  limbBodies(*model, &limbs, &legs);
   ASSERT_EQ(limbs.size(), 8u);
   auto limbError = [&](const SequenceFit& result, const ProtocolSequence& s) {
-    return scoreAngles(bodyRotations(*model, result.qpos), bodyRotations(*model, s.motion.qpos), limbs, {0, 1, 2})
-        .mpjas;
+    return error(*model, result, s, {0, 1, 2}, limbs);
   };
   double with = 0, without = 0;
   for (const ProtocolSequence& s : protocol(*model, 2)) {

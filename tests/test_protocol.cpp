@@ -118,7 +118,7 @@ TEST_F(ProtocolTest, BoundaryBaseMotionsReachTheirSpeedLimitInTheirBentFrames) {
     for (Eigen::Index f = 1; f < s.motion.qpos.rows(); ++f) {
       if (s.extended[f] || s.extended[f - 1]) continue;
       for (const ScalarJoint& sj : model_->scalar_joints) {
-        if (s.boundary_case == 1 && f >= 11 && isBendJoint(*model_, sj)) continue;  // the halfway frame
+        if (s.boundary_case == 1 && f >= 11 && sj.bend) continue;  // the halfway frame
         largest = std::max(largest, std::abs(s.motion.qpos(f, sj.qpos) - s.motion.qpos(f - 1, sj.qpos)));
       }
     }
@@ -149,7 +149,7 @@ TEST_F(ProtocolTest, EveryJointStaysInsideItsRangeAndBentFramesKeepMinBend) {
         const double q = s.motion.qpos(f, sj.qpos);
         EXPECT_GE(q, sj.lower) << s.name << " frame " << f << " " << model_->jointName(sj.joint);
         EXPECT_LE(q, sj.upper) << s.name << " frame " << f << " " << model_->jointName(sj.joint);
-        if (!isBendJoint(*model_, sj)) continue;
+        if (!sj.bend) continue;
         if (s.extended[f]) {
           EXPECT_EQ(q, 0.0) << s.name << " frame " << f << " " << model_->jointName(sj.joint);
         } else if (halfway) {
@@ -168,12 +168,12 @@ TEST_F(ProtocolTest, ExtbentEqualsBentExceptBendJointsInExtendedFrames) {
   ASSERT_EQ(bent.motion.qpos.rows(), extbent.motion.qpos.rows());
   EXPECT_EQ(extbent.extended, extendedPhasePattern(30));
   int bend_joints = 0;
-  for (const ScalarJoint& sj : model_->scalar_joints) bend_joints += isBendJoint(*model_, sj);
+  for (const ScalarJoint& sj : model_->scalar_joints) bend_joints += sj.bend;
   EXPECT_EQ(bend_joints, 4);  // two knees, two elbows
   for (Eigen::Index f = 0; f < bent.motion.qpos.rows(); ++f) {
     for (Eigen::Index k = 0; k < bent.motion.qpos.cols(); ++k) {
       bool bend = false;
-      for (const ScalarJoint& sj : model_->scalar_joints) bend |= sj.qpos == k && isBendJoint(*model_, sj);
+      for (const ScalarJoint& sj : model_->scalar_joints) bend |= sj.qpos == k && sj.bend;
       if (bend && extbent.extended[f]) {
         EXPECT_EQ(extbent.motion.qpos(f, k), 0.0);
         EXPECT_NE(bent.motion.qpos(f, k), 0.0);
@@ -210,7 +210,7 @@ TEST_F(ProtocolTest, BoundaryCasesFollowTheSupplementsFramePattern) {
   // have: between its (bent) neighbour's value and zero.
   const ProtocolSequence& s = find("boundary1_a");
   for (const ScalarJoint& sj : model_->scalar_joints) {
-    if (!isBendJoint(*model_, sj)) continue;
+    if (!sj.bend) continue;
     EXPECT_GT(std::abs(s.motion.qpos(11, sj.qpos)), 0);
     EXPECT_LT(std::abs(s.motion.qpos(11, sj.qpos)), std::abs(s.motion.qpos(10, sj.qpos)));
   }

@@ -24,8 +24,8 @@ TEST_F(SyntheticTest, MotionStaysInsideEveryRangeAndBendsOneSidedJoints) {
       const double q = motion.qpos(f, sj.qpos);
       EXPECT_GE(q, sj.lower);
       EXPECT_LE(q, sj.upper);
-      if (isBendJoint(*model, sj) && sj.upper > -sj.lower) EXPECT_GE(q, options.min_bend - 1e-12);
-      if (isBendJoint(*model, sj) && sj.upper < -sj.lower) EXPECT_LE(q, -options.min_bend + 1e-12);
+      if (sj.bend && sj.upper > -sj.lower) EXPECT_GE(q, options.min_bend - 1e-12);
+      if (sj.bend && sj.upper < -sj.lower) EXPECT_LE(q, -options.min_bend + 1e-12);
     }
   }
 }
@@ -81,13 +81,13 @@ TEST_F(SyntheticTest, KeypointsAreTheMappedSitesAndUnmappedOnesAreMissing) {
 TEST_F(SyntheticTest, BendJointsAreKneesAndElbows) {
   std::vector<std::string> bend;
   for (const ScalarJoint& sj : model->scalar_joints) {
-    if (isBendJoint(*model, sj)) bend.push_back(model->jointName(sj.joint));
+    if (sj.bend) bend.push_back(model->jointName(sj.joint));
   }
   EXPECT_EQ(bend, (std::vector<std::string>{"KneeR_y", "KneeL_y", "ElbowL_z", "ElbowR_z"}));
   const auto humanoid = loadModel(test::repoPath("mjcf/humanoid.xml"), model->layout);
   bend.clear();
   for (const ScalarJoint& sj : humanoid->scalar_joints) {
-    if (isBendJoint(*humanoid, sj)) bend.push_back(humanoid->jointName(sj.joint));
+    if (sj.bend) bend.push_back(humanoid->jointName(sj.joint));
   }
   EXPECT_EQ(bend.size(), 4u);
   for (const std::string& name : bend) {
