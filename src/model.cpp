@@ -221,6 +221,15 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
     link.bone = k != model->root_keypoint && link.keypoint_from != k && !reached[k];
     if (link.bone) reached[k] = 1;
   }
+  // Another link between the same two keypoints (the paper's chain pairs the pelvis with the
+  // spine keypoint twice, once per site) has the same keypoint direction.
+  std::vector<int> bone_parent(layout.keypoints.size(), -1);
+  for (const SiteLink& link : model->local_links) {
+    if (link.bone) bone_parent[link.keypoint_to] = link.keypoint_from;
+  }
+  for (auto* links : {&model->local_links, &model->global_links}) {
+    for (SiteLink& link : *links) link.bone = link.bone || bone_parent[link.keypoint_to] == link.keypoint_from;
+  }
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const auto& link : *links) {
       for (int site : {link.site_from, link.site_to}) {

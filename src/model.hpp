@@ -20,9 +20,11 @@ struct SiteLink {
   int keypoint_from = 0;
   int keypoint_to = 0;
   // A bone of the keypoint tree: the first local link that reaches its keypoint_to (which is not
-  // the root keypoint) from another keypoint. A bone's direction does not depend on any bone's length; the other
-  // links' (a shoulder-to-shoulder link, every root-to-limb link) tilt when a lifter estimates a
-  // bone longer or shorter (ResidualOptions::unsteady_link_weight).
+  // the root keypoint) from another keypoint, and any other link, local or global, between the
+  // same two keypoints. A bone's direction does not depend on any bone's length; the other
+  // links' (a shoulder-to-shoulder link, the root-to-limb links) tilt when a lifter estimates a
+  // bone longer or shorter (ResidualOptions::unsteady_link_weight). Only the first one makes
+  // the keypoint tree (keypointTree).
   bool bone = false;
 };
 

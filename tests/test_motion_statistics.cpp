@@ -28,7 +28,7 @@ class MotionStatisticsTest : public test::MujocoFixture {
   std::shared_ptr<const Model> model;
 };
 
-TEST_F(MotionStatisticsTest, OnlyTheShoulderToShoulderLinkIsNotABone) {
+TEST_F(MotionStatisticsTest, BonesAreTheLinksAlongTheKeypointTree) {
   // The humanoid's mapping has no shoulder-to-shoulder link, the paper's chain has one.
   for (const char* mjcf : {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"}) {
     const auto m = loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
@@ -41,7 +41,14 @@ TEST_F(MotionStatisticsTest, OnlyTheShoulderToShoulderLinkIsNotABone) {
       across += shoulders;
     }
     EXPECT_EQ(across, std::string(mjcf) == "mjcf/humanoid.xml" ? 0 : 1) << mjcf;
-    for (const SiteLink& link : m->global_links) EXPECT_FALSE(link.bone);
+    // A root-to-limb link is a bone only where it joins the same keypoints as one: the paper's
+    // chain's pelvis -> spine (to SpineUp; its local twin ends at SpineLow).
+    for (const SiteLink& link : m->global_links) {
+      const bool spine = m->layout.keypoints[link.keypoint_from] == "pelvis" &&
+                         m->layout.keypoints[link.keypoint_to] == "spine";
+      EXPECT_EQ(link.bone, spine) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
+                                  << m->layout.keypoints[link.keypoint_to];
+    }
   }
 }
 
@@ -84,10 +91,13 @@ TEST_F(MotionStatisticsTest, UnsteadyLinksLoseWeightOnlyToWobble) {
   EXPECT_DOUBLE_EQ(unsteadyLinkWeight(rigid), 1.0);
   MotionStatistics wobbly;
   wobbly.length_wobble = 0.06;
-  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 0.005 * 0.005 / (0.005 * 0.005 + 0.06 * 0.06), 1e-15);
-  // Under noise the same wobble matters less: the links are no worse than the bones.
+  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 1.0 / 3601, 1e-15);
+  wobbly.length_wobble = 0.001;
+  EXPECT_DOUBLE_EQ(unsteadyLinkWeight(wobbly), 0.5);
+  // Under noise the same wobble matters less: the bones are no better than these links.
+  wobbly.length_wobble = 0.06;
   wobbly.noise = 0.1;
-  EXPECT_GT(unsteadyLinkWeight(wobbly), 0.7);
+  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 0.010001 / (0.010001 + 0.0036), 1e-12);
 }
 
 TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
