@@ -104,8 +104,9 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 }
 
 double unsteadyLinkWeight(const MotionStatistics& stats) {
-  const double floor = 0.005;
-  const double seen = stats.noise * stats.noise + floor * floor;
+  // The relative length error below which these links still split the trunk's twist right.
+  const double trusted = 0.001;
+  const double seen = stats.noise * stats.noise + trusted * trusted;
   return seen / (seen + stats.length_wobble * stats.length_wobble);
 }
 

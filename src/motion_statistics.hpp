@@ -42,9 +42,11 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);
 
 // ResidualOptions::unsteady_link_weight: a link that is not a bone tilts when bone lengths
-// wobble by w (relative) and is then as good as a bone of noise sqrt(sigma^2 + w^2), so it gets
-// (sigma^2 + e^2) / (sigma^2 + e^2 + w^2), e = 0.005 standing for what no model matches. Rigid
-// input keeps weight 1; a lifter whose lengths wobble by 6% leaves these links 1/145.
+// wobble by w (relative), so it gets (sigma^2 + t^2) / (sigma^2 + t^2 + w^2), t = 0.001. Some
+// directions only these links see: on the paper's chain the shoulders' distances from the spine
+// alone split the trunk's twist from the clavicles'. There an error in them is taken whole, not
+// averaged against the bones, so without noise (sigma) they go almost as soon as the lengths
+// wobble at all (1% wobble leaves them 1/34; 6%, 1/3600). Rigid input keeps weight 1.
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
 }  // namespace kinefit

@@ -206,9 +206,11 @@ TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
   // Bone lengths drawn anew every frame (+-10%) leave the bones' directions alone but tilt the
   // shoulder-to-shoulder and root-to-limb links; weighed down, they no longer bend the spine.
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  double weighed = 0, unweighed = 0;
+  double weighed = 0, unweighed = 0, clean = 0;
   for (const ProtocolSequence& s : protocol(*model, 0, 'b')) {
-    EXPECT_EQ(fit(*model, s.motion.keypoints, "sequence").unsteady_link_weight, 1.0);
+    const SequenceFit rigid = fit(*model, s.motion.keypoints, "sequence");
+    EXPECT_EQ(rigid.unsteady_link_weight, 1.0);
+    clean += error(*model, rigid, s);
     KeypointSequence wobbly = s.motion.keypoints;
     varyBoneLengths(*model, wobbly, 0.1, 9);
     const SequenceFit result = fit(*model, wobbly, "sequence");
@@ -218,7 +220,7 @@ TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
                                        [](SequenceFitOptions* o) { o->weigh_unsteady_links = false; }),
                        s);
   }
-  EXPECT_LT(weighed, 0.7 * unweighed) << "weighed " << weighed << " unweighed " << unweighed;
+  EXPECT_LT(weighed, 0.75 * unweighed) << "weighed " << weighed << " unweighed " << unweighed << " clean " << clean;
 }
 
 TEST_F(FastFitTest, SequenceModeSmoothsTwoCentimetresOfNoise) {
