@@ -25,9 +25,9 @@ std::vector<Limb> findLimbs(const Model& model) {
   for (int b = 1; b < m->nbody; ++b) {
     if (limb_of_body[b] < 0) limb_of_body[b] = limb_of_body[m->body_parentid[b]];
   }
-  for (size_t j = 0; j < model.scalar_joints.size(); ++j) {
+  for (int j : model.observable_joints) {
     const int limb = limb_of_body[m->jnt_bodyid[model.scalar_joints[j].joint]];
-    if (limb >= 0) limbs[limb].joints.push_back(static_cast<int>(j));
+    if (limb >= 0) limbs[limb].joints.push_back(j);
   }
   for (size_t l = 0; l < model.local_links.size(); ++l) {
     const int limb = limb_of_body[m->site_bodyid[model.local_links[l].site_to]];

@@ -25,7 +25,10 @@ namespace kinefit {
 // an elbow) and everything below it.
 struct Limb {
   std::string name;         // the limb's top body
-  std::vector<int> joints;  // indices into model.scalar_joints of the limb's joints
+  // Indices into model.scalar_joints of the limb's joints that the keypoints see
+  // (Model::observable_joints). The others (a forearm's pronation, a wrist, an ankle without
+  // keypoints beyond it) are left where they are: a start drawn for them would stay in the fit.
+  std::vector<int> joints;
   std::vector<int> links;   // indices into model.local_links whose far site the limb carries
 };
 

@@ -47,7 +47,21 @@ TEST_F(LimbRestartTest, FindsTheFourLimbsWithTheirJointsAndLinks) {
     // The upper and the lower segment's links (and the trunk link ending at the limb's top).
     EXPECT_GE(limb.links.size(), 2u) << limb.name;
   }
-  EXPECT_EQ(findLimbs(*load("mjcf/humanoid.xml")).size(), 4u);
+  // The humanoid's limbs reach past the keypoints (pronation, wrists, ankles, toes): only the
+  // joints the fit drives belong to them.
+  const auto humanoid = load("mjcf/humanoid.xml");
+  const std::vector<Limb> humanoid_limbs = findLimbs(*humanoid);
+  EXPECT_EQ(humanoid_limbs.size(), 4u);
+  const mjModel* hm = humanoid->mj.get();
+  for (const Limb& limb : humanoid_limbs) {
+    for (int j : limb.joints) {
+      const std::string joint = mj_id2name(hm, mjOBJ_JOINT, humanoid->scalar_joints[j].joint);
+      for (const char* unseen : {"pronation", "wrist", "ankle", "subtalar", "toes"}) {
+        EXPECT_EQ(joint.find(unseen), std::string::npos) << limb.name << " has " << joint;
+      }
+    }
+    EXPECT_GE(limb.joints.size(), 4u) << limb.name;  // hip or shoulder (3) and knee or elbow
+  }
 }
 
 // The protocol's b_extbent_3 (seed 1): the right arm leaves its opening extended phase with a
