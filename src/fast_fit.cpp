@@ -135,8 +135,14 @@ FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTar
     const bool factored = factorFrameSystem(columns, scratch, qpos->data(), hessian, gradient, damping,
                                             &scratch.frame_matrix, &step);
     bool accepted = false;
+    if (factored) solveFrameSystem(scratch, scratch.frame_matrix, &step);
+    if (factored && step.lpNorm<Eigen::Infinity>() > options.max_step && damping < 1e8) {
+      // Outside the trust region: damp and solve again, without counting an iteration.
+      damping *= 10;
+      --result.iterations;
+      continue;
+    }
     if (factored) {
-      solveFrameSystem(scratch, scratch.frame_matrix, &step);
       scratch.qpos = *qpos;
       applyColumnStep(model, columns, step.data(), scratch.qpos.data());
       const double trial_cost = frameDataCost(model, ws, targets, columns, options, scratch, scratch.qpos.data()) +

@@ -51,6 +51,15 @@ struct FastFitOptions {
   // lag in weakly seen joints of smooth motion (the humanoid's lumbar/thorax split: about 1 deg
   // on its own synthetic motion, 1e-5 doubled that).
   double start_pull = 3e-6;
+  // Frame by frame: the largest change of any variable in one Levenberg-Marquardt step [rad]
+  // (a trust region; a longer step is damped until it fits). Between neighbouring frames a
+  // joint rarely turns by half a radian; a longer Gauss-Newton step comes from a direction the
+  // keypoints barely see, such as a shoulder near gimbal lock, a limb's twist as it straightens,
+  // where the linearisation does not hold, and it can carry a limb into another basin of the
+  // same fit (on the paper's protocol a straightening arm turned 2 rad about itself and stayed
+  // at its joint limits). From rest, the first frame takes a few more iterations under it, and
+  // on the protocol its fit came out better (E 0.0037 -> 0.0034, seed 1).
+  double max_step = 0.5;
   // Weight (per squared radian) of the second difference of every variable over three frames
   // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
   // where some bend joint starts within straight_bend [rad] of straight.

@@ -2,6 +2,7 @@
 // extended limb's twist over from later bent frames.
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -200,6 +201,29 @@ TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
   const SequenceFit without =
       fitWith(*model, motion.keypoints, "sequence", [](SequenceFitOptions* o) { o->fast.acceleration = 0; });
   EXPECT_EQ((with.qpos - without.qpos).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST_F(FastFitTest, AStraighteningArmKeepsItsTwist) {
+  // The protocol's a_extbent_1 (seed 1): the right shoulder sits near gimbal lock (its middle
+  // hinge past -90 degrees) when the elbow straightens for the last three frames. An unlimited
+  // Gauss-Newton step from the last bent frame turned the arm 2 rad about itself into its joint
+  // limits, where the straight arm matches the keypoints as well and nothing brings it back.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  ProtocolSequence chosen;
+  for (ProtocolSequence& s : protocol(*model, 0, 'a')) {
+    if (s.name == "a_extbent_1") chosen = std::move(s);
+  }
+  ASSERT_EQ(chosen.name, "a_extbent_1");
+  const int upper_arm = mj_name2id(model->mj.get(), mjOBJ_BODY, "ShoulderR");
+  const std::vector<int> last = {27, 28, 29};
+  for (const char* algorithm : {"frame", "sequence"}) {
+    EXPECT_LT(error(*model, fit(*model, chosen.motion.keypoints, algorithm), chosen, last, {upper_arm}), 0.01)
+        << algorithm;
+    const SequenceFit unlimited = fitWith(*model, chosen.motion.keypoints, algorithm, [](SequenceFitOptions* o) {
+      o->fast.max_step = std::numeric_limits<double>::infinity();
+    });
+    EXPECT_GT(error(*model, unlimited, chosen, last, {upper_arm}), 1.0) << algorithm;
+  }
 }
 
 TEST_F(FastFitTest, WobblingBoneLengthsDoNotTiltTheTorso) {
