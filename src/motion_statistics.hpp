@@ -46,7 +46,8 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // directions only these links see: on the paper's chain the shoulders' distances from the spine
 // alone split the trunk's twist from the clavicles'. There an error in them is taken whole, not
 // averaged against the bones, so without noise (sigma) they go almost as soon as the lengths
-// wobble at all (1% wobble leaves them 1/34; 6%, 1/3600). Rigid input keeps weight 1.
+// wobble at all (lengths within +-1%, w = 0.6%, leave them 1/34; w = 6%, 1/3600). Rigid input
+// keeps weight 1.
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
 }  // namespace kinefit
