@@ -259,7 +259,7 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
     AlgorithmBench bench;
     bench.algorithm = name;
     std::array<Mean, 3> e_speed;
-    Mean e_all, e_bent, e_extbent, e_extended_frames, e_bent_frames;
+    Mean e_all, e_bent, e_extbent, e_extended_frames, e_bent_frames, opening_extended, opening_bent;
     std::vector<Mean> joint_extbent(nbodies), joint_bent(nbodies);
     for (int c = 0; c < 2; ++c) bench.boundary_frame[c].assign(result.boundary_extended[c].size(), 0.0);
 
@@ -300,6 +300,15 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
           for (int f = 0; f < row.frames; ++f) {
             (sequence.extended[f] ? e_extended_frames : e_bent_frames).add(score.per_frame[f]);
           }
+          if (!result.limb_bodies.empty()) {
+            const AngleScore limbs = scoreAngles(predicted, truth[i], result.limb_bodies, frames);
+            bool opening = true;
+            for (int f = 0; f < row.frames; ++f) {
+              opening = opening && sequence.extended[f];
+              if (opening) opening_extended.add(limbs.per_frame[f]);
+              else if (!sequence.extended[f]) opening_bent.add(limbs.per_frame[f]);
+            }
+          }
         }
       } else {
         const int c = sequence.boundary_case - 1;
@@ -335,6 +344,9 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
     bench.e_extbent = e_extbent.value();
     bench.e_extended_frames = e_extended_frames.value();
     bench.e_bent_frames = e_bent_frames.value();
+    bench.opening_extended = opening_extended.value();
+    bench.opening_bent = opening_bent.value();
+    bench.opening_ratio = bench.opening_extended / bench.opening_bent;
     for (int b = 0; b < nbodies; ++b) {
       bench.joint_extbent.push_back(joint_extbent[b].value());
       bench.joint_bent.push_back(joint_bent[b].value());
@@ -493,6 +505,22 @@ std::string protocolBenchMarkdown(const BenchResult& result) {
     for (const AlgorithmBench& a : result.algorithms) md << " " << rad(a.boundary_bent[c]) << " |";
     md << "\n| **ratio extended / bent** | E/b |";
     for (const AlgorithmBench& a : result.algorithms) md << " " << rate(a.boundary_ratio[c]) << " |";
+    md << "\n\n";
+  }
+  if (!result.limb_bodies.empty()) {
+    md << "## Extended frames that open a sequence\n\n"
+       << "The extended & bent half of the main protocol: MPJAS [rad] over the same limb joints, pooled over the "
+          "frames before each sequence's first bent frame and over its bent frames (issue 4: extended at most 1.5 "
+          "times bent).\n\n| |";
+    for (const AlgorithmBench& a : result.algorithms) md << " " << a.algorithm << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < result.algorithms.size(); ++i) md << "---|";
+    md << "\n| **opening extended frames** |";
+    for (const AlgorithmBench& a : result.algorithms) md << " " << rad(a.opening_extended) << " |";
+    md << "\n| **bent frames** |";
+    for (const AlgorithmBench& a : result.algorithms) md << " " << rad(a.opening_bent) << " |";
+    md << "\n| **ratio** |";
+    for (const AlgorithmBench& a : result.algorithms) md << " " << rate(a.opening_ratio) << " |";
     md << "\n\n";
   }
 

@@ -104,6 +104,12 @@ struct AlgorithmBench {
   std::array<double, 2> boundary_bent{};
   std::array<double, 2> boundary_ratio{};   // boundary_extended / boundary_bent
   double boundary_seconds = 0;              // fit wall time of the six boundary sequences [s]
+  // The extended & bent half's opening extended frames (before the first bent frame) and its
+  // bent frames, MPJAS over BenchResult::limb_bodies pooled over frames; and their ratio. The
+  // same question as boundary case 2, asked of every main sequence with extended phases.
+  double opening_extended = 0;
+  double opening_bent = 0;
+  double opening_ratio = 0;                 // opening_extended / opening_bent
   std::vector<BenchSequence> sequences;     // every sequence, in protocol order
 };
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bench.hpp"
+#include "bench_text.hpp"
 #include "error.hpp"
 #include "layout.hpp"
 #include "metrics.hpp"
@@ -153,6 +154,11 @@ TEST_F(BenchTest, BoundaryCasesHaveFifteenFramesMarkedExtendedOrBent) {
   }
   // Case 2 opens extended: a fit that only looks backwards cannot know the twist there.
   EXPECT_GT(b.boundary_extended[1], b.boundary_bent[1]);
+  // So do the main sequences with extended phases, and 1b fails them the same way.
+  EXPECT_GT(b.opening_extended, 3 * b.opening_bent);
+  EXPECT_NEAR(b.opening_ratio, b.opening_extended / b.opening_bent, 1e-12);
+  EXPECT_NE(markdown_->find("## Extended frames that open a sequence"), std::string::npos);
+  EXPECT_NE(markdown_->find("| **opening extended frames** | " + fixedText(b.opening_extended, 4) + " |"), std::string::npos);
 }
 
 TEST_F(BenchTest, MarkdownHasThePapersNumbersNextToOurs) {
