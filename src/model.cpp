@@ -215,20 +215,16 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   for (const auto& link : mapping.local_links) model->local_links.push_back(resolveLink(m, link));
   for (const auto& link : mapping.global_links) model->global_links.push_back(resolveLink(m, link));
   model->root_keypoint = layout.keypointIndex(mapping.root_keypoint);
-  std::vector<char> reached(layout.keypoints.size(), 0);
-  for (SiteLink& link : model->local_links) {
-    const int k = link.keypoint_to;
-    link.bone = k != model->root_keypoint && link.keypoint_from != k && !reached[k];
-    if (link.bone) reached[k] = 1;
-  }
-  // Another link between the same two keypoints (the paper's chain pairs the pelvis with the
-  // spine keypoint twice, once per site) has the same keypoint direction.
+  // The keypoint tree: each keypoint's parent is the start of the first local link reaching it.
   std::vector<int> bone_parent(layout.keypoints.size(), -1);
   for (const SiteLink& link : model->local_links) {
-    if (link.bone) bone_parent[link.keypoint_to] = link.keypoint_from;
+    const int k = link.keypoint_to;
+    if (k != model->root_keypoint && link.keypoint_from != k && bone_parent[k] < 0) bone_parent[k] = link.keypoint_from;
   }
+  // Every link along it is a bone, also a second one between the same two keypoints (the paper's
+  // chain pairs the pelvis with the spine keypoint twice, once per site): same keypoint direction.
   for (auto* links : {&model->local_links, &model->global_links}) {
-    for (SiteLink& link : *links) link.bone = link.bone || bone_parent[link.keypoint_to] == link.keypoint_from;
+    for (SiteLink& link : *links) link.bone = bone_parent[link.keypoint_to] == link.keypoint_from;
   }
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const auto& link : *links) {

@@ -35,7 +35,7 @@ int countMatches(const std::string& text, const std::regex& pattern) {
 class BenchTest : public test::MujocoFixture {
  protected:
   static void SetUpTestSuite() {
-    model_ = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model_ = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
     std::ostringstream log;
     result_ = new BenchResult(runProtocolBench(*model_, reducedCommand({"1b"}), log));
     markdown_ = new std::string(protocolBenchMarkdown(*result_));

@@ -16,7 +16,7 @@ class CorruptionTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
     SyntheticOptions options;
     options.frames = 200;
     clean = synthesizeMotion(*model, options).keypoints;

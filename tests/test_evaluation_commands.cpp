@@ -143,7 +143,7 @@ TEST_F(EvaluationCommandsTest, MismatchedFrameCountsAreAClearError) {
 }
 
 TEST_F(EvaluationCommandsTest, AGroundTruthOfAnotherModelIsAClearError) {
-  const auto humanoid = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+  const auto humanoid = test::loadH36m17Model("mjcf/humanoid.xml");
   const std::string dir = test::makeTempDir();
   const QposTrajectory q = QposTrajectory::Zero(30, humanoid->mj->nq);
   std::ofstream(dir + "/humanoid_qpos.csv") << qposCsv(*humanoid, q, 30);

@@ -23,7 +23,7 @@ namespace {
 class FastFitTest : public test::MujocoFixture {
  protected:
   std::shared_ptr<const Model> load(const std::string& mjcf) {
-    return loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+    return test::loadH36m17Model(mjcf);
   }
   SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm,
                   double temporal_huber = -1) {

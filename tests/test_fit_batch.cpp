@@ -26,7 +26,7 @@ class FitBatchTest : public test::MujocoFixture {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(test::makeTempDir());
-    const auto model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
     for (int i = 0; i < 3; ++i) {
       SyntheticOptions options;
       options.frames = 30 + 10 * i;  // unequal lengths: threads finish out of order

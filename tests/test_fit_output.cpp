@@ -17,7 +17,7 @@ class FitOutputTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
     SyntheticOptions synth;
     synth.frames = 6;
     motion = synthesizeMotion(*model, synth);

@@ -18,7 +18,7 @@ class FrameFitTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
   }
   Eigen::VectorXd randomPose(std::mt19937_64& rng, double share) const {
     const mjModel* m = model->mj.get();

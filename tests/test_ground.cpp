@@ -23,7 +23,7 @@ class GroundTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model_ = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model_ = test::loadH36m17Model("mjcf/humanoid.xml");
   }
 
   int keypoint(const char* name) const { return model_->layout.keypointIndex(name); }

@@ -16,7 +16,7 @@ namespace {
 class LimbRestartTest : public test::MujocoFixture {
  protected:
   std::shared_ptr<const Model> load(const std::string& mjcf) {
-    return loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+    return test::loadH36m17Model(mjcf);
   }
   SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm, bool restarts) {
     SequenceFitOptions options;

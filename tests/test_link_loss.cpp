@@ -16,7 +16,7 @@ class LinkLossTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
   }
   std::shared_ptr<const Model> model;
 };

@@ -15,7 +15,7 @@ class LinkResidualsTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/humanoid.xml");
     SyntheticOptions synth;
     synth.frames = 2;
     motion = synthesizeMotion(*model, synth);

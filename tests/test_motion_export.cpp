@@ -46,7 +46,7 @@ class MotionExportTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/humanoid.xml");
   }
 
   // frames x nq, every row the rest pose.

@@ -17,7 +17,7 @@ class MotionStatisticsTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/humanoid.xml");
   }
   SyntheticMotion motion(double max_step_scale = 1, int frames = 120) {
     SyntheticOptions synth;
@@ -31,7 +31,7 @@ class MotionStatisticsTest : public test::MujocoFixture {
 TEST_F(MotionStatisticsTest, BonesAreTheLinksAlongTheKeypointTree) {
   // The humanoid's mapping has no shoulder-to-shoulder link, the paper's chain has one.
   for (const char* mjcf : {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"}) {
-    const auto m = loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+    const auto m = test::loadH36m17Model(mjcf);
     int across = 0;
     for (const SiteLink& link : m->local_links) {
       const bool shoulders = m->layout.keypoints[link.keypoint_from] == "shoulder_l" &&

@@ -269,7 +269,7 @@ TEST_F(PhysicsChecksTest, JitterIsTheAccelerationOfTheSites) {
 }
 
 TEST_F(PhysicsChecksTest, LinkAngleIsZeroForKeypointsAtTheModelsOwnSites) {
-  const auto model = loadModel(test::repoPath("mjcf/scene.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+  const auto model = test::loadH36m17Model("mjcf/scene.xml");
   PhysicsWorkspace ws(*model);
   const PhysicsModel checks = makePhysicsModel(model, {}, &ws);
   QposTrajectory q = rest(2);

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 class ProtocolTest : public test::MujocoFixture {
  protected:
   static void SetUpTestSuite() {
-    model_ = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model_ = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
     sequences_ = new std::vector<ProtocolSequence>(kineposeProtocol(*model_, ProtocolOptions()));
   }
   static void TearDownTestSuite() {

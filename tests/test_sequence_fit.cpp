@@ -17,7 +17,7 @@ namespace kinefit {
 namespace {
 
 std::shared_ptr<const Model> load(const std::string& mjcf) {
-  return loadModel(test::repoPath(mjcf), readLayout(test::repoPath("models/h36m17.xml")));
+  return test::loadH36m17Model(mjcf);
 }
 
 class SequenceFitTest : public test::MujocoFixture {};

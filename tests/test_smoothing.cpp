@@ -99,7 +99,7 @@ class SmoothTrajectoryTest : public test::MujocoFixture {
  protected:
   void SetUp() override {
     test::MujocoFixture::SetUp();
-    model = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+    model = test::loadH36m17Model("mjcf/humanoid.xml");
   }
 
   // Every hinge a cubic inside its range, the root translating on a cubic and turning at a

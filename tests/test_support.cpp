@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "layout.hpp"
 #include "mujoco_errors.hpp"
 
 namespace kinefit::test {
@@ -51,6 +52,10 @@ int runCommand(const std::string& command, std::string* output) {
 }
 
 std::string cliPath() { return KINEFIT_CLI; }
+
+std::shared_ptr<const Model> loadH36m17Model(const std::string& mjcf) {
+  return loadModel(repoPath(mjcf), readLayout(repoPath("models/h36m17.xml")));
+}
 
 void MujocoFixture::SetUp() { warnings_at_start_ = mujocoWarningCount(); }
 

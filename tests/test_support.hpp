@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "error.hpp"
+#include "model.hpp"
 
 namespace kinefit::test {
 
@@ -24,6 +26,10 @@ int runCommand(const std::string& command, std::string* output);
 
 // Path of the built kinefit executable.
 std::string cliPath();
+
+// The repository's MJCF model at mjcf (relative to the repository) with models/h36m17.xml, the
+// layout most tests fit.
+std::shared_ptr<const Model> loadH36m17Model(const std::string& mjcf);
 
 class MujocoFixture : public ::testing::Test {
  protected:

@@ -175,7 +175,7 @@ TEST_F(ValidateTest, HumanoidWithoutFloorIsCheckedAgainstZeroOrTheGivenHeight) {
 }
 
 TEST_F(ValidateTest, KeypointsAddTheLinkAngleCheck) {
-  const auto model = loadModel(test::repoPath("mjcf/scene.xml"), readLayout(test::repoPath("models/h36m17.xml")));
+  const auto model = test::loadH36m17Model("mjcf/scene.xml");
   const QposTrajectory q = rest(4);
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(mj()), mj_deleteData);
   mj_kinematics(mj(), d.get());
