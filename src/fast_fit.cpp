@@ -378,7 +378,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
     }
     if (!accepted) break;
     qpos.topRows(frames) = scratch.trial.topRows(frames);
-    if (last || decrease <= options.tolerance * cost + options.cost_tolerance * frames) break;
+    if (last || decrease <= options.tolerance * cost + options.window_cost_tolerance * frames) break;
     if (have_equations) {
       for (int f = 0; f < frames; ++f) {
         scratch.hessian[f].swap(scratch.trial_hessian[f]);

@@ -34,12 +34,25 @@ struct FastFitOptions {
   int window = 96;           // frames solved jointly
   int lookahead = 16;        // frames a window solves past the ones it keeps
   int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
-  // The iterations end when the cost falls by less than tolerance * cost + cost_tolerance, or
-  // no variable moves by step_tolerance [rad]. On exact data the cost falls towards rounding
-  // level (1e-31) and a relative test alone never fires; 1e-14 is a mean link angle of about
-  // 1e-7 rad, far below anything the keypoints resolve.
+  // The iterations end when the cost falls by less than tolerance * cost + cost_tolerance
+  // (a window's: window_cost_tolerance per frame), or no variable moves by step_tolerance [rad].
+  // On exact data the cost falls towards rounding level (1e-31) and a relative test alone never
+  // fires; 1e-14 is a mean link angle of about 1e-7 rad, 1e-12 one of 1.4e-6 rad, both far below
+  // anything the keypoints resolve.
+  // Windows: the last iterations creep along what the keypoints barely see (with h36m17 on the
+  // humanoid: the head's roll against the neck's bend and turn, the lumbar twist) by 1e-4 rad
+  // and less. On the paper's protocol (seeds 1-3) and the robustness suite, 1e-14 to 1e-11 gave
+  // the same MPJAS to 3e-4 rad; from 1e-10 on the bent frames of the boundary cases began to
+  // move (case 1's ratio 37.7 -> 48.3, seed 1). On the humanoid's own motion the limbs do not
+  // move; the barely seen joints, whose error is of the order of their whole range of motion,
+  // settle elsewhere (MPJAS of all bodies 0.0043 -> 0.0047 on 200 frames of seed 1, unchanged
+  // on 100 and 500 frames and on 300 frames of seeds 1-5). 1e-12 stops those windows one to
+  // three iterations earlier than 1e-14: 13% fewer instructions for the whole sequence fit. The
+  // frame solver keeps 1e-14: it starts the windows, and 1e-12 there gained 3% and left
+  // bone-length wobble 0.0003 rad worse.
   double tolerance = 1e-10;
   double cost_tolerance = 1e-14;
+  double window_cost_tolerance = 1e-12;
   double step_tolerance = 1e-10;
   // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
   // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)

@@ -203,6 +203,36 @@ TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
   EXPECT_EQ((with.qpos - without.qpos).cwiseAbs().maxCoeff(), 0.0);
 }
 
+TEST_F(FastFitTest, WindowsStopWhenTheCostNoLongerFallsMeasurably) {
+  // The windows' stopping rule (window_cost_tolerance 1e-12 per frame) against a hundred times
+  // stricter one on the humanoid's own motion: fewer iterations, and the same limbs. What moves
+  // is where the fit settles along what h36m17 barely sees (the head's roll against the neck's
+  // bend and turn, the lumbar twist), whose error is of the order of their whole motion anyway.
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 200;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SequenceFit standard = fit(*model, motion.keypoints, "sequence");
+  const SequenceFit strict = fitWith(*model, motion.keypoints, "sequence",
+                                     [](SequenceFitOptions* o) { o->fast.window_cost_tolerance = 1e-14; });
+  auto evaluations = [](const SequenceFit& f) {
+    int sum = 0;
+    for (const FrameReport& r : f.frames) sum += r.fit.evaluations;
+    return sum;
+  };
+  EXPECT_LT(evaluations(standard), 0.95 * evaluations(strict));
+  std::vector<int> limbs;
+  for (const char* body : {"upperarm_r", "forearm_r", "upperarm_l", "forearm_l", "thigh_r", "shank_r", "thigh_l",
+                           "shank_l"}) {
+    limbs.push_back(mj_name2id(model->mj.get(), mjOBJ_BODY, body));
+  }
+  EXPECT_LT(mpjas(*model, standard.qpos, strict.qpos, limbs), 1e-4);
+  const std::vector<int> bodies = rotatingBodies(*model);
+  const double standard_error = mpjas(*model, standard.qpos, motion.qpos, bodies);
+  const double strict_error = mpjas(*model, strict.qpos, motion.qpos, bodies);
+  EXPECT_LT(std::abs(standard_error - strict_error), 1e-3) << standard_error << " vs " << strict_error;
+}
+
 TEST_F(FastFitTest, AStraighteningArmKeepsItsTwist) {
   // The protocol's a_extbent_1 (seed 1): the right shoulder sits near gimbal lock (its middle
   // hinge past -90 degrees) when the elbow straightens for the last three frames. An unlimited
