@@ -68,8 +68,6 @@ namespace {
 void frameNormalEquations(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                           const FastFitOptions& options, FastScratch& scratch, Eigen::MatrixXd* hessian,
                           Eigen::VectorXd* gradient) {
-  updateComPositions(model, ws);
-  updateLinkJacobians(model, ws);
   linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, hessian, gradient);
 }
 

@@ -1,5 +1,7 @@
 #include "link_residuals.hpp"
 
+#include "motion_axes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -67,18 +69,26 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
     }
     return false;
   };
-  auto touched = [&](const std::vector<SiteLink>& links, std::vector<std::vector<int>>* out) {
+  auto touched = [&](const std::vector<SiteLink>& links, std::vector<std::vector<int>>* out,
+                     std::vector<std::vector<char>>* which) {
     out->resize(links.size());
+    which->resize(links.size());
     for (size_t i = 0; i < links.size(); ++i) {
       for (int c = 0; c < columns.size(); ++c) {
-        if (moves(columns.dofs[c], links[i].site_from) || moves(columns.dofs[c], links[i].site_to)) {
-          (*out)[i].push_back(c);
-        }
+        const char sites = (moves(columns.dofs[c], links[i].site_to) ? kMovesTo : 0) |
+                           (moves(columns.dofs[c], links[i].site_from) ? kMovesFrom : 0);
+        if (!sites) continue;
+        (*out)[i].push_back(c);
+        (*which)[i].push_back(sites);
       }
     }
   };
-  touched(model.local_links, &local_columns);
-  touched(model.global_links, &global_columns);
+  touched(model.local_links, &local_columns, &local_moves);
+  touched(model.global_links, &global_columns, &global_moves);
+  column_turns.resize(columns.size());
+  for (int c = 0; c < columns.size(); ++c) column_turns[c] = dofTurns(m, columns.dofs[c]);
+  column_axis = Eigen::Matrix3Xd::Zero(3, columns.size());
+  column_anchor = Eigen::Matrix3Xd::Zero(3, columns.size());
 }
 
 namespace {
@@ -140,12 +150,13 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
 
 // Adds one term set's links to the normal equations (lower triangle of hessian only).
 double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<std::vector<int>>& link_columns,
+                              const std::vector<std::vector<char>>& link_moves,
                               const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present,
-                              double weight, const Workspace& ws, const FitColumns& columns,
-                              const ResidualOptions& options, Eigen::Matrix3Xd& rows, Eigen::MatrixXd* hessian,
-                              Eigen::VectorXd* gradient) {
+                              double weight, const Workspace& ws, const ResidualOptions& options,
+                              ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
   double cost = 0;
   LinkResidual lr;
+  Eigen::Matrix3Xd& rows = buffers.link_rows;
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
@@ -153,17 +164,36 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
     cost += lr.cost;
     if (!hessian) continue;
     // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one
-    // 3-vector per touched column, stored in rows.
+    // 3-vector per touched column, stored in rows. dm/dq from the column's motion axis: a
+    // rotation that carries both sites turns the link vector m itself, one that carries only
+    // one site moves that site about its anchor; a translation of both leaves m alone.
     const Eigen::Vector3d& u = lr.u;
     const double scale = lr.row_weight / lr.length;
     const Eigen::Vector3d residual = lr.row_weight * lr.e;
-    const auto& jac_to = ws.site_jac[link.site_to];
-    const auto& jac_from = ws.site_jac[link.site_from];
+    const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * link.site_to);
+    const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * link.site_from);
+    const Eigen::Vector3d m = lr.length * u;
     const std::vector<int>& touched = link_columns[i];
+    const std::vector<char>& sites = link_moves[i];
     const int k = static_cast<int>(touched.size());
     for (int a = 0; a < k; ++a) {
-      const int dof = columns.dofs[touched[a]];
-      const Eigen::Vector3d dm = jac_to.col(dof) - jac_from.col(dof);
+      const int c = touched[a];
+      const auto axis = buffers.column_axis.col(c);
+      Eigen::Vector3d dm;
+      if (buffers.column_turns[c]) {
+        const auto anchor = buffers.column_anchor.col(c);
+        switch (sites[a]) {
+          case ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom: dm = axis.cross(m); break;
+          case ResidualBuffers::kMovesTo: dm = axis.cross(to - anchor); break;
+          default: dm = -axis.cross(from - anchor); break;
+        }
+      } else {
+        switch (sites[a]) {
+          case ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom: dm.setZero(); break;
+          case ResidualBuffers::kMovesTo: dm = axis; break;
+          default: dm = -axis; break;
+        }
+      }
       rows.col(a) = scale * (dm - u * u.dot(dm));
     }
     for (int a = 0; a < k; ++a) {
@@ -185,16 +215,17 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
     hessian->setZero();
     gradient->setZero();
   }
+  if (hessian) dofMotionAxes(model.mj.get(), ws.data.get(), columns.dofs, &buffers->column_axis, &buffers->column_anchor);
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinkNormalEquations(model.local_links, buffers->local_columns, targets.local, targets.local_present,
-                                   1.0 / targets.local_count, ws, columns, options, buffers->link_rows, hessian,
+    cost += addLinkNormalEquations(model.local_links, buffers->local_columns, buffers->local_moves, targets.local,
+                                   targets.local_present, 1.0 / targets.local_count, ws, options, *buffers, hessian,
                                    gradient);
   }
   if (targets.global_count > 0) {
-    cost += addLinkNormalEquations(model.global_links, buffers->global_columns, targets.global,
-                                   targets.global_present, 1.0 / targets.global_count, ws, columns, options,
-                                   buffers->link_rows, hessian, gradient);
+    cost += addLinkNormalEquations(model.global_links, buffers->global_columns, buffers->global_moves,
+                                   targets.global, targets.global_present, 1.0 / targets.global_count, ws, options,
+                                   *buffers, hessian, gradient);
   }
   if (options.neutral_weight > 0) {
     const mjModel* m = model.mj.get();

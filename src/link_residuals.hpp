@@ -59,9 +59,15 @@ struct ResidualBuffers {
   int rows = 0;           // rows used
   Eigen::MatrixXd link_jac;  // 3 x columns scratch
   // Per local / global link: the columns whose dof moves either of its sites (the others have
-  // a zero Jacobian there), for linkNormalEquations.
+  // a zero Jacobian there), for linkNormalEquations; and for each of them which sites it moves
+  // (kMovesTo | kMovesFrom).
   std::vector<std::vector<int>> local_columns, global_columns;
+  std::vector<std::vector<char>> local_moves, global_moves;
+  static constexpr char kMovesTo = 1, kMovesFrom = 2;
   Eigen::Matrix3Xd link_rows;  // 3 x columns scratch: one link's weighted Jacobian, touched columns
+  // Per column: whether its dof turns, and at the pose its world axis and anchor (motion_axes.hpp).
+  std::vector<char> column_turns;
+  Eigen::Matrix3Xd column_axis, column_anchor;
 };
 
 // Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with
@@ -73,7 +79,8 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
 // The same cost as linkResiduals, and with hessian and gradient non-null (n x n and n, n =
 // columns.size()) the Gauss-Newton normal equations J^T J and J^T r of its weighted residuals,
 // overwritten. Assembled link by link from the few columns each link touches, without forming J
-// (buffers gives those columns and scratch space); needs updateLinkJacobians when they are wanted.
+// (buffers gives those columns and scratch space), from the columns' motion axes at ws's
+// kinematics (motion_axes.hpp): needs no Jacobians, and no mj_comPos.
 double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
                            const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
                            Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient);
