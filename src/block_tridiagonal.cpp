@@ -63,13 +63,14 @@ BlockTridiagonal::BlockTridiagonal(int max_frames, int n)
 
 namespace {
 
-// X = L^-1 diag(c), which is lower triangular: forward substitution column by column.
+// X = L^-1 diag(c), which is lower triangular: forward substitution column by column. Only the
+// lower triangle of x is written (and read by subtractGramLower).
 void solveLowerDiagonal(const Eigen::MatrixXd& l, const Eigen::VectorXd& c, Eigen::MatrixXd* x) {
   const Eigen::Index n = l.rows();
-  x->setZero();
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (c[j] == 0) continue;
     auto column = x->col(j);
+    column.tail(n - j).setZero();
+    if (c[j] == 0) continue;
     column[j] = c[j];
     for (Eigen::Index k = j; k < n; ++k) {
       column[k] /= l(k, k);

@@ -212,7 +212,8 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
                            const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
                            Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
   if (hessian) {
-    hessian->setZero();
+    // Only the lower triangle is accumulated; the upper one is copied from it at the end.
+    for (int c = 0; c < columns.size(); ++c) hessian->col(c).tail(columns.size() - c).setZero();
     gradient->setZero();
   }
   if (hessian) dofMotionAxes(model.mj.get(), ws.data.get(), columns.dofs, &buffers->column_axis, &buffers->column_anchor);
