@@ -130,6 +130,21 @@ SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int rep
   return row;
 }
 
+// Adds the runs of more (the same case) to *into, which may still be empty.
+void appendRuns(SpeedRow* into, const SpeedRow& more) {
+  if (into->seconds.empty()) {
+    *into = more;
+    return;
+  }
+  into->seconds.insert(into->seconds.end(), more.seconds.begin(), more.seconds.end());
+  into->cpu_seconds.insert(into->cpu_seconds.end(), more.cpu_seconds.begin(), more.cpu_seconds.end());
+  into->peak_rss_kb = std::max(into->peak_rss_kb, more.peak_rss_kb);
+  into->rss_before_kb = std::max(into->rss_before_kb, more.rss_before_kb);
+  into->identical = into->identical && more.identical;
+  into->median_seconds = median(into->seconds);
+  into->fps = into->median_seconds > 0 ? into->sequences * static_cast<double>(into->frames) / into->median_seconds : 0;
+}
+
 }  // namespace
 
 std::string formatSpeedCase(const SpeedCase& c) {
@@ -289,11 +304,17 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
     c.layout = command.layout;
     c.algorithm = "sequence";
     c.seed = command.seed;
-    c.frames = command.long_frames / 10;
-    result.short_run = measureFit(executable, c, command.repeats, model->name, "", err, command.quiet);
-    c.frames = command.long_frames;
-    // One run: at a few hundred frames/s the long sequence alone takes minutes.
-    result.long_run = measureFit(executable, c, 1, model->name, "", err, command.quiet);
+    // Short and long runs alternate, --repeats pairs: this shared machine's speed can change by a
+    // third for minutes at a time, and a long run alone in a slow spell against short runs in a
+    // fast one (or the other way round) measured noise, not length (ratios of 7.6 to 15.1 in
+    // runs of the same code).
+    SpeedCase short_case = c, long_case = c;
+    short_case.frames = command.long_frames / 10;
+    long_case.frames = command.long_frames;
+    for (int r = 0; r < command.repeats; ++r) {
+      appendRuns(&result.short_run, measureFit(executable, short_case, 1, model->name, "", err, command.quiet));
+      appendRuns(&result.long_run, measureFit(executable, long_case, 1, model->name, "", err, command.quiet));
+    }
     result.length_ratio = result.long_run.median_seconds / result.short_run.median_seconds;
   }
 
@@ -388,9 +409,9 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "\n";
 
   md << "## Length: sequence mode, " << result.short_run.frames << " vs " << result.long_run.frames << " frames\n\n";
-  md << "One sequence of " << result.short_run.model_name << ", one thread. The short run is the median of "
-     << result.short_run.seconds.size() << ", the long run a single run. Targets: time ratio <= 12 (linear cost); "
-        "peak RSS of the long fit < 300 MB.\n\n";
+  md << "One sequence of " << result.short_run.model_name << ", one thread; medians of " << result.long_run.seconds.size()
+     << " short and long runs, alternated. Targets: time ratio <= 12 (linear cost); peak RSS of the long fit < 300 "
+        "MB.\n\n";
   md << "| frames | fit wall time [s] | frames/s | peak RSS [MB] | RSS before the fit (model + input) [MB] |\n";
   md << "|---|---|---|---|---|\n";
   for (const SpeedRow* row : {&result.short_run, &result.long_run}) {

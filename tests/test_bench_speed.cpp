@@ -80,7 +80,7 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   command.algorithms = {"frame"};
   command.algorithms_given = true;
   command.threads = 2;
-  command.repeats = 1;
+  command.repeats = 2;
   command.long_frames = 40;
   command.validate_frames = 20;
   command.batch_scale = 0.02;
@@ -96,11 +96,15 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   EXPECT_EQ(result.rows[1].threads, 2);
   EXPECT_EQ(result.short_run.frames, 4);
   EXPECT_EQ(result.long_run.frames, 40);
+  // Short and long runs alternate, one pair per repeat.
+  EXPECT_EQ(result.short_run.seconds.size(), 2u);
+  EXPECT_EQ(result.long_run.seconds.size(), 2u);
+  EXPECT_NEAR(result.length_ratio, result.long_run.median_seconds / result.short_run.median_seconds, 1e-12);
   ASSERT_EQ(result.validate.size(), 2u);
   EXPECT_EQ(result.validate[0].model_path, "mjcf/scene.xml");
   const std::string md = speedBenchMarkdown(command, result);
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
-                           "## kinefit validate on 20 frames", "wall clock", "cores (std::thread::hardware_concurrency)",
+                           "## kinefit validate on 20 frames", "wall clock", "medians of 2 short and long runs, alternated", "cores (std::thread::hardware_concurrency)",
                            "| kinefit_humanoid | frame | 8 x 40 |", "| kinepose_imvip22 | frame |"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
