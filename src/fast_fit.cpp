@@ -58,7 +58,7 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
 double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                      const FastFitOptions& options, FastScratch& scratch, const double* qpos) {
   ws.qpos = Eigen::Map<const Eigen::VectorXd>(qpos, model.mj->nq);
-  updateSitePositions(model, ws);
+  updateLinkSitePositions(model, ws);
   return linkNormalEquations(model, ws, targets, columns, options.residual, &scratch.residuals, nullptr, nullptr);
 }
 

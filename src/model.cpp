@@ -1,5 +1,7 @@
 #include "model.hpp"
 
+#include "link_kinematics.hpp"
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -237,6 +239,7 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   }
   model->root_site = model->keypoint_site[model->root_keypoint];
   model->observable_joints = observableJoints(*model);
+  model->link_kinematics = supportsLinkKinematics(model->mj.get());
   return model;
 }
 

@@ -53,6 +53,9 @@ struct Model {
   std::vector<SiteLink> local_links;
   std::vector<SiteLink> global_links;
   std::vector<int> link_sites;    // distinct sites used by any link, for Jacobians
+  // linkKinematics can place link_sites (link_kinematics.hpp): the fast solver's evaluations
+  // then skip the geoms, other sites and inertial frames that mj_kinematics also places.
+  bool link_kinematics = false;
   int root_keypoint = 0;
   int root_site = 0;
 

@@ -1,5 +1,7 @@
 #include "workspace.hpp"
 
+#include "link_kinematics.hpp"
+
 namespace kinefit {
 
 Workspace::Workspace(const Model& model)
@@ -21,6 +23,16 @@ void updateSitePositions(const Model& model, Workspace& ws) {
   const mjModel* m = model.mj.get();
   mju_copy(ws.data->qpos, ws.qpos.data(), m->nq);
   mj_kinematics(m, ws.data.get());
+}
+
+void updateLinkSitePositions(const Model& model, Workspace& ws) {
+  const mjModel* m = model.mj.get();
+  if (!model.link_kinematics) {
+    updateSitePositions(model, ws);
+    return;
+  }
+  mju_copy(ws.data->qpos, ws.qpos.data(), m->nq);
+  linkKinematics(m, ws.data.get(), model.link_sites);
 }
 
 void updateComPositions(const Model& model, Workspace& ws) { mj_comPos(model.mj.get(), ws.data.get()); }

@@ -32,6 +32,11 @@ void updateKinematics(const Model& model, Workspace& ws);
 // but not for Jacobians. A solver that rejects most trial points evaluates them this way.
 void updateSitePositions(const Model& model, Workspace& ws);
 
+// Only what the link terms read: the link sites, every body's frame and every joint's anchor
+// and axis (link_kinematics.hpp; mj_kinematics where the model needs it). Other sites, geoms
+// and inertial frames keep whatever they held.
+void updateLinkSitePositions(const Model& model, Workspace& ws);
+
 // The second half: mj_comPos, after updateSitePositions at the same ws.qpos, so that
 // updateLinkJacobians can follow without recomputing the kinematics.
 void updateComPositions(const Model& model, Workspace& ws);
