@@ -85,6 +85,48 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
   };
   touched(model.local_links, &local_columns, &local_moves);
   touched(model.global_links, &global_columns, &global_moves);
+  std::vector<int> column_of_dof(m->nv, -1);
+  for (int c = 0; c < columns.size(); ++c) column_of_dof[columns.dofs[c]] = c;
+  column_parent.assign(columns.size(), -1);
+  bool parents_first = true;
+  for (int c = 0; c < columns.size(); ++c) {
+    for (int dof = m->dof_parentid[columns.dofs[c]]; dof >= 0; dof = m->dof_parentid[dof]) {
+      if (column_of_dof[dof] < 0) continue;
+      column_parent[c] = column_of_dof[dof];
+      break;
+    }
+    parents_first = parents_first && column_parent[c] < c;
+  }
+  // A link's shared columns go to the tree pass only when they are exactly the chain above the
+  // deepest of them (always, for columns in MuJoCo's dof order); otherwise they stay with the
+  // link, where they are assembled like the others.
+  auto split = [&](const std::vector<std::vector<int>>& link_columns, const std::vector<std::vector<char>>& moves,
+                   std::vector<LinkSplit>* out) {
+    out->resize(link_columns.size());
+    for (size_t i = 0; i < link_columns.size(); ++i) {
+      LinkSplit& ls = (*out)[i];
+      std::vector<int> shared;
+      for (size_t a = 0; a < link_columns[i].size(); ++a) {
+        if (moves[i][a] == (kMovesTo | kMovesFrom)) shared.push_back(link_columns[i][a]);
+      }
+      std::vector<int> chain;
+      if (!shared.empty()) {
+        for (int c = shared.back(); c >= 0; c = column_parent[c]) chain.push_back(c);
+        std::reverse(chain.begin(), chain.end());
+      }
+      const bool tree = parents_first && chain == shared;
+      if (tree && !shared.empty()) ls.shared_last = shared.back();
+      for (size_t a = 0; a < link_columns[i].size(); ++a) {
+        if (tree && moves[i][a] == (kMovesTo | kMovesFrom)) continue;
+        ls.single.push_back(link_columns[i][a]);
+        ls.single_moves.push_back(moves[i][a]);
+      }
+    }
+  };
+  split(local_columns, local_moves, &local_split);
+  split(global_columns, global_moves, &global_split);
+  subtree_metric.assign(columns.size(), Eigen::Matrix3d::Zero());
+  subtree_gradient = Eigen::Matrix3Xd::Zero(3, columns.size());
   column_turns.resize(columns.size());
   for (int c = 0; c < columns.size(); ++c) column_turns[c] = dofTurns(m, columns.dofs[c]);
   column_axis = Eigen::Matrix3Xd::Zero(3, columns.size());
@@ -149,8 +191,13 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
 }
 
 // Adds one term set's links to the normal equations (lower triangle of hessian only).
-double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<std::vector<int>>& link_columns,
-                              const std::vector<std::vector<char>>& link_moves,
+// One set of links' share of the normal equations. A column that turns both of a link's sites
+// turns the link vector m itself: its Jacobian row is (w / |m|) (a x m), already orthogonal to
+// u, and two such columns c, d give w (a_c . a_d - (a_c . u)(a_d . u)) = a_c^T w (I - u u^T) a_d.
+// Those pairs are summed over links once, in linkNormalEquations' tree pass, from each link's
+// metric w (I - u u^T) filed under the deepest column of its shared chain; only the columns
+// that move one site (below the sites' common ancestor) are assembled here, pair by pair.
+double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<ResidualBuffers::LinkSplit>& splits,
                               const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present,
                               double weight, const Workspace& ws, const ResidualOptions& options,
                               ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
@@ -163,47 +210,72 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
     if (!linkResidual(ws, link, targets[i], linkWeight(link, weight, options), options.huber, &lr)) continue;
     cost += lr.cost;
     if (!hessian) continue;
-    // As in addLinks: weighted residual w e, Jacobian rows (w / |m|) (I - u u^T) dm/dq, one
-    // 3-vector per touched column, stored in rows. dm/dq from the column's motion axis: a
-    // rotation that carries both sites turns the link vector m itself, one that carries only
-    // one site moves that site about its anchor; a translation of both leaves m alone.
     const Eigen::Vector3d& u = lr.u;
     const double scale = lr.row_weight / lr.length;
     const Eigen::Vector3d residual = lr.row_weight * lr.e;
+    const Eigen::Vector3d m = lr.length * u;
+    const ResidualBuffers::LinkSplit& split = splits[i];
+    if (split.shared_last >= 0) {
+      buffers.subtree_metric[split.shared_last] +=
+          (lr.row_weight * lr.row_weight) * (Eigen::Matrix3d::Identity() - u * u.transpose());
+      buffers.subtree_gradient.col(split.shared_last) += scale * m.cross(residual);
+    }
+    // The columns that move one site: dm/dq = +-(a x (p - anchor)) for a rotation, +-a for a
+    // translation; Jacobian rows (w / |m|) (I - u u^T) dm/dq.
     const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * link.site_to);
     const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * link.site_from);
-    const Eigen::Vector3d m = lr.length * u;
-    const std::vector<int>& touched = link_columns[i];
-    const std::vector<char>& sites = link_moves[i];
-    const int k = static_cast<int>(touched.size());
+    const int k = static_cast<int>(split.single.size());
     for (int a = 0; a < k; ++a) {
-      const int c = touched[a];
+      const int c = split.single[a];
       const auto axis = buffers.column_axis.col(c);
+      const bool moves_to = split.single_moves[a] == ResidualBuffers::kMovesTo;
       Eigen::Vector3d dm;
       if (buffers.column_turns[c]) {
-        const auto anchor = buffers.column_anchor.col(c);
-        switch (sites[a]) {
-          case ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom: dm = axis.cross(m); break;
-          case ResidualBuffers::kMovesTo: dm = axis.cross(to - anchor); break;
-          default: dm = -axis.cross(from - anchor); break;
-        }
+        dm = axis.cross((moves_to ? to : from) - buffers.column_anchor.col(c));
       } else {
-        switch (sites[a]) {
-          case ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom: dm.setZero(); break;
-          case ResidualBuffers::kMovesTo: dm = axis; break;
-          default: dm = -axis; break;
-        }
+        dm = axis;
       }
+      if (!moves_to) dm = -dm;
       rows.col(a) = scale * (dm - u * u.dot(dm));
     }
     for (int a = 0; a < k; ++a) {
-      const int ca = touched[a];
+      const int ca = split.single[a];
       const Eigen::Vector3d row_a = rows.col(a);
       (*gradient)[ca] += row_a.dot(residual);
-      for (int b = 0; b <= a; ++b) (*hessian)(ca, touched[b]) += row_a.dot(rows.col(b));
+      for (int b = 0; b <= a; ++b) (*hessian)(ca, split.single[b]) += row_a.dot(rows.col(b));
+      // With a shared column d: row_a . (w / |m|)(a_d x m) = a_d . (w / |m|)(m x row_a). The
+      // shared chain lies above every single column, so (ca, d) is in the lower triangle.
+      if (split.shared_last < 0) continue;
+      const Eigen::Vector3d q = scale * m.cross(row_a);
+      for (int d = split.shared_last; d >= 0; d = buffers.column_parent[d]) {
+        if (buffers.column_turns[d]) (*hessian)(ca, d) += buffers.column_axis.col(d).dot(q);
+      }
     }
   }
   return cost;
+}
+
+// The shared columns' pairs, summed over links: for d on the chain above c (and d = c),
+// H(c, d) += a_c^T M(c) a_d with M(c) the metric of every link whose shared chain ends at or
+// below c, and g(c) += a_c . t(c) likewise. Children come after their parents, so a backward
+// sweep completes each column's sums before handing them to its parent.
+void addSharedColumns(ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
+  const int n = static_cast<int>(buffers.column_parent.size());
+  for (int c = n - 1; c >= 0; --c) {
+    const int parent = buffers.column_parent[c];
+    if (buffers.column_turns[c]) {
+      const auto axis = buffers.column_axis.col(c);
+      const Eigen::Vector3d v = buffers.subtree_metric[c] * axis;
+      (*gradient)[c] += axis.dot(buffers.subtree_gradient.col(c));
+      for (int d = c; d >= 0; d = buffers.column_parent[d]) {
+        if (buffers.column_turns[d]) (*hessian)(c, d) += v.dot(buffers.column_axis.col(d));
+      }
+    }
+    if (parent >= 0) {
+      buffers.subtree_metric[parent] += buffers.subtree_metric[c];
+      buffers.subtree_gradient.col(parent) += buffers.subtree_gradient.col(c);
+    }
+  }
 }
 
 }  // namespace
@@ -216,18 +288,22 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
     for (int c = 0; c < columns.size(); ++c) hessian->col(c).tail(columns.size() - c).setZero();
     gradient->setZero();
   }
-  if (hessian) dofMotionAxes(model.mj.get(), ws.data.get(), columns.dofs, &buffers->column_axis, &buffers->column_anchor);
+  if (hessian) {
+    dofMotionAxes(model.mj.get(), ws.data.get(), columns.dofs, &buffers->column_axis, &buffers->column_anchor);
+    for (Eigen::Matrix3d& metric : buffers->subtree_metric) metric.setZero();
+    buffers->subtree_gradient.setZero();
+  }
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinkNormalEquations(model.local_links, buffers->local_columns, buffers->local_moves, targets.local,
-                                   targets.local_present, 1.0 / targets.local_count, ws, options, *buffers, hessian,
-                                   gradient);
+    cost += addLinkNormalEquations(model.local_links, buffers->local_split, targets.local, targets.local_present,
+                                   1.0 / targets.local_count, ws, options, *buffers, hessian, gradient);
   }
   if (targets.global_count > 0) {
-    cost += addLinkNormalEquations(model.global_links, buffers->global_columns, buffers->global_moves,
-                                   targets.global, targets.global_present, 1.0 / targets.global_count, ws, options,
-                                   *buffers, hessian, gradient);
+    cost += addLinkNormalEquations(model.global_links, buffers->global_split, targets.global,
+                                   targets.global_present, 1.0 / targets.global_count, ws, options, *buffers, hessian,
+                                   gradient);
   }
+  if (hessian) addSharedColumns(*buffers, hessian, gradient);
   if (options.neutral_weight > 0) {
     const mjModel* m = model.mj.get();
     for (int c = 3; c < columns.size(); ++c) {

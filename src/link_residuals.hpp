@@ -64,10 +64,24 @@ struct ResidualBuffers {
   std::vector<std::vector<int>> local_columns, global_columns;
   std::vector<std::vector<char>> local_moves, global_moves;
   static constexpr char kMovesTo = 1, kMovesFrom = 2;
+  // The same split for linkNormalEquations' assembly: the columns that move both sites of a
+  // link are a chain of the column tree (those above both sites' bodies), named by its deepest
+  // column (-1: none); the rest move one site.
+  struct LinkSplit {
+    int shared_last = -1;
+    std::vector<int> single;         // ascending
+    std::vector<char> single_moves;  // kMovesTo or kMovesFrom
+  };
+  std::vector<LinkSplit> local_split, global_split;
+  std::vector<int> column_parent;  // nearest column whose dof is an ancestor (-1: none)
   Eigen::Matrix3Xd link_rows;  // 3 x columns scratch: one link's weighted Jacobian, touched columns
   // Per column: whether its dof turns, and at the pose its world axis and anchor (motion_axes.hpp).
   std::vector<char> column_turns;
   Eigen::Matrix3Xd column_axis, column_anchor;
+  // Per column, summed over the links whose shared chain ends at or below it: the 3 x 3 metric
+  // w (I - u u^T) and the gradient vector of linkNormalEquations' tree pass.
+  std::vector<Eigen::Matrix3d> subtree_metric;
+  Eigen::Matrix3Xd subtree_gradient;
 };
 
 // Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with

@@ -83,27 +83,68 @@ TEST_F(LinkResidualsTest, HuberCostGrowsLinearlyBeyondItsThreshold) {
             linkResiduals(*model, ws, targets, columns, plain, nullptr));
 }
 
-// Two routes to the Gauss-Newton system: J^T J and J^T r from the residual rows, and the
-// link-by-link sparse assembly.
-TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {
-  const FitColumns columns = fitColumns(*model);
-  Workspace ws(*model);
-  ResidualBuffers buffers(*model, columns);
+// Two routes to the Gauss-Newton system: J^T J and J^T r from the residual rows (MuJoCo's site
+// Jacobians), and the link-by-link sparse assembly (motion axes, shared chains summed in one
+// tree pass), on both shipped models at poses of their own motion.
+void expectNormalEquationsAgree(const Model& model, int frames) {
+  SyntheticOptions synth;
+  synth.frames = frames;
+  const SyntheticMotion motion = synthesizeMotion(model, synth);
+  const FitColumns columns = fitColumns(model);
+  Workspace ws(model);
+  ResidualBuffers buffers(model, columns);
   ResidualOptions options;
   options.neutral_weight = 1e-2;
   options.huber = 0.02;  // some links beyond it: the rows are reweighted the same way
-  ws.qpos = motion.qpos.row(0).transpose();
-  updateKinematics(*model, ws);
-  updateLinkJacobians(*model, ws);
-  const double cost = linkResiduals(*model, ws, targets, columns, options, &buffers);
-  const Eigen::MatrixXd J = buffers.J.topRows(buffers.rows);
-  const Eigen::VectorXd r = buffers.r.head(buffers.rows);
-  Eigen::MatrixXd hessian(columns.size(), columns.size());
-  Eigen::VectorXd gradient(columns.size());
-  EXPECT_NEAR(linkNormalEquations(*model, ws, targets, columns, options, &buffers, &hessian, &gradient), cost, 1e-15);
-  EXPECT_LT((hessian - J.transpose() * J).norm(), 1e-12 * (J.transpose() * J).norm());
-  EXPECT_LT((gradient - J.transpose() * r).norm(), 1e-12 * std::max(1.0, (J.transpose() * r).norm()));
-  EXPECT_NEAR(linkNormalEquations(*model, ws, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
+  options.unsteady_link_weight = 0.3;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal(0.0, 0.05);
+  for (int f = 0; f < frames; ++f) {
+    FrameTargets targets;
+    observedTargets(model, motion.keypoints, std::min(f + 1, frames - 1), &targets);
+    ws.qpos = motion.qpos.row(f).transpose();
+    for (int c = 3; c < columns.size(); ++c) ws.qpos[columns.qpos[c]] += normal(rng);
+    updateKinematics(model, ws);
+    updateLinkJacobians(model, ws);
+    const double cost = linkResiduals(model, ws, targets, columns, options, &buffers);
+    const Eigen::MatrixXd J = buffers.J.topRows(buffers.rows);
+    const Eigen::VectorXd r = buffers.r.head(buffers.rows);
+    Eigen::MatrixXd hessian(columns.size(), columns.size());
+    Eigen::VectorXd gradient(columns.size());
+    EXPECT_NEAR(linkNormalEquations(model, ws, targets, columns, options, &buffers, &hessian, &gradient), cost, 1e-15);
+    EXPECT_LT((hessian - J.transpose() * J).norm(), 1e-12 * (J.transpose() * J).norm()) << model.name << " frame " << f;
+    EXPECT_LT((gradient - J.transpose() * r).norm(), 1e-12 * std::max(1.0, (J.transpose() * r).norm()))
+        << model.name << " frame " << f;
+    EXPECT_NEAR(linkNormalEquations(model, ws, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
+  }
+}
+
+TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {
+  expectNormalEquationsAgree(*model, 5);
+  expectNormalEquationsAgree(*test::loadH36m17Model("mjcf/kinepose_imvip22.xml"), 5);
+}
+
+TEST_F(LinkResidualsTest, SharedColumnsAreTheChainsAboveBothSites) {
+  // Every link's columns that move both its sites form the chain above its deepest one, so
+  // the tree pass takes them all; a local link along a limb moves both of its sites with every
+  // column it touches.
+  const FitColumns columns = fitColumns(*model);
+  const ResidualBuffers buffers(*model, columns);
+  for (size_t i = 0; i < model->local_links.size(); ++i) {
+    const ResidualBuffers::LinkSplit& split = buffers.local_split[i];
+    for (char moves : split.single_moves) EXPECT_NE(moves, ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom);
+    EXPECT_TRUE(!split.single.empty() || split.shared_last >= 0);
+  }
+  const int elbow_to_wrist = [&] {
+    for (size_t i = 0; i < model->local_links.size(); ++i) {
+      const SiteLink& link = model->local_links[i];
+      if (model->layout.keypoints[link.keypoint_to] == "wrist_r") return static_cast<int>(i);
+    }
+    return -1;
+  }();
+  ASSERT_GE(elbow_to_wrist, 0);
+  EXPECT_TRUE(buffers.local_split[elbow_to_wrist].single.empty());
+  EXPECT_GE(buffers.local_split[elbow_to_wrist].shared_last, 0);
 }
 
 TEST_F(LinkResidualsTest, SplitKinematicsGiveTheSameJacobiansAsTheWholeUpdate) {
