@@ -38,9 +38,16 @@ void linkKinematics(const mjModel* m, mjData* d, const std::vector<int>& sites) 
           break;
         case mjJNT_BALL:
         case mjJNT_HINGE: {
+          // Most joints sit at their body's origin: the anchor is the origin, nothing to turn.
+          const mjtNum* at = m->jnt_pos + 3 * j;
+          const bool at_origin = at[0] == 0 && at[1] == 0 && at[2] == 0;
           mjtNum along[3], local[4], rotated[4], back[3];
-          mju_rotVecQuat(along, m->jnt_pos + 3 * j, xquat);
-          mju_add3(anchor, xpos, along);
+          if (at_origin) {
+            mju_copy3(anchor, xpos);
+          } else {
+            mju_rotVecQuat(along, at, xquat);
+            mju_add3(anchor, xpos, along);
+          }
           mju_rotVecQuat(axis, m->jnt_axis + 3 * j, xquat);
           if (m->jnt_type[j] == mjJNT_HINGE) {
             mju_axisAngle2Quat(local, m->jnt_axis + 3 * j, qpos[address] - m->qpos0[address]);
@@ -51,8 +58,10 @@ void linkKinematics(const mjModel* m, mjData* d, const std::vector<int>& sites) 
           mju_mulQuat(rotated, xquat, local);
           mju_copy4(xquat, rotated);
           // Turned about the anchor, not the body's origin: the anchor stays where it was.
-          mju_rotVecQuat(back, m->jnt_pos + 3 * j, xquat);
-          mju_sub3(xpos, anchor, back);
+          if (!at_origin) {
+            mju_rotVecQuat(back, at, xquat);
+            mju_sub3(xpos, anchor, back);
+          }
           break;
         }
         case mjJNT_SLIDE: {
