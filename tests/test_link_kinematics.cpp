@@ -1,6 +1,5 @@
 // kinefit's forward kinematics against mj_kinematics: body frames, joint anchors and axes, and
 // site positions, for the shipped models and for a model with every joint type, at random poses.
-#include <fstream>
 #include <random>
 
 #include "link_kinematics.hpp"
@@ -9,32 +8,6 @@
 namespace kinefit {
 namespace {
 
-const char* kEveryJointType = R"(<mujoco>
-  <worldbody>
-    <body name="root" pos="0.1 0.2 1">
-      <freejoint/>
-      <geom size="0.05"/>
-      <site name="at_root" pos="0.03 -0.02 0.01"/>
-      <body name="ball" pos="0 0 -0.3" quat="0.8 0.2 -0.1 0.3">
-        <joint name="ball" type="ball" pos="0.02 0.01 0.05"/>
-        <geom size="0.04"/>
-        <body name="slide" pos="0.1 0 -0.2">
-          <joint name="slide" type="slide" axis="0.3 0.4 0.5" pos="0.01 0.02 0.03" ref="0.1"/>
-          <geom size="0.03"/>
-          <body name="hinges" pos="0 0.1 -0.1" quat="0.9 0.1 0.3 0.2">
-            <joint name="tilted" type="hinge" axis="0.2 -1 0.4" pos="0.03 0 0.02" ref="0.3"/>
-            <joint name="offset" type="hinge" axis="1 0 0" pos="0 -0.04 0.01"/>
-            <geom size="0.02"/>
-            <body name="welded" pos="0.05 0.05 -0.1" euler="10 20 30">
-              <geom size="0.01"/>
-              <site name="at_tip" pos="0.01 0.02 -0.03"/>
-            </body>
-          </body>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-</mujoco>)";
 
 class LinkKinematicsTest : public test::MujocoFixture {
  protected:
@@ -76,11 +49,8 @@ class LinkKinematicsTest : public test::MujocoFixture {
 };
 
 TEST_F(LinkKinematicsTest, MatchesMujocoForEveryJointType) {
-  const std::string path = test::makeTempDir() + "/every_joint_type.xml";
-  std::ofstream(path) << kEveryJointType;
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  ASSERT_NE(m, nullptr) << error;
+  mjModel* m = test::loadMjcfText(test::kEveryJointTypeMjcf);
+  ASSERT_NE(m, nullptr);
   EXPECT_TRUE(supportsLinkKinematics(m));
   expectMujocosKinematics(m, 20);
   mj_deleteModel(m);
@@ -99,11 +69,8 @@ TEST_F(LinkKinematicsTest, MatchesMujocoOnTheShippedModels) {
 }
 
 TEST_F(LinkKinematicsTest, MocapBodiesAreLeftToMujoco) {
-  const std::string path = test::makeTempDir() + "/mocap.xml";
-  std::ofstream(path) << R"(<mujoco><worldbody><body mocap="true"><geom size="0.1"/></body></worldbody></mujoco>)";
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  ASSERT_NE(m, nullptr) << error;
+  mjModel* m = test::loadMjcfText(R"(<mujoco><worldbody><body mocap="true"><geom size="0.1"/></body></worldbody></mujoco>)");
+  ASSERT_NE(m, nullptr);
   EXPECT_FALSE(supportsLinkKinematics(m));
   mj_deleteModel(m);
 }

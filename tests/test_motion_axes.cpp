@@ -2,7 +2,6 @@
 // hinges off their body's origin and about a tilted axis), at random poses, axis x (p - anchor)
 // or axis must be the column mj_jacSite gives after mj_comPos.
 #include <Eigen/Geometry>
-#include <fstream>
 #include <random>
 
 #include "motion_axes.hpp"
@@ -11,41 +10,12 @@
 namespace kinefit {
 namespace {
 
-const char* kEveryJointType = R"(<mujoco>
-  <worldbody>
-    <body name="root" pos="0.1 0.2 1">
-      <freejoint/>
-      <geom size="0.05"/>
-      <site name="at_root" pos="0.03 -0.02 0.01"/>
-      <body name="ball" pos="0 0 -0.3">
-        <joint name="ball" type="ball" pos="0.02 0.01 0.05"/>
-        <geom size="0.04"/>
-        <body name="slide" pos="0.1 0 -0.2">
-          <joint name="slide" type="slide" axis="0.3 0.4 0.5"/>
-          <geom size="0.03"/>
-          <body name="hinges" pos="0 0.1 -0.1" quat="0.9 0.1 0.3 0.2">
-            <joint name="tilted" type="hinge" axis="0.2 -1 0.4" pos="0.03 0 0.02"/>
-            <joint name="offset" type="hinge" axis="1 0 0" pos="0 -0.04 0.01"/>
-            <geom size="0.02"/>
-            <body name="welded" pos="0.05 0.05 -0.1">
-              <geom size="0.01"/>
-              <site name="at_tip" pos="0.01 0.02 -0.03"/>
-            </body>
-          </body>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-</mujoco>)";
 
 class MotionAxesTest : public test::MujocoFixture {};
 
 TEST_F(MotionAxesTest, AxesGiveMujocosSiteJacobiansForEveryJointType) {
-  const std::string path = test::makeTempDir() + "/every_joint_type.xml";
-  std::ofstream(path) << kEveryJointType;
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  ASSERT_NE(m, nullptr) << error;
+  mjModel* m = test::loadMjcfText(test::kEveryJointTypeMjcf);
+  ASSERT_NE(m, nullptr);
   mjData* d = mj_makeData(m);
   std::vector<int> dofs(m->nv);
   for (int dof = 0; dof < m->nv; ++dof) dofs[dof] = dof;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include "layout.hpp"
@@ -17,6 +18,42 @@ std::vector<std::string>& tempDirs() {
   return dirs;
 }
 }  // namespace
+
+const char* const kEveryJointTypeMjcf = R"(<mujoco>
+  <worldbody>
+    <body name="root" pos="0.1 0.2 1">
+      <freejoint/>
+      <geom size="0.05"/>
+      <site name="at_root" pos="0.03 -0.02 0.01"/>
+      <body name="ball" pos="0 0 -0.3" quat="0.8 0.2 -0.1 0.3">
+        <joint name="ball" type="ball" pos="0.02 0.01 0.05"/>
+        <geom size="0.04"/>
+        <body name="slide" pos="0.1 0 -0.2">
+          <joint name="slide" type="slide" axis="0.3 0.4 0.5" pos="0.01 0.02 0.03" ref="0.1"/>
+          <geom size="0.03"/>
+          <body name="hinges" pos="0 0.1 -0.1" quat="0.9 0.1 0.3 0.2">
+            <joint name="tilted" type="hinge" axis="0.2 -1 0.4" pos="0.03 0 0.02" ref="0.3"/>
+            <joint name="offset" type="hinge" axis="1 0 0" pos="0 -0.04 0.01"/>
+            <geom size="0.02"/>
+            <body name="welded" pos="0.05 0.05 -0.1" euler="10 20 30">
+              <geom size="0.01"/>
+              <site name="at_tip" pos="0.01 0.02 -0.03"/>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>)";
+
+mjModel* loadMjcfText(const std::string& xml) {
+  const std::string path = makeTempDir() + "/model.xml";
+  std::ofstream(path) << xml;
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  EXPECT_NE(m, nullptr) << error;
+  return m;
+}
 
 std::string repoPath(const std::string& relative) {
   return (fs::path(KINEFIT_SOURCE_DIR) / relative).string();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <memory>
 #include <string>
@@ -30,6 +31,15 @@ std::string cliPath();
 // The repository's MJCF model at mjcf (relative to the repository) with models/h36m17.xml, the
 // layout most tests fit.
 std::shared_ptr<const Model> loadH36m17Model(const std::string& mjcf);
+
+// An MJCF model with every joint type MuJoCo has: a free root, a ball and a slide (with ref)
+// joint off their bodies' origins, and two hinges with ref, tilted and off the origin, below
+// rotated bodies, down to a welded body with a site; sites at_root and at_tip.
+extern const char* const kEveryJointTypeMjcf;
+
+// MuJoCo's model of MJCF text (written to a temporary file); fails the test on a load error.
+// The caller frees it with mj_deleteModel.
+mjModel* loadMjcfText(const std::string& xml);
 
 class MujocoFixture : public ::testing::Test {
  protected:
