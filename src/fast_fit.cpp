@@ -64,7 +64,8 @@ double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targ
 
 namespace {
 
-// The frame's J^T J and J^T r at the pose of the last frameCost, without redoing its kinematics.
+// The frame's J^T J and J^T r at the pose of the last frameDataCost, without redoing its
+// kinematics (the link terms' Jacobians come from the joints' axes that it left in ws).
 void frameNormalEquations(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                           const FastFitOptions& options, FastScratch& scratch, Eigen::MatrixXd* hessian,
                           Eigen::VectorXd* gradient) {

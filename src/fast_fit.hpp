@@ -121,7 +121,8 @@ struct FastFrameResult {
   double data_cost = 0;  // the link terms' cost at the solution, without the pull to the start
 };
 
-// The link terms' least-squares cost of one frame at qpos (runs mj_kinematics in ws).
+// The link terms' least-squares cost of one frame at qpos. Places only what the link terms
+// read in ws (updateLinkSitePositions): other sites, geoms and inertial frames are stale.
 double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                      const FastFitOptions& options, FastScratch& scratch, const double* qpos);
 

@@ -98,8 +98,9 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
     parents_first = parents_first && column_parent[c] < c;
   }
   // A link's shared columns go to the tree pass only when they are exactly the chain above the
-  // deepest of them (always, for columns in MuJoCo's dof order); otherwise they stay with the
-  // link, where they are assembled like the others.
+  // deepest of them (always, for columns in MuJoCo's dof order); otherwise (the contact stage's
+  // columns put the root translation after its rotation) they stay with the link, where each
+  // turns the link vector itself.
   auto split = [&](const std::vector<std::vector<int>>& link_columns, const std::vector<std::vector<char>>& moves,
                    std::vector<LinkSplit>* out) {
     out->resize(link_columns.size());
@@ -190,13 +191,13 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
   return cost;
 }
 
-// Adds one term set's links to the normal equations (lower triangle of hessian only).
-// One set of links' share of the normal equations. A column that turns both of a link's sites
-// turns the link vector m itself: its Jacobian row is (w / |m|) (a x m), already orthogonal to
-// u, and two such columns c, d give w (a_c . a_d - (a_c . u)(a_d . u)) = a_c^T w (I - u u^T) a_d.
-// Those pairs are summed over links once, in linkNormalEquations' tree pass, from each link's
-// metric w (I - u u^T) filed under the deepest column of its shared chain; only the columns
-// that move one site (below the sites' common ancestor) are assembled here, pair by pair.
+// One set of links' share of the normal equations (lower triangle of hessian only). With w a
+// link's row weight: a column that turns both of a link's sites turns the link vector m
+// itself, its Jacobian row is (w / |m|) (a x m), already orthogonal to u, and two such columns
+// c, d give w^2 (a_c . a_d - (a_c . u)(a_d . u)) = a_c^T w^2 (I - u u^T) a_d. Those pairs are
+// summed over links once, in linkNormalEquations' tree pass, from each link's metric
+// w^2 (I - u u^T) filed under the deepest column of its shared chain; only the other columns
+// (those that move one site, below the sites' common ancestor) are assembled here, pair by pair.
 double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<ResidualBuffers::LinkSplit>& splits,
                               const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present,
                               double weight, const Workspace& ws, const ResidualOptions& options,
@@ -220,22 +221,26 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
           (lr.row_weight * lr.row_weight) * (Eigen::Matrix3d::Identity() - u * u.transpose());
       buffers.subtree_gradient.col(split.shared_last) += scale * m.cross(residual);
     }
-    // The columns that move one site: dm/dq = +-(a x (p - anchor)) for a rotation, +-a for a
-    // translation; Jacobian rows (w / |m|) (I - u u^T) dm/dq.
+    // The columns assembled here: dm/dq = +-(a x (p - anchor)) for a rotation that moves one
+    // site, +-a for a translation; a x m and 0 for one that moves both (left out of the tree
+    // pass); Jacobian rows (w / |m|) (I - u u^T) dm/dq.
     const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * link.site_to);
     const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * link.site_from);
     const int k = static_cast<int>(split.single.size());
     for (int a = 0; a < k; ++a) {
       const int c = split.single[a];
       const auto axis = buffers.column_axis.col(c);
-      const bool moves_to = split.single_moves[a] == ResidualBuffers::kMovesTo;
+      const char sites = split.single_moves[a];
       Eigen::Vector3d dm;
-      if (buffers.column_turns[c]) {
-        dm = axis.cross((moves_to ? to : from) - buffers.column_anchor.col(c));
+      if (sites == (ResidualBuffers::kMovesTo | ResidualBuffers::kMovesFrom)) {
+        if (buffers.column_turns[c]) dm = axis.cross(m);
+        else dm.setZero();
       } else {
-        dm = axis;
+        const bool moves_to = sites == ResidualBuffers::kMovesTo;
+        dm = buffers.column_turns[c] ? Eigen::Vector3d(axis.cross((moves_to ? to : from) - buffers.column_anchor.col(c)))
+                                     : Eigen::Vector3d(axis);
+        if (!moves_to) dm = -dm;
       }
-      if (!moves_to) dm = -dm;
       rows.col(a) = scale * (dm - u * u.dot(dm));
     }
     for (int a = 0; a < k; ++a) {

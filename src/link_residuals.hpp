@@ -66,11 +66,12 @@ struct ResidualBuffers {
   static constexpr char kMovesTo = 1, kMovesFrom = 2;
   // The same split for linkNormalEquations' assembly: the columns that move both sites of a
   // link are a chain of the column tree (those above both sites' bodies), named by its deepest
-  // column (-1: none); the rest move one site.
+  // column (-1: none), summed in its tree pass; the rest move one site. Where the columns are
+  // not in parent-first order there is no chain, and every column is in single.
   struct LinkSplit {
     int shared_last = -1;
     std::vector<int> single;         // ascending
-    std::vector<char> single_moves;  // kMovesTo or kMovesFrom
+    std::vector<char> single_moves;  // which sites each moves (kMovesTo, kMovesFrom or both)
   };
   std::vector<LinkSplit> local_split, global_split;
   std::vector<int> column_parent;  // nearest column whose dof is an ancestor (-1: none)
@@ -79,7 +80,7 @@ struct ResidualBuffers {
   std::vector<char> column_turns;
   Eigen::Matrix3Xd column_axis, column_anchor;
   // Per column, summed over the links whose shared chain ends at or below it: the 3 x 3 metric
-  // w (I - u u^T) and the gradient vector of linkNormalEquations' tree pass.
+  // w^2 (I - u u^T) (w: a link's row weight) and the gradient vector of the tree pass.
   std::vector<Eigen::Matrix3d> subtree_metric;
   Eigen::Matrix3Xd subtree_gradient;
 };

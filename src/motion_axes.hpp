@@ -4,7 +4,7 @@
 // of p's Jacobian that mj_jac would give after mj_comPos; the difference of two points on the
 // same side of a rotation moves by axis x (p - q), with no anchor at all. The fast solver
 // assembles its link terms from these instead of per-site Jacobians: on the humanoid that
-// leaves out mj_comPos and mj_jacSite, about a tenth of a sequence fit's instructions.
+// leaves out mj_comPos and mj_jacSite, 7% of a sequence fit's instructions.
 #pragma once
 
 #include <mujoco/mujoco.h>

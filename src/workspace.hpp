@@ -29,12 +29,13 @@ struct Workspace {
 void updateKinematics(const Model& model, Workspace& ws);
 
 // The first half of updateKinematics: mj_kinematics alone, enough for site positions (a cost)
-// but not for Jacobians. A solver that rejects most trial points evaluates them this way.
+// but not for site Jacobians.
 void updateSitePositions(const Model& model, Workspace& ws);
 
-// Only what the link terms read: the link sites, every body's frame and every joint's anchor
-// and axis (link_kinematics.hpp; mj_kinematics where the model needs it). Other sites, geoms
-// and inertial frames keep whatever they held.
+// Only what the link terms read, for the fast solver's evaluations: the link sites, every
+// body's frame and every joint's anchor and axis (link_kinematics.hpp; mj_kinematics where the
+// model needs it). Other sites, geoms and inertial frames keep whatever they held, so neither
+// updateComPositions nor updateLinkJacobians may follow it: run updateSitePositions first.
 void updateLinkSitePositions(const Model& model, Workspace& ws);
 
 // The second half: mj_comPos, after updateSitePositions at the same ws.qpos, so that

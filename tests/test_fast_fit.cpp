@@ -203,7 +203,7 @@ TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
   EXPECT_EQ((with.qpos - without.qpos).cwiseAbs().maxCoeff(), 0.0);
 }
 
-TEST_F(FastFitTest, WindowsStopWhenTheCostNoLongerFallsMeasurably) {
+TEST_F(FastFitTest, WindowsStopEarlierAndKeepTheLimbs) {
   // The windows' stopping rule (window_cost_tolerance 1e-12 per frame) against a hundred times
   // stricter one on the humanoid's own motion: fewer iterations, and the same limbs. What moves
   // is where the fit settles along what h36m17 barely sees (the head's roll against the neck's

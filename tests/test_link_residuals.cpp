@@ -1,5 +1,8 @@
 // The least-squares link residuals: zero at the generating pose, Jacobian against finite
 // differences, Huber cost continuous at its threshold, normal equations from the sparse assembly.
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "layout.hpp"
@@ -84,13 +87,14 @@ TEST_F(LinkResidualsTest, HuberCostGrowsLinearlyBeyondItsThreshold) {
 }
 
 // Two routes to the Gauss-Newton system: J^T J and J^T r from the residual rows (MuJoCo's site
-// Jacobians), and the link-by-link sparse assembly (motion axes, shared chains summed in one
-// tree pass), on both shipped models at poses of their own motion.
-void expectNormalEquationsAgree(const Model& model, int frames) {
+// Jacobians after mj_kinematics), and the link-by-link sparse assembly (motion axes, shared
+// chains summed in one tree pass) on a workspace that only the fast solver's kinematics
+// filled, at poses of the model's own motion. columns: fitColumns(model) when empty.
+void expectNormalEquationsAgree(const Model& model, int frames, FitColumns columns = {}) {
   SyntheticOptions synth;
   synth.frames = frames;
   const SyntheticMotion motion = synthesizeMotion(model, synth);
-  const FitColumns columns = fitColumns(model);
+  if (columns.dofs.empty()) columns = fitColumns(model);
   Workspace ws(model);
   ResidualBuffers buffers(model, columns);
   ResidualOptions options;
@@ -103,25 +107,53 @@ void expectNormalEquationsAgree(const Model& model, int frames) {
     FrameTargets targets;
     observedTargets(model, motion.keypoints, std::min(f + 1, frames - 1), &targets);
     ws.qpos = motion.qpos.row(f).transpose();
-    for (int c = 3; c < columns.size(); ++c) ws.qpos[columns.qpos[c]] += normal(rng);
+    for (int c = 0; c < columns.size(); ++c) {
+      if (columns.qpos[c] >= 0 && std::isfinite(columns.lower[c])) ws.qpos[columns.qpos[c]] += normal(rng);
+    }
     updateKinematics(model, ws);
     updateLinkJacobians(model, ws);
     const double cost = linkResiduals(model, ws, targets, columns, options, &buffers);
     const Eigen::MatrixXd J = buffers.J.topRows(buffers.rows);
     const Eigen::VectorXd r = buffers.r.head(buffers.rows);
+    Workspace fast(model);
+    fast.qpos = ws.qpos;
+    updateLinkSitePositions(model, fast);
     Eigen::MatrixXd hessian(columns.size(), columns.size());
     Eigen::VectorXd gradient(columns.size());
-    EXPECT_NEAR(linkNormalEquations(model, ws, targets, columns, options, &buffers, &hessian, &gradient), cost, 1e-15);
+    EXPECT_NEAR(linkNormalEquations(model, fast, targets, columns, options, &buffers, &hessian, &gradient), cost, 1e-15);
     EXPECT_LT((hessian - J.transpose() * J).norm(), 1e-12 * (J.transpose() * J).norm()) << model.name << " frame " << f;
     EXPECT_LT((gradient - J.transpose() * r).norm(), 1e-12 * std::max(1.0, (J.transpose() * r).norm()))
         << model.name << " frame " << f;
-    EXPECT_NEAR(linkNormalEquations(model, ws, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
+    EXPECT_NEAR(linkNormalEquations(model, fast, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
   }
 }
 
 TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {
   expectNormalEquationsAgree(*model, 5);
   expectNormalEquationsAgree(*test::loadH36m17Model("mjcf/kinepose_imvip22.xml"), 5);
+}
+
+TEST_F(LinkResidualsTest, NormalEquationsAgreeForColumnsInAnyOrder) {
+  // Columns that are not parent-first (here: the joints reversed, then the root's translation
+  // last, as the contact stage orders its own) leave no chain for the tree pass; every column
+  // is then assembled with its link, including those that move both of its sites, and a
+  // translation of both sites moves no link.
+  FitColumns columns = fitColumns(*model);
+  std::reverse(columns.dofs.begin() + 3, columns.dofs.end());
+  std::reverse(columns.qpos.begin() + 3, columns.qpos.end());
+  std::reverse(columns.lower.begin() + 3, columns.lower.end());
+  std::reverse(columns.upper.begin() + 3, columns.upper.end());
+  for (int k = 0; k < 3; ++k) {
+    columns.dofs.push_back(model->root_dof + k);
+    columns.qpos.push_back(model->root_qpos + k);
+    columns.lower.push_back(-std::numeric_limits<double>::infinity());
+    columns.upper.push_back(std::numeric_limits<double>::infinity());
+  }
+  const ResidualBuffers buffers(*model, columns);
+  for (const auto* splits : {&buffers.local_split, &buffers.global_split}) {
+    for (const ResidualBuffers::LinkSplit& split : *splits) EXPECT_EQ(split.shared_last, -1);
+  }
+  expectNormalEquationsAgree(*model, 3, columns);
 }
 
 TEST_F(LinkResidualsTest, SharedColumnsAreTheChainsAboveBothSites) {
