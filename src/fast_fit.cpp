@@ -29,17 +29,9 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       start(Eigen::VectorXd::Zero(model.mj->nq)),
       frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
       fixed(static_cast<size_t>(window) * columns.size(), 0) {
-  const mjModel* m = model.mj.get();
-  std::vector<int> column_of_dof(m->nv, -1);
-  for (int c = 0; c < columns.size(); ++c) column_of_dof[columns.dofs[c]] = c;
-  column_parent.assign(columns.size(), -1);
+  const std::vector<int>& column_parent = residuals.column_parent;
   tree_sparse = true;
   for (int c = 0; c < columns.size(); ++c) {
-    for (int dof = m->dof_parentid[columns.dofs[c]]; dof >= 0; dof = m->dof_parentid[dof]) {
-      if (column_of_dof[dof] < 0) continue;
-      column_parent[c] = column_of_dof[dof];
-      break;
-    }
     if (column_parent[c] >= c) tree_sparse = false;  // the factorisation needs parents first
   }
   // A link's columns lie along one chain when all of them are ancestors of its last one.
@@ -89,13 +81,13 @@ bool factorFrameSystem(const FitColumns& columns, const FastScratch& scratch, co
     (*a)(c, c) = 1;
     (*rhs)[c] = 0;
   }
-  return scratch.tree_sparse ? treeFactorInPlace(scratch.column_parent, a) : choleskyInPlace(a);
+  return scratch.tree_sparse ? treeFactorInPlace(scratch.residuals.column_parent, a) : choleskyInPlace(a);
 }
 
 // Solves the system factorised by factorFrameSystem.
 void solveFrameSystem(const FastScratch& scratch, const Eigen::MatrixXd& factor, Eigen::VectorXd* x) {
   if (scratch.tree_sparse) {
-    treeSolveInPlace(scratch.column_parent, factor, x);
+    treeSolveInPlace(scratch.residuals.column_parent, factor, x);
   } else {
     choleskySolveInPlace(factor, x);
   }

@@ -108,10 +108,8 @@ struct FastScratch {
   Eigen::VectorXd start;                  // a frame's starting qpos
   Eigen::MatrixXd frame_matrix;            // one frame's damped normal equations, then their factor
   std::vector<char> fixed;                // per window frame x column: held at a bound
-  // Per column, the nearest column whose dof is an ancestor of its dof (-1: none); tree_sparse
-  // when every link's columns lie along one chain, so that a frame's system has the tree's
-  // sparsity and is factorised without fill-in.
-  std::vector<int> column_parent;
+  // Every link's columns lie along one chain of the column tree (residuals.column_parent), so
+  // that a frame's system has the tree's sparsity and is factorised without fill-in.
   bool tree_sparse = false;
 };
 

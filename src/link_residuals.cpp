@@ -83,6 +83,8 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
       }
     }
   };
+  // Which sites each touched column moves (kMovesTo | kMovesFrom), for the split below.
+  std::vector<std::vector<char>> local_moves, global_moves;
   touched(model.local_links, &local_columns, &local_moves);
   touched(model.global_links, &global_columns, &global_moves);
   std::vector<int> column_of_dof(m->nv, -1);

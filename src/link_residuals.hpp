@@ -59,10 +59,8 @@ struct ResidualBuffers {
   int rows = 0;           // rows used
   Eigen::MatrixXd link_jac;  // 3 x columns scratch
   // Per local / global link: the columns whose dof moves either of its sites (the others have
-  // a zero Jacobian there), for linkNormalEquations; and for each of them which sites it moves
-  // (kMovesTo | kMovesFrom).
+  // a zero Jacobian there).
   std::vector<std::vector<int>> local_columns, global_columns;
-  std::vector<std::vector<char>> local_moves, global_moves;
   static constexpr char kMovesTo = 1, kMovesFrom = 2;
   // The same split for linkNormalEquations' assembly: the columns that move both sites of a
   // link are a chain of the column tree (those above both sites' bodies), named by its deepest
@@ -74,7 +72,9 @@ struct ResidualBuffers {
     std::vector<char> single_moves;  // which sites each moves (kMovesTo, kMovesFrom or both)
   };
   std::vector<LinkSplit> local_split, global_split;
-  std::vector<int> column_parent;  // nearest column whose dof is an ancestor (-1: none)
+  // Per column, the nearest column whose dof is an ancestor of its dof (-1: none); also the
+  // fast solver's tree-sparse factorisation follows it.
+  std::vector<int> column_parent;
   Eigen::Matrix3Xd link_rows;  // 3 x columns scratch: one link's weighted Jacobian, touched columns
   // Per column: whether its dof turns, and at the pose its world axis and anchor (motion_axes.hpp).
   std::vector<char> column_turns;

@@ -82,8 +82,8 @@ TEST_F(FastFitTest, HumanoidFrameSystemHasTheTreesSparsity) {
   const FitColumns columns = fitColumns(*model);
   const FastScratch scratch(*model, columns, 2);
   EXPECT_TRUE(scratch.tree_sparse);
-  EXPECT_EQ(scratch.column_parent[0], -1);
-  for (int c = 1; c < columns.size(); ++c) EXPECT_LT(scratch.column_parent[c], c);
+  EXPECT_EQ(scratch.residuals.column_parent[0], -1);
+  for (int c = 1; c < columns.size(); ++c) EXPECT_LT(scratch.residuals.column_parent[c], c);
 }
 
 TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
