@@ -1,6 +1,7 @@
 #include "child_process.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +14,15 @@
 
 namespace kinefit {
 
-ChildRun runChild(const std::string& program, const std::vector<std::string>& args) {
+namespace {
+
+struct StartedChild {
+  pid_t pid = -1;
+  int stdout_fd = -1;
+  std::chrono::steady_clock::time_point started;
+};
+
+StartedChild startChild(const std::string& program, const std::vector<std::string>& args) {
   // Everything the child needs is built before fork: after it, only async-signal-safe calls.
   std::vector<std::string> storage;
   storage.push_back(program);
@@ -24,14 +33,15 @@ ChildRun runChild(const std::string& program, const std::vector<std::string>& ar
 
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
-  const auto started = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid < 0) {
+  StartedChild child;
+  child.started = std::chrono::steady_clock::now();
+  child.pid = fork();
+  if (child.pid < 0) {
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     throw Error(std::string("cannot start a child process: ") + std::strerror(errno));
   }
-  if (pid == 0) {
+  if (child.pid == 0) {
     dup2(pipe_fds[1], STDOUT_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
@@ -41,25 +51,72 @@ ChildRun runChild(const std::string& program, const std::vector<std::string>& ar
     _exit(127);
   }
   close(pipe_fds[1]);
-  ChildRun run;
+  // The parent's other pipes must not leak into children started later, or a reader would
+  // wait for the end of a pipe that a sibling still holds open.
+  fcntl(pipe_fds[0], F_SETFD, FD_CLOEXEC);
+  child.stdout_fd = pipe_fds[0];
+  return child;
+}
+
+// Reads every child's stdout until all have closed it, whichever writes first.
+void drainOutputs(std::vector<StartedChild>& children, std::vector<ChildRun>& runs) {
+  std::vector<pollfd> fds;
+  for (const StartedChild& child : children) fds.push_back({child.stdout_fd, POLLIN, 0});
+  size_t open_count = fds.size();
   char chunk[4096];
-  for (;;) {
-    const ssize_t n = read(pipe_fds[0], chunk, sizeof chunk);
-    if (n > 0) {
-      run.out.append(chunk, static_cast<size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
+  while (open_count > 0) {
+    if (poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
       break;
     }
+    for (size_t i = 0; i < fds.size(); ++i) {
+      if (fds[i].fd < 0 || fds[i].revents == 0) continue;
+      const ssize_t n = read(fds[i].fd, chunk, sizeof chunk);
+      if (n > 0) {
+        runs[i].out.append(chunk, static_cast<size_t>(n));
+      } else if (n == 0 || errno != EINTR) {
+        close(fds[i].fd);
+        fds[i].fd = -1;  // poll ignores negative descriptors
+        --open_count;
+      }
+    }
   }
-  close(pipe_fds[0]);
+}
+
+void waitFor(const StartedChild& child, ChildRun* run) {
   int status = 0;
   struct rusage usage {};
-  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  while (wait4(child.pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  run.peak_rss_kb = usage.ru_maxrss;  // KiB on Linux
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
+  run->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - child.started).count();
+  run->peak_rss_kb = usage.ru_maxrss;  // KiB on Linux
+  run->status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+std::vector<ChildRun> runChildrenAtOnce(const std::string& program,
+                                        const std::vector<std::vector<std::string>>& args_per_child) {
+  std::vector<StartedChild> children;
+  std::vector<ChildRun> runs(args_per_child.size());
+  try {
+    for (const std::vector<std::string>& args : args_per_child) children.push_back(startChild(program, args));
+  } catch (const Error&) {
+    runs.resize(children.size());
+    drainOutputs(children, runs);
+    for (size_t i = 0; i < children.size(); ++i) waitFor(children[i], &runs[i]);
+    throw;
+  }
+  drainOutputs(children, runs);
+  // A child's wall time ends when wait4 returns; the waits follow the order of the lists, so a
+  // child that exits early is timed a little late by at most its siblings' remaining time. The
+  // benchmark reads the time each child measured itself for that reason.
+  for (size_t i = 0; i < children.size(); ++i) waitFor(children[i], &runs[i]);
+  return runs;
+}
+
+ChildRun runChild(const std::string& program, const std::vector<std::string>& args) {
+  return runChildrenAtOnce(program, {args}).front();
 }
 
 }  // namespace kinefit

@@ -1,5 +1,13 @@
-// runChild: the child's stdout, exit status, wall time and its own peak memory.
+// runChild: the child's stdout, exit status, wall time and its own peak memory; runChildrenAtOnce:
+// the same for children that run at the same time.
 #include "child_process.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "test_support.hpp"
 
 namespace kinefit {
@@ -21,6 +29,28 @@ TEST(ChildProcess, PeakMemoryIsTheChildsOwn) {
   const ChildRun small = runChild("/bin/true", {});
   EXPECT_GT(small.peak_rss_kb, 0);
   EXPECT_LT(small.peak_rss_kb, 20000);
+}
+
+TEST(ChildProcess, ChildrenAtOnceOverlapAndKeepTheirOwnOutputs) {
+  // Each child announces itself with a file and waits for its sibling's: that only ends well when
+  // both are alive together. Started one after the other, the first would give up after 10 s.
+  const std::string dir = testing::TempDir() + "/kinefit_children_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto child = [&](const std::string& me, const std::string& sibling, int code) {
+    return std::vector<std::string>{
+        "-c", "touch " + dir + "/" + me + "; i=0; while [ ! -e " + dir + "/" + sibling +
+                  " ] && [ $i -lt 1000 ]; do sleep 0.01; i=$((i+1)); done; [ -e " + dir + "/" + sibling +
+                  " ] && echo met; head -c 200000 /dev/zero | tr '\\0' " + me + "; exit " + std::to_string(code)};
+  };
+  const std::vector<ChildRun> runs = runChildrenAtOnce("/bin/sh", {child("a", "b", 4), child("b", "a", 5)});
+  ASSERT_EQ(runs.size(), 2u);
+  // More than a pipe's buffer from each: both pipes are read while the children run.
+  EXPECT_EQ(runs[0].out, "met\n" + std::string(200000, 'a'));
+  EXPECT_EQ(runs[1].out, "met\n" + std::string(200000, 'b'));
+  EXPECT_EQ(runs[0].status, 4);
+  EXPECT_EQ(runs[1].status, 5);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
