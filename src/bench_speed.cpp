@@ -147,6 +147,16 @@ void appendRuns(SpeedRow* into, const SpeedRow& more) {
 
 }  // namespace
 
+std::vector<double> bracketedRatios(const std::vector<double>& around, const std::vector<double>& between) {
+  if (around.size() != between.size() + 1) {
+    throw Error("bench: " + std::to_string(between.size()) + " long runs need " + std::to_string(between.size() + 1) +
+                " short runs around them, got " + std::to_string(around.size()));
+  }
+  std::vector<double> ratios;
+  for (size_t i = 0; i < between.size(); ++i) ratios.push_back(between[i] / (0.5 * (around[i] + around[i + 1])));
+  return ratios;
+}
+
 std::string formatSpeedCase(const SpeedCase& c) {
   std::ostringstream s;
   s << "model=" << c.model << ";layout=" << c.layout << ";algorithm=" << c.algorithm << ";sequences=" << c.sequences
@@ -287,20 +297,50 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
           many.identical = many.identical && run.identical;
         }
       }
-      for (SpeedRow* row : {&one, &many}) {
-        row->median_seconds = median(row->seconds);
-        row->fps = row->sequences * static_cast<double>(row->frames) / row->median_seconds;
+      // The machine's ceiling for that many workers: as many one-thread children of the same
+      // batch at once, sharing nothing. Below the thread count, the cores themselves share
+      // something (a core's hyperthreads, caches, memory bandwidth), not the code.
+      SpeedRow processes = one;
+      processes.threads = command.threads;
+      processes.seconds.clear();
+      processes.cpu_seconds.clear();
+      processes.peak_rss_kb = 0;
+      c.qpos_out.clear();
+      for (int r = 0; r < command.repeats && command.threads > 1; ++r) {
+        const std::vector<ChildRun> runs = runChildrenAtOnce(
+            executable, std::vector<std::vector<std::string>>(
+                            command.threads, {"bench", "--speed-case", formatSpeedCase(c)}));
+        double summed_fps = 0;
+        for (const ChildRun& run : runs) {
+          if (run.status != 0) {
+            throw Error("bench: speed case " + formatSpeedCase(c) + " failed with status " +
+                        std::to_string(run.status) + " beside " + std::to_string(command.threads - 1) + " other(s)");
+          }
+          summed_fps += c.sequences * static_cast<double>(c.frames) / childValue(run.out, "seconds");
+          processes.peak_rss_kb = std::max(processes.peak_rss_kb, run.peak_rss_kb);
+        }
+        processes.seconds.push_back(c.sequences * static_cast<double>(c.frames) / summed_fps);
+        if (!command.quiet) {
+          err << "bench speed: " << model->name << " " << algorithm << ", " << command.threads
+              << " one-thread processes at once: " << fixedText(summed_fps, 0) << " frames/s in all\n";
+        }
+      }
+      for (SpeedRow* row : {&one, &many, &processes}) {
+        row->median_seconds = row->seconds.empty() ? 0 : median(row->seconds);
+        row->fps = row->median_seconds > 0 ? row->sequences * static_cast<double>(row->frames) / row->median_seconds : 0;
       }
       result.rows.push_back(one);
       result.rows.push_back(many);
+      result.processes.push_back(processes);
     }
   }
 
-  // Cost of length: the sequence mode on one long sequence of the command's model, one thread.
+  // Cost of length: the sequence mode on one long sequence of the humanoid (the model the issue's
+  // speed targets name), one thread.
   {
-    const auto model = loadModelAndLayout(command.model, command.layout);
+    const auto model = loadModelAndLayout(kModels[0], command.layout);
     SpeedCase c;
-    c.model = command.model;
+    c.model = kModels[0];
     c.layout = command.layout;
     c.algorithm = "sequence";
     c.seed = command.seed;
@@ -315,7 +355,9 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
       appendRuns(&result.short_run, measureFit(executable, short_case, 1, model->name, "", err, command.quiet));
       appendRuns(&result.long_run, measureFit(executable, long_case, 1, model->name, "", err, command.quiet));
     }
-    result.length_ratio = result.long_run.median_seconds / result.short_run.median_seconds;
+    appendRuns(&result.short_run, measureFit(executable, short_case, 1, model->name, "", err, command.quiet));
+    result.length_ratios = bracketedRatios(result.short_run.seconds, result.long_run.seconds);
+    result.length_ratio = median(result.length_ratios);
   }
 
   // `kinefit validate` as a user runs it, on a synthetic trajectory of each model.
@@ -393,15 +435,23 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
         "one-thread run's.\n\n";
   md << "Cores obtained = CPU time / wall time of the fits (median): how much of the machine the child actually "
         "got; below the thread count, other processes held the cores and no speedup is possible.\n\n";
-  md << "| model | mode | speedup (" << n << " threads / 1) | >= 1.7x | cores obtained, 1 thread | cores obtained, " << n
+  md << "Machine ceiling = " << n << " one-thread children of the same batch started at once, sharing nothing "
+        "(their frames/s summed; median of the repeats) against one alone. When it stays below " << n
+     << "x, the cores themselves share something (a physical core's hyperthreads behind the VM's vCPUs, "
+        "caches, memory bandwidth); threads / ceiling is then what the threading itself keeps of it.\n\n";
+  md << "| model | mode | speedup (" << n << " threads / 1) | >= 1.7x | machine ceiling (" << n
+     << " processes / 1) | threads / ceiling | cores obtained, 1 thread | cores obtained, " << n
      << " threads | qpos bytes identical |\n";
-  md << "|---|---|---|---|---|---|---|\n";
+  md << "|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i + 1 < result.rows.size(); i += 2) {
     const SpeedRow& one = result.rows[i];
     const SpeedRow& many = result.rows[i + 1];
     const double speedup = many.fps / one.fps;
+    const double ceiling = i / 2 < result.processes.size() ? result.processes[i / 2].fps / one.fps : 0;
     md << "| " << one.model_name << " | " << one.algorithm << " | " << fixedText(speedup, 2) << "x | "
        << (n < 2 ? "n/a (1 thread)" : speedup >= 1.7 ? "yes" : "**no**") << " | "
+       << (ceiling > 0 ? fixedText(ceiling, 2) + "x" : "n/a") << " | "
+       << (ceiling > 0 ? fixedText(speedup / ceiling, 2) : "n/a") << " | "
        << fixedText(median(one.cpu_seconds) / one.median_seconds, 2) << " | "
        << fixedText(median(many.cpu_seconds) / many.median_seconds, 2) << " | "
        << (one.identical && many.identical ? "yes" : "**no**") << " |\n";
@@ -409,16 +459,20 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "\n";
 
   md << "## Length: sequence mode, " << result.short_run.frames << " vs " << result.long_run.frames << " frames\n\n";
-  md << "One sequence of " << result.short_run.model_name << ", one thread; medians of " << result.long_run.seconds.size()
-     << " short and long runs, alternated. Targets: time ratio <= 12 (linear cost); peak RSS of the long fit < 300 "
-        "MB.\n\n";
+  md << "One sequence of " << result.short_run.model_name << ", one thread; runs alternate short, long, ..., short ("
+     << result.long_run.seconds.size() << " long, " << result.short_run.seconds.size()
+     << " short; medians below). The ratio is the median over the long runs of each one's time against the mean of "
+        "the two short runs on either side of it, so that a drift of the machine's speed during the suite cancels. "
+        "Targets: time ratio <= 12 (linear cost); peak RSS of the long fit < 300 MB.\n\n";
   md << "| frames | fit wall time [s] | frames/s | peak RSS [MB] | RSS before the fit (model + input) [MB] |\n";
   md << "|---|---|---|---|---|\n";
   for (const SpeedRow* row : {&result.short_run, &result.long_run}) {
     md << "| " << row->frames << " | " << fixedText(row->median_seconds, 2) << " | " << fixedText(row->fps, 0) << " | "
        << megabytes(row->peak_rss_kb) << " | " << megabytes(row->rss_before_kb) << " |\n";
   }
-  md << "| **ratio** | " << fixedText(result.length_ratio, 2) << " (target <= 12: "
+  std::string each;
+  for (double ratio : result.length_ratios) each += (each.empty() ? "" : ", ") + fixedText(ratio, 2);
+  md << "| **ratio** | " << fixedText(result.length_ratio, 2) << " (each long run: " << each << "; target <= 12: "
      << (result.length_ratio <= 12 ? "yes" : "**no**") << ") | | peak " << megabytes(result.long_run.peak_rss_kb)
      << " MB (target < 300: " << (result.long_run.peak_rss_kb < 300 * 1024 ? "yes" : "**no**") << ") | |\n\n";
 

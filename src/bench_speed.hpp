@@ -70,11 +70,22 @@ struct SpeedResult {
   int threads = 1;
   int repeats = 1;
   std::vector<SpeedRow> rows;    // per model and algorithm: the one-thread row, then the threads row
+  // Per model and algorithm (one per pair of rows): `threads` one-thread children of the same
+  // batch at the same time. seconds[r] = one batch's frames / the children's summed frames/s, so
+  // fps is what the machine gives that many independent processes: the ceiling for threads.
+  std::vector<SpeedRow> processes;
   SpeedRow short_run, long_run;  // sequence mode, long_frames / 10 and long_frames
-  double length_ratio = 0;       // long_run.median_seconds / short_run.median_seconds
+  // Each long run against the mean of the short runs just before and after it (runs go short,
+  // long, short, ..., short), so that a drift of the machine's speed over the suite cancels.
+  std::vector<double> length_ratios;
+  double length_ratio = 0;       // median of length_ratios
   std::vector<ValidateRow> validate;
   double seconds = 0;            // the whole suite [s]
 };
+
+// between[i] / the mean of around[i] and around[i + 1]: each run of one kind against the runs of
+// the other kind on either side of it. Throws kinefit::Error unless around has one more run.
+std::vector<double> bracketedRatios(const std::vector<double>& around, const std::vector<double>& between);
 
 // Runs the suite by re-executing `executable` (kinefit; "/proc/self/exe" from the command line)
 // with `bench --speed-case`. Progress goes to err unless command.quiet. Throws kinefit::Error

@@ -96,19 +96,41 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   EXPECT_EQ(result.rows[1].threads, 2);
   EXPECT_EQ(result.short_run.frames, 4);
   EXPECT_EQ(result.long_run.frames, 40);
-  // Short and long runs alternate, one pair per repeat.
-  EXPECT_EQ(result.short_run.seconds.size(), 2u);
-  EXPECT_EQ(result.long_run.seconds.size(), 2u);
-  EXPECT_NEAR(result.length_ratio, result.long_run.median_seconds / result.short_run.median_seconds, 1e-12);
+  // Short and long runs alternate, a long one per repeat, a short one on either side of each.
+  EXPECT_EQ(result.short_run.seconds.size(), 3u);
+  ASSERT_EQ(result.long_run.seconds.size(), 2u);
+  ASSERT_EQ(result.length_ratios.size(), 2u);
+  const std::vector<double>& s = result.short_run.seconds;
+  EXPECT_NEAR(result.length_ratios[1], result.long_run.seconds[1] / (0.5 * (s[1] + s[2])), 1e-12);
+  EXPECT_NEAR(result.length_ratio, 0.5 * (result.length_ratios[0] + result.length_ratios[1]), 1e-12);
+  // Two one-thread processes at once per model and mode, each repeat: their summed rate is
+  // between one process's and about twice it.
+  ASSERT_EQ(result.processes.size(), 2u);
+  for (size_t i = 0; i < result.processes.size(); ++i) {
+    EXPECT_EQ(result.processes[i].seconds.size(), 2u);
+    EXPECT_GT(result.processes[i].fps, 0.5 * result.rows[2 * i].fps);
+    EXPECT_GT(result.processes[i].peak_rss_kb, 1000);
+  }
   ASSERT_EQ(result.validate.size(), 2u);
   EXPECT_EQ(result.validate[0].model_path, "mjcf/scene.xml");
   const std::string md = speedBenchMarkdown(command, result);
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
-                           "## kinefit validate on 20 frames", "wall clock", "medians of 2 short and long runs, alternated", "cores (std::thread::hardware_concurrency)",
+                           "## kinefit validate on 20 frames", "wall clock", "runs alternate short, long, ..., short (2 long, 3 short",
+                           "machine ceiling (2 processes / 1)", "cores (std::thread::hardware_concurrency)",
                            "| kinefit_humanoid | frame | 8 x 40 |", "| kinepose_imvip22 | frame |"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
   EXPECT_EQ(err.str(), "");
+}
+
+TEST(BenchSpeed, BracketedRatiosCancelADrift) {
+  // The machine slows steadily: short runs 1, 2, 3 s; long runs, ten times as long, 15 and 25 s.
+  // The ratio of medians would say 12.5; each long run against its neighbours says 10.
+  const std::vector<double> ratios = bracketedRatios({1, 2, 3}, {15, 25});
+  ASSERT_EQ(ratios.size(), 2u);
+  EXPECT_DOUBLE_EQ(ratios[0], 10);
+  EXPECT_DOUBLE_EQ(ratios[1], 10);
+  EXPECT_THROW(bracketedRatios({1, 2}, {15, 25}), Error);
 }
 
 }  // namespace
