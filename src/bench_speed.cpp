@@ -46,13 +46,16 @@ void batchSize(const std::string& algorithm, double scale, int* sequences, int* 
   parseSpeedAlgorithm(algorithm, &options);
   int base = 50;
   *sequences = 4;
-  // The fast modes get eight sequences each long enough (a second or two per run) that a
+  // The fast modes get sixteen sequences each long enough (a second or two per run) that a
   // sequence's fixed costs (the first frame's several starts, the set-up) and the uneven ends of
   // the threads' shares do not decide the threads' speed-up: with 4 x 500 frames (0.2 s) frame
-  // mode gained only 1.07x on two threads, with 8 x 2000 it gains 1.8x.
+  // mode gained only 1.07x on two threads, with 8 x 2000 it gains 1.8x. The sequences of one
+  // length still differ in cost (0.14 to 0.27 s for 500 humanoid frames, seeds 1-8): with eight
+  // of them the last one ran alone for 13% of the time on two threads (1.70-1.75x in three
+  // alternated runs), with sixteen the tail halves (1.79-1.90x).
   switch (options.algorithm) {
-    case Algorithm::FastFrames: base = 2000, *sequences = 8; break;
-    case Algorithm::FastSequence: base = 500, *sequences = 8; break;
+    case Algorithm::FastFrames: base = 1000, *sequences = 16; break;
+    case Algorithm::FastSequence: base = 500, *sequences = 16; break;
     case Algorithm::Patches: base = 10, *sequences = 2; break;
     default: base = 50; break;
   }

@@ -12,6 +12,13 @@
 namespace kinefit {
 namespace fs = std::filesystem;
 
+std::vector<int> largestFirst(const std::vector<std::uintmax_t>& sizes) {
+  std::vector<int> order(sizes.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
+  return order;
+}
+
 int runFitBatch(const FitCommand& command, const std::vector<std::string>& inputs, int threads, std::ostream& out,
                 std::ostream& err) {
   validateThreadCount("fit", threads);
@@ -53,7 +60,16 @@ int runFitBatch(const FitCommand& command, const std::vector<std::string>& input
       ++next_to_print;
     }
   };
-  parallelFor(count, threads, [&](int i) {
+  // A file that cannot be sized (missing, say) counts as empty; its fit reports the error.
+  std::vector<std::uintmax_t> sizes(count, 0);
+  for (int i = 0; i < count; ++i) {
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(inputs[i], ec);
+    if (!ec) sizes[i] = size;
+  }
+  const std::vector<int> order = largestFirst(sizes);
+  parallelFor(count, threads, [&](int k) {
+    const int i = order[k];
     Job& job = jobs[i];
     FitCommand one = command;
     one.keypoints = inputs[i];

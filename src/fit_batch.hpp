@@ -1,8 +1,10 @@
 // `kinefit fit` with several keypoint files: each file is an independent fit (runFit) into
 // OUT/<file stem>/, and the fits run on several threads. Each fit loads its own Model and makes
-// its own Workspace, so the results are bit-identical for any thread count.
+// its own Workspace, so the results are bit-identical for any thread count. The largest files
+// (by bytes, a proxy for frames) start first.
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -10,6 +12,10 @@
 #include "commands.hpp"
 
 namespace kinefit {
+
+// Indices of sizes, largest first (ties in input order). The batch starts its fits in that
+// order: a long file started last would leave the other threads idle while it runs alone.
+std::vector<int> largestFirst(const std::vector<std::uintmax_t>& sizes);
 
 // Fits every input with command's options (command.keypoints is ignored). One input: exactly
 // runFit with command.out as the output folder. Several: command.out/<stem of the input>/ each,

@@ -117,7 +117,7 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
                            "## kinefit validate on 20 frames", "wall clock", "runs alternate short, long, ..., short (2 long, 3 short",
                            "machine ceiling (2 processes / 1)", "cores (std::thread::hardware_concurrency)",
-                           "| kinefit_humanoid | frame | 8 x 40 |", "| kinepose_imvip22 | frame |"}) {
+                           "| kinefit_humanoid | frame | 16 x 20 |", "| kinepose_imvip22 | frame |"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
   EXPECT_EQ(err.str(), "");

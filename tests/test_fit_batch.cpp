@@ -76,6 +76,11 @@ TEST_F(FitBatchTest, TwoThreadsWriteTheSameQposBytesAsOne) {
   }
 }
 
+TEST(FitBatchOrder, LargestFilesStartFirstTiesInInputOrder) {
+  EXPECT_EQ(largestFirst({10, 300, 20, 300, 0}), (std::vector<int>{1, 3, 2, 0, 4}));
+  EXPECT_TRUE(largestFirst({}).empty());
+}
+
 TEST_F(FitBatchTest, OneInputWritesIntoOutItself) {
   const std::string out_dir = *dir_ + "/single";
   std::ostringstream out, err;
