@@ -133,6 +133,42 @@ SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int rep
   return row;
 }
 
+// The machine's ceiling for `workers` workers: that many one-thread children of the same case
+// at once, sharing nothing. One run: seconds = one batch's frames / the children's summed
+// frames/s. Below `workers` times one alone, the cores themselves share something (a core's
+// hyperthreads, caches, memory bandwidth), not the code.
+SpeedRow measureAtOnce(const std::string& executable, const SpeedCase& speed_case, int workers,
+                       const std::string& model_name, std::ostream& err, bool quiet) {
+  SpeedRow row;
+  row.model_path = speed_case.model;
+  row.model_name = model_name;
+  row.algorithm = speed_case.algorithm;
+  row.sequences = speed_case.sequences;
+  row.frames = speed_case.frames;
+  row.threads = workers;
+  const std::vector<ChildRun> runs = runChildrenAtOnce(
+      executable, std::vector<std::vector<std::string>>(workers, {"bench", "--speed-case", formatSpeedCase(speed_case)}));
+  const double batch_frames = speed_case.sequences * static_cast<double>(speed_case.frames);
+  double summed_fps = 0;
+  for (const ChildRun& run : runs) {
+    if (run.status != 0) {
+      throw Error("bench: speed case " + formatSpeedCase(speed_case) + " failed with status " +
+                  std::to_string(run.status) + " beside " + std::to_string(workers - 1) + " other(s)");
+    }
+    summed_fps += batch_frames / childValue(run.out, "seconds");
+    row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
+  }
+  row.seconds.push_back(batch_frames / summed_fps);
+  row.cpu_seconds.push_back(0);
+  row.median_seconds = row.seconds.front();
+  row.fps = summed_fps;
+  if (!quiet) {
+    err << "bench speed: " << model_name << " " << speed_case.algorithm << ", " << workers
+        << " one-thread processes at once: " << fixedText(summed_fps, 0) << " frames/s in all\n";
+  }
+  return row;
+}
+
 // Adds the runs of more (the same case) to *into, which may still be empty.
 void appendRuns(SpeedRow* into, const SpeedRow& more) {
   if (into->seconds.empty()) {
@@ -158,6 +194,14 @@ std::vector<double> bracketedRatios(const std::vector<double>& around, const std
   std::vector<double> ratios;
   for (size_t i = 0; i < between.size(); ++i) ratios.push_back(between[i] / (0.5 * (around[i] + around[i + 1])));
   return ratios;
+}
+
+double pairedSpeedup(const SpeedRow& baseline, const SpeedRow& faster) {
+  const size_t pairs = std::min(baseline.seconds.size(), faster.seconds.size());
+  if (pairs == 0) return 0;
+  std::vector<double> ratios;
+  for (size_t r = 0; r < pairs; ++r) ratios.push_back(baseline.seconds[r] / faster.seconds[r]);
+  return median(ratios);
 }
 
 std::string formatSpeedCase(const SpeedCase& c) {
@@ -272,60 +316,22 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
       c.algorithm = algorithm;
       c.seed = command.seed;
       batchSize(algorithm, command.batch_scale, &c.sequences, &c.frames);
-      // One thread and N threads take turns, so that a change in the machine's load during the
-      // suite hits both alike.
+      // One thread, N threads and N one-thread processes take turns, so that a change in the
+      // machine's load during the suite hits all alike; the ratios pair the runs of one turn.
       const std::string reference = (scratch / "qpos_reference.bin").string();
-      c.threads = 1;
-      c.qpos_out = reference;
-      SpeedRow one = measureFit(executable, c, 1, model->name, "", err, command.quiet);
-      c.qpos_out = (scratch / "qpos_check.bin").string();
-      SpeedRow many;
+      const std::string check = (scratch / "qpos_check.bin").string();
+      SpeedRow one, many, processes;
       for (int r = 0; r < command.repeats; ++r) {
-        if (r > 0) {
-          const SpeedRow again = measureFit(executable, c, 1, model->name, reference, err, command.quiet);
-          one.seconds.push_back(again.seconds.front());
-          one.cpu_seconds.push_back(again.cpu_seconds.front());
-          one.peak_rss_kb = std::max(one.peak_rss_kb, again.peak_rss_kb);
-          one.identical = one.identical && again.identical;
-        }
-        c.threads = command.threads;
-        const SpeedRow run = measureFit(executable, c, 1, model->name, reference, err, command.quiet);
         c.threads = 1;
-        if (r == 0) {
-          many = run;
-        } else {
-          many.seconds.push_back(run.seconds.front());
-          many.cpu_seconds.push_back(run.cpu_seconds.front());
-          many.peak_rss_kb = std::max(many.peak_rss_kb, run.peak_rss_kb);
-          many.identical = many.identical && run.identical;
-        }
-      }
-      // The machine's ceiling for that many workers: as many one-thread children of the same
-      // batch at once, sharing nothing. Below the thread count, the cores themselves share
-      // something (a core's hyperthreads, caches, memory bandwidth), not the code.
-      SpeedRow processes = one;
-      processes.threads = command.threads;
-      processes.seconds.clear();
-      processes.cpu_seconds.clear();
-      processes.peak_rss_kb = 0;
-      c.qpos_out.clear();
-      for (int r = 0; r < command.repeats && command.threads > 1; ++r) {
-        const std::vector<ChildRun> runs = runChildrenAtOnce(
-            executable, std::vector<std::vector<std::string>>(
-                            command.threads, {"bench", "--speed-case", formatSpeedCase(c)}));
-        double summed_fps = 0;
-        for (const ChildRun& run : runs) {
-          if (run.status != 0) {
-            throw Error("bench: speed case " + formatSpeedCase(c) + " failed with status " +
-                        std::to_string(run.status) + " beside " + std::to_string(command.threads - 1) + " other(s)");
-          }
-          summed_fps += c.sequences * static_cast<double>(c.frames) / childValue(run.out, "seconds");
-          processes.peak_rss_kb = std::max(processes.peak_rss_kb, run.peak_rss_kb);
-        }
-        processes.seconds.push_back(c.sequences * static_cast<double>(c.frames) / summed_fps);
-        if (!command.quiet) {
-          err << "bench speed: " << model->name << " " << algorithm << ", " << command.threads
-              << " one-thread processes at once: " << fixedText(summed_fps, 0) << " frames/s in all\n";
+        c.qpos_out = r == 0 ? reference : check;
+        appendRuns(&one, measureFit(executable, c, 1, model->name, r == 0 ? "" : reference, err, command.quiet));
+        c.threads = command.threads;
+        c.qpos_out = check;
+        appendRuns(&many, measureFit(executable, c, 1, model->name, reference, err, command.quiet));
+        if (command.threads > 1) {
+          c.threads = 1;
+          c.qpos_out.clear();
+          appendRuns(&processes, measureAtOnce(executable, c, command.threads, model->name, err, command.quiet));
         }
       }
       for (SpeedRow* row : {&one, &many, &processes}) {
@@ -427,7 +433,7 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
     const SpeedRow& one = result.rows[i];
     const SpeedRow& many = result.rows[i + 1];
     md << "| " << one.model_name << " | " << one.algorithm << " | " << one.sequences << " x " << one.frames << " | "
-       << fixedText(one.fps, 0) << " | " << fixedText(many.fps, 0) << " | " << fixedText(many.fps / one.fps, 2)
+       << fixedText(one.fps, 0) << " | " << fixedText(many.fps, 0) << " | " << fixedText(pairedSpeedup(one, many), 2)
        << "x | " << megabytes(one.peak_rss_kb) << " | " << megabytes(many.peak_rss_kb) << " |\n";
   }
   md << "\n";
@@ -435,7 +441,8 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "## Threads: " << n << " threads vs 1 on the same batch\n\n";
   md << "Target (issue 4): --threads 2 gives at least 1.7x the one-thread throughput on a batch, with bit-identical "
         "qpos. Identical = every run's fitted qpos (all sequences, raw doubles) byte for byte equal to the first "
-        "one-thread run's.\n\n";
+        "one-thread run's. The rows take turns (one thread, " << n << " threads, " << n << " processes); a speedup "
+        "is the median over the turns of the one-thread run's time against the other run's of the same turn.\n\n";
   md << "Cores obtained = CPU time / wall time of the fits (median): how much of the machine the child actually "
         "got; below the thread count, other processes held the cores and no speedup is possible.\n\n";
   md << "Machine ceiling = " << n << " one-thread children of the same batch started at once, sharing nothing "
@@ -449,8 +456,8 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   for (size_t i = 0; i + 1 < result.rows.size(); i += 2) {
     const SpeedRow& one = result.rows[i];
     const SpeedRow& many = result.rows[i + 1];
-    const double speedup = many.fps / one.fps;
-    const double ceiling = i / 2 < result.processes.size() ? result.processes[i / 2].fps / one.fps : 0;
+    const double speedup = pairedSpeedup(one, many);
+    const double ceiling = i / 2 < result.processes.size() ? pairedSpeedup(one, result.processes[i / 2]) : 0;
     md << "| " << one.model_name << " | " << one.algorithm << " | " << fixedText(speedup, 2) << "x | "
        << (n < 2 ? "n/a (1 thread)" : speedup >= 1.7 ? "yes" : "**no**") << " | "
        << (ceiling > 0 ? fixedText(ceiling, 2) + "x" : "n/a") << " | "

@@ -87,6 +87,11 @@ struct SpeedResult {
 // the other kind on either side of it. Throws kinefit::Error unless around has one more run.
 std::vector<double> bracketedRatios(const std::vector<double>& around, const std::vector<double>& between);
 
+// The median over repeats r of baseline.seconds[r] / faster.seconds[r]: each run against the one
+// of the other row made next to it in time (the rows take turns), not the ratio of medians,
+// so that the machine's spells fall on both sides of a ratio. 0 when either row has no runs.
+double pairedSpeedup(const SpeedRow& baseline, const SpeedRow& faster);
+
 // Runs the suite by re-executing `executable` (kinefit; "/proc/self/exe" from the command line)
 // with `bench --speed-case`. Progress goes to err unless command.quiet. Throws kinefit::Error
 // when a child fails.

@@ -123,6 +123,16 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   EXPECT_EQ(err.str(), "");
 }
 
+TEST(BenchSpeed, PairedSpeedupComparesRunsOfTheSameTurn) {
+  // The machine is slow in the second turn for both rows: paired, every turn says 2x; the ratio
+  // of the medians (3 s against 2 s) would say 1.5x.
+  SpeedRow one, two;
+  one.seconds = {2, 4, 3};
+  two.seconds = {1, 2, 2};
+  EXPECT_DOUBLE_EQ(pairedSpeedup(one, two), 2);
+  EXPECT_EQ(pairedSpeedup(one, SpeedRow()), 0);
+}
+
 TEST(BenchSpeed, BracketedRatiosCancelADrift) {
   // The machine slows steadily: short runs 1, 2, 3 s; long runs, ten times as long, 15 and 25 s.
   // The ratio of medians would say 12.5; each long run against its neighbours says 10.
