@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -99,22 +100,37 @@ double childValue(const std::string& out, const std::string& key) {
 
 std::string megabytes(long kb) { return fixedText(kb / 1024.0, 0); }
 
-// Runs one fit case `repeats` times (a fresh child each time) into row.
-SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int repeats, const std::string& model_name,
-                    const std::string& reference_qpos, std::ostream& err, bool quiet) {
+// An empty row for speed_case's batch on `threads` threads (or processes).
+SpeedRow rowFor(const SpeedCase& speed_case, const std::string& model_name, int threads) {
   SpeedRow row;
   row.model_path = speed_case.model;
   row.model_name = model_name;
   row.algorithm = speed_case.algorithm;
   row.sequences = speed_case.sequences;
   row.frames = speed_case.frames;
-  row.threads = speed_case.threads;
+  row.threads = threads;
+  return row;
+}
+
+// Median time and the frames/s of one batch at it.
+void summarise(SpeedRow* row) {
+  row->median_seconds = row->seconds.empty() ? 0 : median(row->seconds);
+  row->fps = row->median_seconds > 0 ? row->sequences * static_cast<double>(row->frames) / row->median_seconds : 0;
+}
+
+void checkChildStatus(const ChildRun& run, const SpeedCase& speed_case, const std::string& context) {
+  if (run.status == 0) return;
+  throw Error("bench: speed case " + formatSpeedCase(speed_case) + " failed with status " +
+              std::to_string(run.status) + context);
+}
+
+// Runs one fit case `repeats` times (a fresh child each time) into row.
+SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int repeats, const std::string& model_name,
+                    const std::string& reference_qpos, std::ostream& err, bool quiet) {
+  SpeedRow row = rowFor(speed_case, model_name, speed_case.threads);
   for (int r = 0; r < repeats; ++r) {
     const ChildRun run = runChild(executable, {"bench", "--speed-case", formatSpeedCase(speed_case)});
-    if (run.status != 0) {
-      throw Error("bench: speed case " + formatSpeedCase(speed_case) + " failed with status " +
-                  std::to_string(run.status));
-    }
+    checkChildStatus(run, speed_case, "");
     row.seconds.push_back(childValue(run.out, "seconds"));
     row.cpu_seconds.push_back(childValue(run.out, "cpu_seconds"));
     row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
@@ -128,43 +144,35 @@ SpeedRow measureFit(const std::string& executable, SpeedCase speed_case, int rep
           << fixedText(row.seconds.back(), 2) << " s\n";
     }
   }
-  row.median_seconds = median(row.seconds);
-  row.fps = row.median_seconds > 0 ? row.sequences * static_cast<double>(row.frames) / row.median_seconds : 0;
+  summarise(&row);
   return row;
 }
 
 // The machine's ceiling for `workers` workers: that many one-thread children of the same case
-// at once, sharing nothing. One run: seconds = one batch's frames / the children's summed
-// frames/s. Below `workers` times one alone, the cores themselves share something (a core's
-// hyperthreads, caches, memory bandwidth), not the code.
+// at once, sharing nothing. Their batches' frames over the time from the first child's start of
+// fitting to the last one's end (on the machine's one monotonic clock), so that a child fitting
+// alone while its sibling still loads, or after it has finished, does not pass for parallel
+// work. One run: seconds = that time / workers, one batch's time at the combined rate. Below
+// `workers` times one alone, the cores themselves share something (a core's hyperthreads,
+// caches, memory bandwidth), not the code.
 SpeedRow measureAtOnce(const std::string& executable, const SpeedCase& speed_case, int workers,
                        const std::string& model_name, std::ostream& err, bool quiet) {
-  SpeedRow row;
-  row.model_path = speed_case.model;
-  row.model_name = model_name;
-  row.algorithm = speed_case.algorithm;
-  row.sequences = speed_case.sequences;
-  row.frames = speed_case.frames;
-  row.threads = workers;
+  SpeedRow row = rowFor(speed_case, model_name, workers);
   const std::vector<ChildRun> runs = runChildrenAtOnce(
       executable, std::vector<std::vector<std::string>>(workers, {"bench", "--speed-case", formatSpeedCase(speed_case)}));
-  const double batch_frames = speed_case.sequences * static_cast<double>(speed_case.frames);
-  double summed_fps = 0;
+  double first_start = std::numeric_limits<double>::infinity(), last_end = -first_start;
   for (const ChildRun& run : runs) {
-    if (run.status != 0) {
-      throw Error("bench: speed case " + formatSpeedCase(speed_case) + " failed with status " +
-                  std::to_string(run.status) + " beside " + std::to_string(workers - 1) + " other(s)");
-    }
-    summed_fps += batch_frames / childValue(run.out, "seconds");
+    checkChildStatus(run, speed_case, " beside " + std::to_string(workers - 1) + " other(s)");
+    first_start = std::min(first_start, childValue(run.out, "started"));
+    last_end = std::max(last_end, childValue(run.out, "finished"));
     row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
   }
-  row.seconds.push_back(batch_frames / summed_fps);
-  row.cpu_seconds.push_back(0);
-  row.median_seconds = row.seconds.front();
-  row.fps = summed_fps;
+  row.seconds.push_back((last_end - first_start) / workers);
+  row.cpu_seconds.push_back(0);  // not measured: the threads table reads only the other rows'
+  summarise(&row);
   if (!quiet) {
     err << "bench speed: " << model_name << " " << speed_case.algorithm << ", " << workers
-        << " one-thread processes at once: " << fixedText(summed_fps, 0) << " frames/s in all\n";
+        << " one-thread processes at once: " << fixedText(row.fps, 0) << " frames/s in all\n";
   }
   return row;
 }
@@ -180,8 +188,7 @@ void appendRuns(SpeedRow* into, const SpeedRow& more) {
   into->peak_rss_kb = std::max(into->peak_rss_kb, more.peak_rss_kb);
   into->rss_before_kb = std::max(into->rss_before_kb, more.rss_before_kb);
   into->identical = into->identical && more.identical;
-  into->median_seconds = median(into->seconds);
-  into->fps = into->median_seconds > 0 ? into->sequences * static_cast<double>(into->frames) / into->median_seconds : 0;
+  summarise(into);
 }
 
 }  // namespace
@@ -275,9 +282,16 @@ int runSpeedCase(const SpeedCase& c, std::ostream& out) {
     }
     if (!file) throw Error(c.qpos_out + ": cannot write the fitted qpos");
   }
-  char line[200];
-  std::snprintf(line, sizeof line, "seconds=%.6f cpu_seconds=%.6f frames=%ld rss_before_kb=%ld\n", seconds,
-                cpu_seconds, static_cast<long>(c.sequences) * c.frames, rss_before);
+  // steady_clock is CLOCK_MONOTONIC, one clock for every process on the machine: children run at
+  // once can tell how long their fits overlapped.
+  const auto since_boot = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(t.time_since_epoch()).count();
+  };
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "seconds=%.6f cpu_seconds=%.6f frames=%ld rss_before_kb=%ld started=%.6f finished=%.6f\n", seconds,
+                cpu_seconds, static_cast<long>(c.sequences) * c.frames, rss_before, since_boot(started),
+                since_boot(started) + seconds);
   out << line;
   return 0;
 }
@@ -317,26 +331,38 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
       c.seed = command.seed;
       batchSize(algorithm, command.batch_scale, &c.sequences, &c.frames);
       // One thread, N threads and N one-thread processes take turns, so that a change in the
-      // machine's load during the suite hits all alike; the ratios pair the runs of one turn.
+      // machine's load during the suite hits all alike; the ratios pair the runs of one turn,
+      // and every other turn runs backwards so that a steady drift falls on both sides of them.
+      // The first run of all writes the reference qpos.
       const std::string reference = (scratch / "qpos_reference.bin").string();
       const std::string check = (scratch / "qpos_check.bin").string();
       SpeedRow one, many, processes;
       for (int r = 0; r < command.repeats; ++r) {
-        c.threads = 1;
-        c.qpos_out = r == 0 ? reference : check;
-        appendRuns(&one, measureFit(executable, c, 1, model->name, r == 0 ? "" : reference, err, command.quiet));
-        c.threads = command.threads;
-        c.qpos_out = check;
-        appendRuns(&many, measureFit(executable, c, 1, model->name, reference, err, command.quiet));
-        if (command.threads > 1) {
+        auto runOne = [&]() {
           c.threads = 1;
-          c.qpos_out.clear();
+          c.qpos_out = r == 0 ? reference : check;
+          appendRuns(&one, measureFit(executable, c, 1, model->name, r == 0 ? "" : reference, err, command.quiet));
+        };
+        auto runMany = [&]() {
+          c.threads = command.threads;
+          c.qpos_out = check;
+          appendRuns(&many, measureFit(executable, c, 1, model->name, reference, err, command.quiet));
+        };
+        auto runProcesses = [&]() {
+          if (command.threads < 2) return;
+          c.threads = 1;
+          c.qpos_out.clear();  // the children must not write one file
           appendRuns(&processes, measureAtOnce(executable, c, command.threads, model->name, err, command.quiet));
+        };
+        if (r % 2 == 0) {
+          runOne();
+          runMany();
+          runProcesses();
+        } else {
+          runProcesses();
+          runMany();
+          runOne();
         }
-      }
-      for (SpeedRow* row : {&one, &many, &processes}) {
-        row->median_seconds = row->seconds.empty() ? 0 : median(row->seconds);
-        row->fps = row->median_seconds > 0 ? row->sequences * static_cast<double>(row->frames) / row->median_seconds : 0;
       }
       result.rows.push_back(one);
       result.rows.push_back(many);
@@ -353,10 +379,10 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
     c.layout = command.layout;
     c.algorithm = "sequence";
     c.seed = command.seed;
-    // Short and long runs alternate, --repeats pairs: this shared machine's speed can change by a
-    // third for minutes at a time, and a long run alone in a slow spell against short runs in a
-    // fast one (or the other way round) measured noise, not length (ratios of 7.6 to 15.1 in
-    // runs of the same code).
+    // Short and long runs alternate, --repeats long ones with a short one on either side of each:
+    // this shared machine's speed can change by a third for minutes at a time, and a long run
+    // alone in a slow spell against short runs in a fast one (or the other way round) measured
+    // noise, not length (ratios of 7.6 to 15.1 in runs of the same code).
     SpeedCase short_case = c, long_case = c;
     short_case.frames = command.long_frames / 10;
     long_case.frames = command.long_frames;
@@ -425,7 +451,8 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "## Frames per second per mode, one thread and " << n << " threads\n\n";
   md << "A batch of independent sequences; with " << n << " threads each thread fits whole sequences (its own "
         "Workspace, the Model shared). 2_M gets a short batch: SLSQP over all the variables of a patch makes "
-        "it the slowest mode by far.\n\n";
+        "it the slowest mode by far. frames/s are medians; the speedup pairs the runs of each turn (next "
+        "section), so it need not equal the ratio of the two frames/s.\n\n";
   md << "| model | mode | batch (sequences x frames) | fps, 1 thread | fps, " << n << " threads | speedup | "
         "peak RSS 1 thread [MB] | peak RSS " << n << " threads [MB] |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
@@ -441,14 +468,22 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "## Threads: " << n << " threads vs 1 on the same batch\n\n";
   md << "Target (issue 4): --threads 2 gives at least 1.7x the one-thread throughput on a batch, with bit-identical "
         "qpos. Identical = every run's fitted qpos (all sequences, raw doubles) byte for byte equal to the first "
-        "one-thread run's. The rows take turns (one thread, " << n << " threads, " << n << " processes); a speedup "
-        "is the median over the turns of the one-thread run's time against the other run's of the same turn.\n\n";
+        "one-thread run's.";
+  if (n >= 2) {
+    md << " The cases take turns (one thread, " << n << " threads, " << n << " processes, then the other way "
+       << "round); a speedup is the median over the turns of the one-thread run's time against the other run's "
+          "of the same turn.";
+  }
+  md << "\n\n";
   md << "Cores obtained = CPU time / wall time of the fits (median): how much of the machine the child actually "
         "got; below the thread count, other processes held the cores and no speedup is possible.\n\n";
-  md << "Machine ceiling = " << n << " one-thread children of the same batch started at once, sharing nothing "
-        "(their frames/s summed; median of the repeats) against one alone. When it stays below " << n
-     << "x, the cores themselves share something (a physical core's hyperthreads behind the VM's vCPUs, "
-        "caches, memory bandwidth); threads / ceiling is then what the threading itself keeps of it.\n\n";
+  if (n >= 2) {
+    md << "Machine ceiling = " << n << " one-thread children of the same batch started at once, sharing nothing: "
+       << n << " batches' frames over the time from the first child's start of fitting to the last one's end, "
+          "against one alone. When it stays below " << n
+       << "x, the cores themselves share something (a physical core's hyperthreads behind the VM's vCPUs, "
+          "caches, memory bandwidth); threads / ceiling is then what the threading itself keeps of it.\n\n";
+  }
   md << "| model | mode | speedup (" << n << " threads / 1) | >= 1.7x | machine ceiling (" << n
      << " processes / 1) | threads / ceiling | cores obtained, 1 thread | cores obtained, " << n
      << " threads | qpos bytes identical |\n";
@@ -469,7 +504,8 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "\n";
 
   md << "## Length: sequence mode, " << result.short_run.frames << " vs " << result.long_run.frames << " frames\n\n";
-  md << "One sequence of " << result.short_run.model_name << ", one thread; runs alternate short, long, ..., short ("
+  md << "One sequence of " << result.short_run.model_name << " (whatever --model says: the model of the issue's "
+        "target), one thread; runs alternate short, long, ..., short ("
      << result.long_run.seconds.size() << " long, " << result.short_run.seconds.size()
      << " short; medians below). The ratio is the median over the long runs of each one's time against the mean of "
         "the two short runs on either side of it, so that a drift of the machine's speed during the suite cancels. "

@@ -31,8 +31,10 @@ StartedChild startChild(const std::string& program, const std::vector<std::strin
   for (std::string& s : storage) argv.push_back(s.data());
   argv.push_back(nullptr);
 
+  // Close-on-exec from the start: a child must not inherit the read ends of its siblings'
+  // pipes (dup2 below clears the flag on the child's own stdout).
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
   StartedChild child;
   child.started = std::chrono::steady_clock::now();
   child.pid = fork();
@@ -47,18 +49,18 @@ StartedChild startChild(const std::string& program, const std::vector<std::strin
     close(pipe_fds[1]);
     const int null_fd = open("/dev/null", O_RDONLY);
     if (null_fd >= 0) dup2(null_fd, STDIN_FILENO);
+    if (null_fd > STDIN_FILENO) close(null_fd);
     execv(argv[0], argv.data());
     _exit(127);
   }
   close(pipe_fds[1]);
-  // The parent's other pipes must not leak into children started later, or a reader would
-  // wait for the end of a pipe that a sibling still holds open.
-  fcntl(pipe_fds[0], F_SETFD, FD_CLOEXEC);
   child.stdout_fd = pipe_fds[0];
   return child;
 }
 
-// Reads every child's stdout until all have closed it, whichever writes first.
+// Reads every child's stdout until all have closed it, whichever writes first. If poll itself
+// fails, the pipes still open are closed: a child writing to one then gets SIGPIPE and ends
+// instead of blocking the wait for it.
 void drainOutputs(std::vector<StartedChild>& children, std::vector<ChildRun>& runs) {
   std::vector<pollfd> fds;
   for (const StartedChild& child : children) fds.push_back({child.stdout_fd, POLLIN, 0});
@@ -67,6 +69,9 @@ void drainOutputs(std::vector<StartedChild>& children, std::vector<ChildRun>& ru
   while (open_count > 0) {
     if (poll(fds.data(), fds.size(), -1) < 0) {
       if (errno == EINTR) continue;
+      for (pollfd& fd : fds) {
+        if (fd.fd >= 0) close(fd.fd);
+      }
       break;
     }
     for (size_t i = 0; i < fds.size(); ++i) {
@@ -98,20 +103,22 @@ void waitFor(const StartedChild& child, ChildRun* run) {
 std::vector<ChildRun> runChildrenAtOnce(const std::string& program,
                                         const std::vector<std::vector<std::string>>& args_per_child) {
   std::vector<StartedChild> children;
-  std::vector<ChildRun> runs(args_per_child.size());
-  try {
-    for (const std::vector<std::string>& args : args_per_child) children.push_back(startChild(program, args));
-  } catch (const Error&) {
+  std::vector<ChildRun> runs;
+  // A child's wall time ends when wait4 returns; the waits follow the order of the lists, so a
+  // child that exits early is timed late by up to its siblings' remaining time. The benchmark
+  // reads the times each child measured itself for that reason.
+  auto finish = [&]() {
     runs.resize(children.size());
     drainOutputs(children, runs);
     for (size_t i = 0; i < children.size(); ++i) waitFor(children[i], &runs[i]);
+  };
+  try {
+    for (const std::vector<std::string>& args : args_per_child) children.push_back(startChild(program, args));
+  } catch (...) {  // the children already started are still read and waited for: no zombies
+    finish();
     throw;
   }
-  drainOutputs(children, runs);
-  // A child's wall time ends when wait4 returns; the waits follow the order of the lists, so a
-  // child that exits early is timed a little late by at most its siblings' remaining time. The
-  // benchmark reads the time each child measured itself for that reason.
-  for (size_t i = 0; i < children.size(); ++i) waitFor(children[i], &runs[i]);
+  finish();
   return runs;
 }
 

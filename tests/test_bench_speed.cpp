@@ -101,10 +101,11 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   ASSERT_EQ(result.long_run.seconds.size(), 2u);
   ASSERT_EQ(result.length_ratios.size(), 2u);
   const std::vector<double>& s = result.short_run.seconds;
+  EXPECT_NEAR(result.length_ratios[0], result.long_run.seconds[0] / (0.5 * (s[0] + s[1])), 1e-12);
   EXPECT_NEAR(result.length_ratios[1], result.long_run.seconds[1] / (0.5 * (s[1] + s[2])), 1e-12);
   EXPECT_NEAR(result.length_ratio, 0.5 * (result.length_ratios[0] + result.length_ratios[1]), 1e-12);
-  // Two one-thread processes at once per model and mode, each repeat: their summed rate is
-  // between one process's and about twice it.
+  // Two one-thread processes at once per model and mode, each repeat: together they fit at a
+  // rate well above half of one alone's (an upper bound would be noise at this batch size).
   ASSERT_EQ(result.processes.size(), 2u);
   for (size_t i = 0; i < result.processes.size(); ++i) {
     EXPECT_EQ(result.processes[i].seconds.size(), 2u);
@@ -124,8 +125,8 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
 }
 
 TEST(BenchSpeed, PairedSpeedupComparesRunsOfTheSameTurn) {
-  // The machine is slow in the second turn for both rows: paired, every turn says 2x; the ratio
-  // of the medians (3 s against 2 s) would say 1.5x.
+  // The machine is slow in the second turn for both rows: paired, the turns say 2x, 2x and 1.5x
+  // (median 2x); the ratio of the medians (3 s against 2 s) would say 1.5x.
   SpeedRow one, two;
   one.seconds = {2, 4, 3};
   two.seconds = {1, 2, 2};
@@ -134,9 +135,10 @@ TEST(BenchSpeed, PairedSpeedupComparesRunsOfTheSameTurn) {
 }
 
 TEST(BenchSpeed, BracketedRatiosCancelADrift) {
-  // The machine slows steadily: short runs 1, 2, 3 s; long runs, ten times as long, 15 and 25 s.
-  // The ratio of medians would say 12.5; each long run against its neighbours says 10.
-  const std::vector<double> ratios = bracketedRatios({1, 2, 3}, {15, 25});
+  // The machine slows down during the second long run and stays slow: short runs 1, 1 and 4 s
+  // around long ones of 10 and 25 s. Against its neighbours each long run is 10x and 10x; the
+  // ratio of the medians (17.5 s against 1 s) would say 17.5x.
+  const std::vector<double> ratios = bracketedRatios({1, 1, 4}, {10, 25});
   ASSERT_EQ(ratios.size(), 2u);
   EXPECT_DOUBLE_EQ(ratios[0], 10);
   EXPECT_DOUBLE_EQ(ratios[1], 10);

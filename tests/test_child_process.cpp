@@ -31,26 +31,38 @@ TEST(ChildProcess, PeakMemoryIsTheChildsOwn) {
   EXPECT_LT(small.peak_rss_kb, 20000);
 }
 
-TEST(ChildProcess, ChildrenAtOnceOverlapAndKeepTheirOwnOutputs) {
-  // Each child announces itself with a file and waits for its sibling's: that only ends well when
-  // both are alive together. Started one after the other, the first would give up after 10 s.
+TEST(ChildProcess, ChildrenAtOnceOverlapAndTheirPipesAreReadTogether) {
+  // Each child announces itself with a file and waits for its sibling's (so both are alive
+  // together), writes more than a pipe holds, then says it is done and waits for its sibling to
+  // be done too. Were the pipes read one after the other, the second child would block on its
+  // full pipe before saying it is done, and the first would give up after 10 s without "met".
   const std::string dir = testing::TempDir() + "/kinefit_children_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  auto waitFor = [&](const std::string& file) {
+    return "i=0; while [ ! -e " + dir + "/" + file + " ] && [ $i -lt 1000 ]; do sleep 0.01; i=$((i+1)); done; ";
+  };
   auto child = [&](const std::string& me, const std::string& sibling, int code) {
     return std::vector<std::string>{
-        "-c", "touch " + dir + "/" + me + "; i=0; while [ ! -e " + dir + "/" + sibling +
-                  " ] && [ $i -lt 1000 ]; do sleep 0.01; i=$((i+1)); done; [ -e " + dir + "/" + sibling +
-                  " ] && echo met; head -c 200000 /dev/zero | tr '\\0' " + me + "; exit " + std::to_string(code)};
+        "-c", "touch " + dir + "/" + me + "; " + waitFor(sibling) + "head -c 200000 /dev/zero | tr '\\0' " + me +
+                  "; touch " + dir + "/done_" + me + "; " + waitFor("done_" + sibling) + "[ -e " + dir + "/done_" +
+                  sibling + " ] && echo met; exit " + std::to_string(code)};
   };
   const std::vector<ChildRun> runs = runChildrenAtOnce("/bin/sh", {child("a", "b", 4), child("b", "a", 5)});
   ASSERT_EQ(runs.size(), 2u);
-  // More than a pipe's buffer from each: both pipes are read while the children run.
-  EXPECT_EQ(runs[0].out, "met\n" + std::string(200000, 'a'));
-  EXPECT_EQ(runs[1].out, "met\n" + std::string(200000, 'b'));
+  EXPECT_EQ(runs[0].out, std::string(200000, 'a') + "met\n");
+  EXPECT_EQ(runs[1].out, std::string(200000, 'b') + "met\n");
   EXPECT_EQ(runs[0].status, 4);
   EXPECT_EQ(runs[1].status, 5);
   std::filesystem::remove_all(dir);
+}
+
+TEST(ChildProcess, ChildrenAtOnceThatCannotStartEachReport127) {
+  const std::vector<ChildRun> runs = runChildrenAtOnce("/nonexistent/program", {{}, {"x"}});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].status, 127);
+  EXPECT_EQ(runs[1].status, 127);
+  EXPECT_EQ(runs[1].out, "");
 }
 
 }  // namespace
