@@ -188,6 +188,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (!command.init.empty()) options.initial_qpos = readInitialPose(*model, command.init);
   options.patch.lambda = command.lambda;
   options.quiet = command.quiet;
+  options.drop_spikes = !command.keep_spikes;
   options.frame.neutral_weight = command.neutral_weight;
   options.frame.max_evaluations = command.max_evaluations;
   SequenceFit fit = fitSequence(*model, keypoints, options, err);
@@ -212,6 +213,18 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
   }
+  if (!fit.spikes.empty() && !command.quiet) {
+    err << "dropped " << fit.spikes.size() << " single-frame spike(s) of keypoint tracks (--keep-spikes fits them):";
+    for (size_t i = 0; i < fit.spikes.size() && i < 5; ++i) {
+      const Spike& spike = fit.spikes[i];
+      char line[160];
+      std::snprintf(line, sizeof line, "%s frame %d %s %.3f m off its track", i ? ";" : "",
+                    keypoints.first_frame + spike.frame, model->layout.keypoints[spike.keypoint].c_str(),
+                    spike.distance);
+      err << line;
+    }
+    err << (fit.spikes.size() > 5 ? "; ... (fit.json \"spikes\")\n" : "\n");
+  }
   if (input.dropped_low_confidence > 0 && !command.quiet) {
     err << "dropped " << input.dropped_low_confidence << " keypoints below confidence " << command.min_confidence << "\n";
   }
@@ -231,6 +244,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       {"min_confidence", command.min_confidence}, {"frames", command.frames},
       {"first_frame", keypoints.first_frame},
       {"neutral_weight", command.neutral_weight}, {"max_evaluations", command.max_evaluations},
+      {"keep_spikes", command.keep_spikes},
       {"algorithm", algorithmName(options)}, {"lambda", command.lambda}, {"init", command.init},
       {"scale", command.scale}, {"smooth_window", command.smooth_window}, {"smooth_order", command.smooth_order},
       {"exports", command.exports}, {"keyframe", command.keyframe}, {"ground", command.ground},

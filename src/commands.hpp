@@ -37,6 +37,7 @@ struct FitCommand {
   std::string contact_terms = "floor,self,stance";  // which terms --contacts uses
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
+  bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them
   bool quiet = false;
 };
 

@@ -86,7 +86,15 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"temporal_acceleration", fit.temporal_acceleration},
       // frame and sequence: the weight of the links that are not bones (unsteadyLinkWeight).
       {"unsteady_link_weight", fit.unsteady_link_weight},
+      // frame and sequence: keypoints dropped as single-frame spikes (spike_filter.hpp).
+      {"spikes_dropped", fit.spikes.size()},
   };
+  nlohmann::json spikes = nlohmann::json::array();
+  for (const Spike& spike : fit.spikes) {
+    spikes.push_back({{"frame", spike.frame},
+                      {"keypoint", model.layout.keypoints[spike.keypoint]},
+                      {"off_track", spike.distance}});
+  }
   nlohmann::json report = {{"kinefit_version", KINEFIT_VERSION},
           {"input", keypoints.source},
           {"model", model.mjcf_path},
@@ -96,6 +104,7 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
           {"fps", keypoints.fps},
           {"options", options},
           {"totals", totals},
+          {"spikes", spikes},
           {"frames", frames}};
   if (sections.is_object()) {
     for (auto it = sections.begin(); it != sections.end(); ++it) report[it.key()] = it.value();

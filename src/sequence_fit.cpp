@@ -14,6 +14,7 @@
 #include "patch_fit.hpp"
 #include "progress.hpp"
 #include "root_alignment.hpp"
+#include "spike_filter.hpp"
 #include "synthetic.hpp"
 #include "workspace.hpp"
 
@@ -311,9 +312,21 @@ std::string algorithmName(const SequenceFitOptions& options) {
   return "?";
 }
 
-SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
-                        const SequenceFitOptions& options, std::ostream& log) {
+SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const SequenceFitOptions& options,
+                        std::ostream& log) {
   const mjModel* m = model.mj.get();
+  const auto started = std::chrono::steady_clock::now();
+  SequenceFit fit;
+  // kinefit's own modes fit without the tracks' single-frame spikes (spike_filter.hpp); the
+  // paper's algorithms see the input as the paper's did.
+  const bool own_solver = options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence;
+  if (own_solver && options.drop_spikes) fit.spikes = findSingleFrameSpikes(given, SpikeOptions());
+  KeypointSequence despiked;
+  if (!fit.spikes.empty()) {
+    despiked = given;
+    dropSpikes(fit.spikes, &despiked);
+  }
+  const KeypointSequence& keypoints = fit.spikes.empty() ? given : despiked;
   if (keypoints.keypoints != static_cast<int>(model.layout.keypoints.size())) {
     throw Error(keypoints.source + ": has " + std::to_string(keypoints.keypoints) +
                 " keypoints per frame, layout '" + model.layout.name + "' has " +
@@ -322,10 +335,8 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
   if (options.algorithm == Algorithm::Patches && options.patch_frames < 2) {
     throw Error("algorithm 2_M needs a patch of M >= 2 frames, got " + std::to_string(options.patch_frames));
   }
-  SequenceFit fit;
   fit.qpos.resize(keypoints.frames, m->nq);
   fit.frames.resize(keypoints.frames);
-  const auto started = std::chrono::steady_clock::now();
   Workspace ws(model);
   fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, ws, keypoints);
 

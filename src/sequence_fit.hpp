@@ -11,6 +11,7 @@
 #include "fast_fit.hpp"
 #include "patch_fit.hpp"
 #include "keypoints.hpp"
+#include "spike_filter.hpp"
 #include "model.hpp"
 #include "trajectory.hpp"
 
@@ -42,6 +43,8 @@ struct SequenceFitOptions {
   // frame and sequence: weigh the links that are not bones by how much the keypoints' bone
   // lengths wobble (unsteadyLinkWeight, motion_statistics.hpp); false: fast.residual's weight.
   bool weigh_unsteady_links = true;
+  // frame and sequence: fit without the keypoint tracks' single-frame spikes (spike_filter.hpp).
+  bool drop_spikes = true;
 };
 
 struct FrameReport {
@@ -60,6 +63,7 @@ struct SequenceFit {
   // frame and sequence: weight of the links that are not bones (unsteadyLinkWeight), 1 if none
   double unsteady_link_weight = 1;
   double seconds = 0;               // wall time of the fit
+  std::vector<Spike> spikes;        // frame and sequence: keypoints dropped as single-frame spikes
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
 };
 
