@@ -25,6 +25,7 @@ const std::vector<RobustnessCondition>& robustnessConditions() {
       {"missing 10%", 0, 0.1, 0},
       {"missing 30%", 0, 0.3, 0},
       {"bone lengths +-10%", 0, 0, 0.1},
+      {"outliers 1% (20-40 cm, one frame)", 0, 0, 0, 0.01},
   };
   return conditions;
 }
@@ -36,6 +37,9 @@ KeypointSequence corruptKeypoints(const Model& model, const KeypointSequence& cl
   // Each corruption its own stream, so that adding one to a condition leaves the others as they were.
   if (condition.bone_spread > 0) varyBoneLengths(model, keypoints, condition.bone_spread, seed * 3 + 0);
   if (condition.noise_sigma > 0) addKeypointNoise(keypoints, condition.noise_sigma, seed * 3 + 1);
+  if (condition.outlier_share > 0) {
+    addSingleFrameOutliers(keypoints, condition.outlier_share, 0.2, 0.4, seed * 3 + 0x5bd1e995);
+  }
   if (condition.missing_share > 0) dropKeypoints(keypoints, condition.missing_share, seed * 3 + 2);
   addVirtualKeypoints(model.layout, keypoints);
   return keypoints;

@@ -20,14 +20,16 @@ struct RobustnessCondition {
   double noise_sigma = 0;    // [m] (addKeypointNoise)
   double missing_share = 0;  // (dropKeypoints)
   double bone_spread = 0;    // (varyBoneLengths)
+  double outlier_share = 0;  // one-frame outliers of 20-40 cm (addSingleFrameOutliers)
 };
 
-// The suite's rows: clean, noise 1 / 2 / 5 cm, missing 10% / 30%, bone lengths +-10%.
+// The suite's rows: clean, noise 1 / 2 / 5 cm, missing 10% / 30%, bone lengths +-10%, one-frame
+// outliers on 1% of the keypoints.
 const std::vector<RobustnessCondition>& robustnessConditions();
 
 // A copy of clean with condition applied to the estimator's keypoints (the layout's input
 // keypoints) and the virtual keypoints recomputed from them, as a file read would give them.
-// Order: bone lengths, then noise, then missing.
+// Order: bone lengths, then noise, then outliers, then missing.
 KeypointSequence corruptKeypoints(const Model& model, const KeypointSequence& clean,
                                   const RobustnessCondition& condition, uint64_t seed);
 

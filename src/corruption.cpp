@@ -32,6 +32,25 @@ void addKeypointNoise(KeypointSequence& keypoints, double sigma, uint64_t seed) 
   }
 }
 
+long addSingleFrameOutliers(KeypointSequence& keypoints, double share, double min_offset, double max_offset,
+                            uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  long moved = 0;
+  for (int f = 0; f < keypoints.frames; ++f) {
+    for (int k = 0; k < keypoints.keypoints; ++k) {
+      // Every draw is made for every keypoint, so that which ones are missing or moved does not
+      // shift the others' streams.
+      const bool move = uniform01(rng) < share;
+      const double distance = min_offset + (max_offset - min_offset) * uniform01(rng);
+      Eigen::Vector3d direction(standardNormal(rng), standardNormal(rng), standardNormal(rng));
+      if (!move || !keypoints.present(f, k) || direction.norm() == 0) continue;
+      keypoints.point(f, k) += distance * direction.normalized();
+      ++moved;
+    }
+  }
+  return moved;
+}
+
 long dropKeypoints(KeypointSequence& keypoints, double share, uint64_t seed) {
   std::mt19937_64 rng(seed);
   long dropped = 0;

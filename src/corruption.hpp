@@ -1,5 +1,5 @@
 // Keypoint corruptions that imitate a 3D pose estimator's errors, for the robustness benchmark:
-// Gaussian position noise, missing keypoints, and bone lengths that change from frame to frame
+// Gaussian position noise, one-frame outliers, missing keypoints, and bone lengths that change from frame to frame
 // (monocular lifters do not keep a subject's limb lengths). Each is seeded and reproducible
 // across platforms: the random numbers come from std::mt19937_64 through our own conversions,
 // not std::*_distribution, whose output the C++ standard leaves to the library.
@@ -20,6 +20,12 @@ void addKeypointNoise(KeypointSequence& keypoints, double sigma, uint64_t seed);
 // Makes each present keypoint missing (NaN, confidence 0 when there are confidences) with
 // probability share, independently per frame and keypoint. Returns how many were dropped.
 long dropKeypoints(KeypointSequence& keypoints, double share, uint64_t seed);
+
+// With probability share per frame and present keypoint, moves the keypoint by a distance drawn
+// uniformly from [min_offset, max_offset] [m] in a uniformly random direction, for that frame
+// only: a pose estimator's one-frame glitch. Returns how many were moved.
+long addSingleFrameOutliers(KeypointSequence& keypoints, double share, double min_offset, double max_offset,
+                            uint64_t seed);
 
 // The keypoint tree the bone-length corruption walks: parent[k] = the keypoint_from of the bone
 // (SiteLink::bone) that ends at k, -1 for the root keypoint and for keypoints no bone reaches; order lists every keypoint with a parent after that parent.

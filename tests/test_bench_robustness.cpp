@@ -19,7 +19,7 @@ TEST_F(BenchRobustnessTest, CleanIsUntouchedAndEachRowCorruptsOnlyItsWay) {
   options.frames = 50;
   const KeypointSequence clean = synthesizeMotion(*model, options).keypoints;
   const auto& conditions = robustnessConditions();
-  ASSERT_EQ(conditions.size(), 7u);
+  ASSERT_EQ(conditions.size(), 8u);
   const KeypointSequence same = corruptKeypoints(*model, clean, conditions[0], 1);
   EXPECT_EQ(0, std::memcmp(same.xyz.data(), clean.xyz.data(), clean.xyz.size() * sizeof(double)));
   for (const RobustnessCondition& condition : conditions) {
@@ -51,7 +51,7 @@ TEST_F(BenchRobustnessTest, ScoresDoNotDependOnThreadsAndNoiseHurts) {
   const RobustnessResult one = runRobustnessBench(command, err);
   command.threads = 2;
   const RobustnessResult two = runRobustnessBench(command, err);
-  ASSERT_EQ(one.cells.size(), 7u);
+  ASSERT_EQ(one.cells.size(), 8u);
   for (size_t c = 0; c < one.cells.size(); ++c) {
     EXPECT_EQ(one.cells[c][0].mpjas, two.cells[c][0].mpjas) << one.conditions[c].name;  // bit for bit
     EXPECT_EQ(one.cells[c][0].frames, 6 * 30);
@@ -62,7 +62,8 @@ TEST_F(BenchRobustnessTest, ScoresDoNotDependOnThreadsAndNoiseHurts) {
   EXPECT_LT(one.cells[1][0].mpjas, one.cells[3][0].mpjas);  // 1 cm < 5 cm
   EXPECT_LT(one.cells[0][0].mpjas, one.cells[5][0].mpjas);  // clean < 30% missing
   const std::string md = robustnessBenchMarkdown(command, two);
-  for (const char* part : {"| noise 2 cm |", "| bone lengths +-10% |", "noise 2 cm: MPJAS <= 0.10 rad",
+  for (const char* part : {"| noise 2 cm |", "| bone lengths +-10% |", "| outliers 1% (20-40 cm, one frame) |",
+                           "noise 2 cm: MPJAS <= 0.10 rad",
                            "missing 30%: every frame completes | 180/180 yes"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }

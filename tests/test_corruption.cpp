@@ -1,6 +1,7 @@
 // Keypoint corruptions: each does what it claims (noise of the asked spread, the asked share
 // missing, bone factors in range with directions kept, propagation down the chain) and the same
 // seed gives the same corruption.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -140,6 +141,40 @@ TEST_F(CorruptionTest, BoneFactorsStayInRangeKeepDirectionsAndPropagate) {
   EXPECT_LE(largest, 1.1);
   EXPECT_LT(smallest, 0.91);  // 3,200 draws cover the range
   EXPECT_GT(largest, 1.09);
+}
+
+TEST(Corruption, SingleFrameOutliersMoveTheDrawnShareByTheDrawnDistance) {
+  KeypointSequence keypoints;
+  keypoints.frames = 400;
+  keypoints.keypoints = 5;
+  keypoints.xyz.assign(400 * 5 * 3, 1.0);
+  keypoints.point(7, 2).setConstant(std::nan(""));
+  const KeypointSequence clean = keypoints;
+  KeypointSequence none = clean;
+  EXPECT_EQ(addSingleFrameOutliers(none, 0, 0.2, 0.4, 3), 0);
+  EXPECT_EQ(none.xyz.size(), clean.xyz.size());
+  EXPECT_TRUE(std::equal(clean.xyz.begin(), clean.xyz.end(), none.xyz.begin(),
+                         [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }));
+  KeypointSequence a = clean, b = clean;
+  const long moved = addSingleFrameOutliers(a, 0.05, 0.2, 0.4, 3);
+  EXPECT_EQ(addSingleFrameOutliers(b, 0.05, 0.2, 0.4, 3), moved);  // the same seed, the same draws
+  EXPECT_NEAR(moved / 1999.0, 0.05, 0.02);
+  long counted = 0;
+  for (int f = 0; f < 400; ++f) {
+    for (int k = 0; k < 5; ++k) {
+      if (!clean.present(f, k)) {
+        EXPECT_FALSE(a.present(f, k));
+        continue;
+      }
+      const double distance = (a.point(f, k) - clean.point(f, k)).norm();
+      EXPECT_EQ(distance, (b.point(f, k) - clean.point(f, k)).norm());
+      if (distance == 0) continue;
+      ++counted;
+      EXPECT_GE(distance, 0.2 - 1e-12);
+      EXPECT_LE(distance, 0.4 + 1e-12);
+    }
+  }
+  EXPECT_EQ(counted, moved);
 }
 
 }  // namespace
