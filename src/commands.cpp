@@ -31,6 +31,7 @@
 #include "smoothing.hpp"
 #include "synthetic.hpp"
 #include "text.hpp"
+#include "spike_filter.hpp"
 #include "virtual_keypoints.hpp"
 
 #include <unistd.h>
@@ -191,24 +192,29 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.drop_spikes = !command.keep_spikes;
   options.frame.neutral_weight = command.neutral_weight;
   options.frame.max_evaluations = command.max_evaluations;
-  SequenceFit fit = fitSequence(*model, keypoints, options, err);
+  SequenceFit fit = fitSequence(*model, input.keypoints, options, err);
+  // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints the
+  // fit saw: without the single-frame spikes it dropped.
+  const KeypointSequence despiked =
+      fit.spikes.empty() ? KeypointSequence() : withoutSpikes(model->layout, input.keypoints, fit.spikes);
+  const KeypointSequence& fitted = fit.spikes.empty() ? input.keypoints : despiked;
   if (command.smooth_window > 0) fit.qpos = savitzkyGolay(*model, fit.qpos, command.smooth_window, command.smooth_order);
   // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
   std::unique_ptr<FitPhysics> physics;
   if (command.checks || command.contacts || ground.mode == GroundSpec::Mode::Auto) {
     physics = std::make_unique<FitPhysics>(model);
   }
-  const GroundPlacement placement = placeOnGround(*model, physics.get(), keypoints, ground, &fit);
+  const GroundPlacement placement = placeOnGround(*model, physics.get(), fitted, ground, &fit);
   // On the floor first: the contact terms hold the body on the floor the checks use.
   nlohmann::json contacts_json = nullptr;
   if (command.contacts) {
     const ContactModel contact_model(model, physics->checks, parseContactTerms(command.contact_terms));
     ContactWorkspace contact_ws(contact_model);
     const ContactFitReport contact_report =
-        refineContacts(contact_model, contact_ws, keypoints, &fit.qpos, command.quiet, err);
+        refineContacts(contact_model, contact_ws, fitted, &fit.qpos, command.quiet, err);
     contacts_json = contactReportJson(contact_model, contact_report);
   }
-  if (command.contacts || command.smooth_window > 0) remeasureFrames(*model, keypoints, &fit);
+  if (command.contacts || command.smooth_window > 0) remeasureFrames(*model, fitted, &fit);
 
   for (int f : fit.empty_frames) {
     if (!command.quiet) err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
@@ -218,9 +224,9 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
     for (size_t i = 0; i < fit.spikes.size() && i < 5; ++i) {
       const Spike& spike = fit.spikes[i];
       char line[160];
-      std::snprintf(line, sizeof line, "%s frame %d %s %.3f m off its track", i ? ";" : "",
-                    keypoints.first_frame + spike.frame, model->layout.keypoints[spike.keypoint].c_str(),
-                    spike.distance);
+      // Frames count from 0 in the fitted range, as everywhere else in the output.
+      std::snprintf(line, sizeof line, "%s frame %d %s %.3f m off its track", i ? ";" : "", spike.frame,
+                    model->layout.keypoints[spike.keypoint].c_str(), spike.distance);
       err << line;
     }
     err << (fit.spikes.size() > 5 ? "; ... (fit.json \"spikes\")\n" : "\n");
@@ -235,7 +241,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   }
 
   std::unique_ptr<FitChecks> checks;
-  if (command.checks) checks = std::make_unique<FitChecks>(checkFit(*physics, fit.qpos, keypoints.fps, &keypoints));
+  if (command.checks) checks = std::make_unique<FitChecks>(checkFit(*physics, fit.qpos, keypoints.fps, &fitted));
 
   nlohmann::json options_json = {
       {"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},

@@ -320,12 +320,10 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
   // kinefit's own modes fit without the tracks' single-frame spikes (spike_filter.hpp); the
   // paper's algorithms see the input as the paper's did.
   const bool own_solver = options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence;
-  if (own_solver && options.drop_spikes) fit.spikes = findSingleFrameSpikes(given, SpikeOptions());
-  KeypointSequence despiked;
-  if (!fit.spikes.empty()) {
-    despiked = given;
-    dropSpikes(fit.spikes, &despiked);
+  if (own_solver && options.drop_spikes) {
+    fit.spikes = findSingleFrameSpikes(given, SpikeOptions(), model.layout.input_keypoints);
   }
+  const KeypointSequence despiked = fit.spikes.empty() ? KeypointSequence() : withoutSpikes(model.layout, given, fit.spikes);
   const KeypointSequence& keypoints = fit.spikes.empty() ? given : despiked;
   if (keypoints.keypoints != static_cast<int>(model.layout.keypoints.size())) {
     throw Error(keypoints.source + ": has " + std::to_string(keypoints.keypoints) +

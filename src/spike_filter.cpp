@@ -1,5 +1,7 @@
 #include "spike_filter.hpp"
 
+#include "virtual_keypoints.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,14 +35,16 @@ double bodySize(const KeypointSequence& keypoints) {
 
 }  // namespace
 
-std::vector<Spike> findSingleFrameSpikes(const KeypointSequence& keypoints, const SpikeOptions& options) {
+std::vector<Spike> findSingleFrameSpikes(const KeypointSequence& keypoints, const SpikeOptions& options,
+                                         int tracks) {
   std::vector<Spike> spikes;
   if (keypoints.frames < 3) return spikes;
+  const int searched = tracks < 0 ? keypoints.keypoints : std::min(tracks, keypoints.keypoints);
   const double floor = options.min_body_fraction * bodySize(keypoints);
   const double unjudged = std::numeric_limits<double>::quiet_NaN();
   std::vector<Eigen::Vector3d> off_track(keypoints.frames);
   std::vector<double> judged;
-  for (int k = 0; k < keypoints.keypoints; ++k) {
+  for (int k = 0; k < searched; ++k) {
     judged.clear();
     for (int f = 0; f < keypoints.frames; ++f) {
       off_track[f].setConstant(unjudged);
@@ -78,6 +82,17 @@ void dropSpikes(const std::vector<Spike>& spikes, KeypointSequence* keypoints) {
       keypoints->confidence[static_cast<size_t>(spike.frame) * keypoints->keypoints + spike.keypoint] = 0;
     }
   }
+}
+
+KeypointSequence withoutSpikes(const Layout& layout, const KeypointSequence& keypoints,
+                               const std::vector<Spike>& spikes) {
+  KeypointSequence cleaned = keypoints;
+  dropSpikes(spikes, &cleaned);
+  if (static_cast<int>(layout.keypoints.size()) > layout.input_keypoints) {
+    dropVirtualKeypoints(layout, cleaned);
+    addVirtualKeypoints(layout, cleaned);
+  }
+  return cleaned;
 }
 
 }  // namespace kinefit

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "keypoints.hpp"
+#include "layout.hpp"
 
 namespace kinefit {
 
@@ -35,11 +36,20 @@ struct Spike {
   double distance = 0;  // |e_f|, in the keypoints' units
 };
 
-// The spikes of every keypoint track, by frame then keypoint. A frame is judged when the
-// keypoint is present in it and in the two frames on either side.
-std::vector<Spike> findSingleFrameSpikes(const KeypointSequence& keypoints, const SpikeOptions& options);
+// The spikes of the tracks of the first `tracks` keypoints (all when negative), by frame then
+// keypoint. A frame's offset needs the keypoint in it and in both neighbouring frames; a frame
+// is judged as a spike only when its neighbours' offsets exist too, i.e. when the keypoint is
+// present from two frames before it to two frames after.
+std::vector<Spike> findSingleFrameSpikes(const KeypointSequence& keypoints, const SpikeOptions& options,
+                                         int tracks = -1);
 
 // Marks each spike's keypoint missing (NaN; confidence 0 where the input has confidences).
 void dropSpikes(const std::vector<Spike>& spikes, KeypointSequence* keypoints);
+
+// A copy of keypoints without the spikes (found among the estimator's keypoints, the first
+// layout.input_keypoints) and with the layout's virtual keypoints computed again, so that a
+// midpoint of a dropped keypoint is missing too rather than keeping half its leap.
+KeypointSequence withoutSpikes(const Layout& layout, const KeypointSequence& keypoints,
+                               const std::vector<Spike>& spikes);
 
 }  // namespace kinefit

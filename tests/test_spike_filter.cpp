@@ -47,8 +47,10 @@ TEST(SpikeFilter, StepsKinksAndFastMotionAreNotSpikes) {
   for (int f = 100; f < 200; ++f) step.point(f, 1) += Eigen::Vector3d(0.3, 0, 0);  // jumps and stays
   EXPECT_TRUE(findSingleFrameSpikes(step, SpikeOptions()).empty());
 
+  // Still, then 0.3 m per frame at once: the kink's offset (0.15 m) is above every threshold, so
+  // only the missing echo in its neighbours tells it from a spike.
   KeypointSequence kink = twoKeypointTracks(200);
-  for (int f = 100; f < 200; ++f) kink.point(f, 1) += Eigen::Vector3d(0.1 * (f - 99), 0, 0);  // 3 m/s at once
+  for (int f = 0; f < 200; ++f) kink.point(f, 1) = Eigen::Vector3d(f < 100 ? 0.0 : 0.3 * (f - 100), 0, 1.0);
   EXPECT_TRUE(findSingleFrameSpikes(kink, SpikeOptions()).empty());
 
   // A keypoint swinging at 20 m/s (a pitcher's wrist) on a circle of 0.8 m at 30 frames/s.
@@ -80,8 +82,39 @@ TEST(SpikeFilter, AFrameNextToAGapIsNotJudged) {
   keypoints.point(50, 1) += Eigen::Vector3d(0.3, 0, 0);
   keypoints.point(52, 1).setConstant(std::nan(""));  // frame 51 cannot be judged, so neither is 50
   EXPECT_TRUE(findSingleFrameSpikes(keypoints, SpikeOptions()).empty());
-  // Too short to judge anything.
-  EXPECT_TRUE(findSingleFrameSpikes(twoKeypointTracks(4), SpikeOptions()).empty());
+}
+
+TEST(SpikeFilter, OnlyFramesWithTwoFramesOnEitherSideAreJudged) {
+  for (int frame : {1, 2, 37, 38}) {
+    KeypointSequence keypoints = twoKeypointTracks(40);
+    keypoints.point(frame, 1) += Eigen::Vector3d(0.3, 0, 0);
+    const std::vector<Spike> spikes = findSingleFrameSpikes(keypoints, SpikeOptions());
+    EXPECT_EQ(spikes.size(), frame == 2 || frame == 37 ? 1u : 0u) << "frame " << frame;
+  }
+}
+
+class VirtualSpikeTest : public test::MujocoFixture {};
+
+TEST_F(VirtualSpikeTest, AMidpointOfADroppedKeypointIsMissingToo) {
+  // coco17's pelvis is the hips' midpoint: it carries half of a hip's leap, and must go with it.
+  const auto model = loadModelAndLayout(test::repoPath("mjcf/humanoid.xml"), "coco17");
+  ASSERT_GT(static_cast<int>(model->layout.keypoints.size()), model->layout.input_keypoints);
+  SyntheticOptions synthetic;
+  synthetic.frames = 60;
+  KeypointSequence keypoints = synthesizeMotion(*model, synthetic).keypoints;
+  const int hip = model->layout.keypointIndex("hip_l"), pelvis = model->layout.keypointIndex("pelvis");
+  ASSERT_GE(hip, 0);
+  ASSERT_GE(pelvis, model->layout.input_keypoints);
+  keypoints.point(30, hip) += Eigen::Vector3d(0.2, 0, 0);
+  keypoints.point(30, pelvis) += Eigen::Vector3d(0.1, 0, 0);  // as a file read would compute it
+  const std::vector<Spike> spikes = findSingleFrameSpikes(keypoints, SpikeOptions(), model->layout.input_keypoints);
+  ASSERT_EQ(spikes.size(), 1u);
+  EXPECT_EQ(spikes[0].keypoint, hip);
+  const KeypointSequence cleaned = withoutSpikes(model->layout, keypoints, spikes);
+  EXPECT_FALSE(cleaned.present(30, hip));
+  EXPECT_FALSE(cleaned.present(30, pelvis));
+  EXPECT_TRUE(cleaned.present(29, pelvis));
+  EXPECT_EQ(cleaned.point(29, pelvis), keypoints.point(29, pelvis));
 }
 
 class SpikeFitTest : public test::MujocoFixture {};
