@@ -168,7 +168,6 @@ SpeedRow measureAtOnce(const std::string& executable, const SpeedCase& speed_cas
     row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
   }
   row.seconds.push_back((last_end - first_start) / workers);
-  row.cpu_seconds.push_back(0);  // not measured: the threads table reads only the other rows'
   summarise(&row);
   if (!quiet) {
     err << "bench speed: " << model_name << " " << speed_case.algorithm << ", " << workers

@@ -195,9 +195,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   SequenceFit fit = fitSequence(*model, input.keypoints, options, err);
   // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints the
   // fit saw: without the single-frame spikes it dropped.
-  const KeypointSequence despiked =
-      fit.spikes.empty() ? KeypointSequence() : withoutSpikes(model->layout, input.keypoints, fit.spikes);
-  const KeypointSequence& fitted = fit.spikes.empty() ? input.keypoints : despiked;
+  const KeypointSequence& fitted = fittedKeypoints(fit, input.keypoints);
   if (command.smooth_window > 0) fit.qpos = savitzkyGolay(*model, fit.qpos, command.smooth_window, command.smooth_order);
   // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
   std::unique_ptr<FitPhysics> physics;

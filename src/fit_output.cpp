@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "error.hpp"
+#include "median.hpp"
 #include "npy.hpp"
 
 namespace kinefit {
@@ -33,12 +34,6 @@ std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps) 
 namespace {
 
 double degrees(double radians) { return radians * 180.0 / M_PI; }
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 }  // namespace
 
@@ -71,7 +66,7 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"fitted_frames", angles.size()},
       {"empty_frames", fit.empty_frames},
       {"mean_link_angle_deg", mean_angle},
-      {"median_link_angle_deg", median(angles)},
+      {"median_link_angle_deg", upperMedian(angles)},
       {"max_link_angle_deg", angles.empty() ? 0.0 : *std::max_element(angles.begin(), angles.end())},
       {"mean_loss", angles.empty() ? 0.0 : loss_sum / angles.size()},
       {"evaluations", evaluations},

@@ -6,13 +6,10 @@
 #include <limits>
 #include <vector>
 
+#include "median.hpp"
+
 namespace kinefit {
 namespace {
-
-double median(std::vector<double>& v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Median norms of Gaussian noise of deviation 1: |x| in 1-D, |(x, y)| in 2-D.
 constexpr double kMedianAbs1 = 0.6745;
@@ -46,7 +43,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
     for (int f = 0; f < frames; ++f) {
       if (linkVector(keypoints, link, f, &v[0])) lengths.push_back(v[0].norm());
     }
-    const double typical = lengths.empty() ? 0.0 : median(lengths);
+    const double typical = lengths.empty() ? 0.0 : upperMedian(lengths);
     for (int f = 2; f + 2 < frames; ++f) {
       bool ok = true;
       for (int k = 0; k < 5 && ok; ++k) ok = linkVector(keypoints, link, f - 2 + k, &v[k]);
@@ -65,20 +62,20 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
     if (length_wiggles.size() < 3) continue;
     // White position noise moves a bone's relative length as much as its direction (sigma
     // sqrt(2) / length along the bone and across it); a lifter's length estimate only the first.
-    const double length_noise = median(length_wiggles) / (kMedianAbs1 * std::sqrt(70.0));
-    const double direction_noise = median(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+    const double length_noise = upperMedian(length_wiggles) / (kMedianAbs1 * std::sqrt(70.0));
+    const double direction_noise = upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0));
     excess.push_back(length_noise * length_noise - direction_noise * direction_noise);
   }
   stats.samples = wiggles.size();
   if (wiggles.empty()) return stats;
-  stats.noise = median(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+  stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
   if (!lagged.empty()) {
     // Two independent noisy directions differ by noise of sqrt(2) sigma per component.
-    const double change = median(lagged);
+    const double change = upperMedian(lagged);
     const double noise_part = kMedianNorm2 * std::sqrt(2.0) * stats.noise;
     stats.step = std::sqrt(std::max(change * change - noise_part * noise_part, 0.0)) / kStepLag;
   }
-  if (!excess.empty()) stats.length_wobble = std::sqrt(std::max(median(excess), 0.0));
+  if (!excess.empty()) stats.length_wobble = std::sqrt(std::max(upperMedian(excess), 0.0));
   return stats;
 }
 

@@ -323,8 +323,8 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
   if (own_solver && options.drop_spikes) {
     fit.spikes = findSingleFrameSpikes(given, SpikeOptions(), model.layout.input_keypoints);
   }
-  const KeypointSequence despiked = fit.spikes.empty() ? KeypointSequence() : withoutSpikes(model.layout, given, fit.spikes);
-  const KeypointSequence& keypoints = fit.spikes.empty() ? given : despiked;
+  if (!fit.spikes.empty()) fit.despiked = withoutSpikes(model.layout, given, fit.spikes);
+  const KeypointSequence& keypoints = fittedKeypoints(fit, given);
   if (keypoints.keypoints != static_cast<int>(model.layout.keypoints.size())) {
     throw Error(keypoints.source + ": has " + std::to_string(keypoints.keypoints) +
                 " keypoints per frame, layout '" + model.layout.name + "' has " +

@@ -64,6 +64,7 @@ struct SequenceFit {
   double unsteady_link_weight = 1;
   double seconds = 0;               // wall time of the fit
   std::vector<Spike> spikes;        // frame and sequence: keypoints dropped as single-frame spikes
+  KeypointSequence despiked;        // the input without them, as fitted; empty when spikes is
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
 };
 
@@ -81,6 +82,11 @@ void parseAlgorithm(const std::string& text, SequenceFitOptions* options);
 
 // "frame", "sequence", "1a", "1b" or "2_M".
 std::string algorithmName(const SequenceFitOptions& options);
+
+// The keypoints a fit saw: the input, or fit.despiked when the fit dropped spikes from it.
+inline const KeypointSequence& fittedKeypoints(const SequenceFit& fit, const KeypointSequence& input) {
+  return fit.spikes.empty() ? input : fit.despiked;
+}
 
 // Fits every frame with options.algorithm; the root translation then follows the root keypoint,
 // scaled. Progress goes to log unless options.quiet. Throws kinefit::Error when no frame has any

@@ -1,21 +1,15 @@
 #include "spike_filter.hpp"
 
-#include "virtual_keypoints.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "median.hpp"
+#include "virtual_keypoints.hpp"
+
 namespace kinefit {
 
 namespace {
-
-double medianOf(std::vector<double> values) {
-  if (values.empty()) return 0;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
-  return values[mid];
-}
 
 // The median over frames of the largest distance between two present keypoints of a frame.
 double bodySize(const KeypointSequence& keypoints) {
@@ -30,7 +24,7 @@ double bodySize(const KeypointSequence& keypoints) {
     }
     if (largest > 0) sizes.push_back(largest);
   }
-  return medianOf(sizes);
+  return upperMedian(sizes);
 }
 
 }  // namespace
@@ -53,7 +47,7 @@ std::vector<Spike> findSingleFrameSpikes(const KeypointSequence& keypoints, cons
       off_track[f] = keypoints.point(f, k) - 0.5 * (keypoints.point(f - 1, k) + keypoints.point(f + 1, k));
       judged.push_back(off_track[f].norm());
     }
-    const double threshold = std::max(floor, options.scale_multiple * 1.4826 * medianOf(judged));
+    const double threshold = std::max(floor, options.scale_multiple * 1.4826 * upperMedian(judged));
     for (int f = 2; f + 2 < keypoints.frames; ++f) {
       const Eigen::Vector3d& e = off_track[f];
       const double size = e.norm();
