@@ -30,9 +30,9 @@ find_package(Threads REQUIRED)
 # Where the installed executable looks for the shipped models when none are next to it.
 set(KINEFIT_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/kinefit")
 
-file(GLOB KINEFIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE KINEFIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(kinefit_lib STATIC ${KINEFIT_SOURCES})
-target_include_directories(kinefit_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(kinefit_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(kinefit_lib PUBLIC
   KINEFIT_VERSION="${PROJECT_VERSION}"
   KINEFIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

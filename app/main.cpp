@@ -4,15 +4,15 @@
 #include <cstdint>
 #include <iostream>
 
-#include "commands.hpp"
-#include "bench.hpp"
-#include "bench_speed.hpp"
-#include "error.hpp"
-#include "evaluation_commands.hpp"
-#include "fit_batch.hpp"
-#include "mujoco_errors.hpp"
-#include "parallel.hpp"
-#include "validate.hpp"
+#include "pipeline/commands.hpp"
+#include "eval/bench.hpp"
+#include "eval/bench_speed.hpp"
+#include "kinefit/error.hpp"
+#include "eval/evaluation_commands.hpp"
+#include "pipeline/fit_batch.hpp"
+#include "model/mujoco_errors.hpp"
+#include "util/parallel.hpp"
+#include "pipeline/validate.hpp"
 
 int main(int argc, char** argv) {
   kinefit::installMujocoErrorHandlers();

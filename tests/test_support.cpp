@@ -6,8 +6,8 @@
 #include <fstream>
 #include <vector>
 
-#include "layout.hpp"
-#include "mujoco_errors.hpp"
+#include "model/layout.hpp"
+#include "model/mujoco_errors.hpp"
 
 namespace kinefit::test {
 namespace fs = std::filesystem;

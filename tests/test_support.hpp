@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "error.hpp"
-#include "model.hpp"
+#include "kinefit/error.hpp"
+#include "model/model.hpp"
 
 namespace kinefit::test {
 

@@ -1,0 +1,104 @@
+// `kinefit bench --suite speed`: frames per second of each fitting mode on both shipped models,
+// on one thread and on --threads threads (a batch of independent sequences), the cost of a
+// 10x longer sequence, and `kinefit validate` on a long trajectory. Every case runs in a fresh
+// child process (kinefit re-executed), so that the peak RSS that wait4 reports is that case's
+// alone and one case's heap cannot slow the next.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "eval/bench.hpp"
+#include "solve/sequence_fit.hpp"
+
+namespace kinefit {
+
+// One measured child run: a batch of synthetic sequences (synthesizeMotion, seeds seed..seed+n-1)
+// of one model fitted with one algorithm on `threads` threads.
+struct SpeedCase {
+  std::string model;      // MJCF path as the commands take it
+  std::string layout;
+  std::string algorithm;  // parseAlgorithm name
+  int sequences = 1;
+  int frames = 100;       // per sequence
+  int threads = 1;
+  uint64_t seed = 1;
+  std::string qpos_out;   // optional: every fitted qpos (sequence order, row-major doubles) written here
+};
+
+// "ALGORITHM+contacts" is the algorithm followed by the floor placement and the contact stage of
+// `kinefit fit --contacts`. Parses the algorithm into options (throws kinefit::Error like
+// parseAlgorithm) and says whether contacts follow.
+bool parseSpeedAlgorithm(const std::string& name, SequenceFitOptions* options);
+
+// "key=value;key=value" and back (the child's --speed-case argument). parseSpeedCase throws
+// kinefit::Error for an unknown key or a malformed number.
+std::string formatSpeedCase(const SpeedCase& speed_case);
+SpeedCase parseSpeedCase(const std::string& text);
+
+// The child side: loads the model, synthesises the batch, fits it (parallelFor over sequences,
+// quiet) and prints one line "seconds=<wall time of the fits> cpu_seconds=<their CPU time>
+// frames=<total> rss_before_kb=<peak RSS before fitting>". Returns 0; throws kinefit::Error for a bad case.
+int runSpeedCase(const SpeedCase& speed_case, std::ostream& out);
+
+// A case measured `repeats` times.
+struct SpeedRow {
+  std::string model_path, model_name, algorithm;
+  int sequences = 0, frames = 0, threads = 1;
+  std::vector<double> seconds;   // fit wall time per repeat [s]
+  std::vector<double> cpu_seconds;  // CPU time (user + system, every thread) of the fits per repeat [s]
+  double median_seconds = 0;
+  double fps = 0;                // sequences * frames / median_seconds [frames/s]
+  long peak_rss_kb = 0;          // largest over repeats [KiB]
+  long rss_before_kb = 0;        // the child's peak before fitting (model + input) [KiB]
+  bool identical = true;         // qpos bytes equal to the first one-thread run (every repeat)
+};
+
+struct ValidateRow {
+  std::string model_path;
+  int frames = 0;
+  std::vector<double> seconds;   // whole `kinefit validate` process, per repeat [s]
+  double median_seconds = 0;
+  long peak_rss_kb = 0;
+};
+
+struct SpeedResult {
+  int cores = 1;                 // std::thread::hardware_concurrency
+  double load_average = 0;       // 1-minute load average when the suite started
+  int threads = 1;
+  int repeats = 1;
+  std::vector<SpeedRow> rows;    // per model and algorithm: the one-thread row, then the threads row
+  // Per model and algorithm (one per pair of rows): `threads` one-thread children of the same
+  // batch at the same time. seconds[r] = one batch's frames / the children's summed frames/s, so
+  // fps is what the machine gives that many independent processes: the ceiling for threads.
+  std::vector<SpeedRow> processes;
+  SpeedRow short_run, long_run;  // sequence mode, long_frames / 10 and long_frames
+  // Each long run against the mean of the short runs just before and after it (runs go short,
+  // long, short, ..., short), so that a drift of the machine's speed over the suite cancels.
+  std::vector<double> length_ratios;
+  double length_ratio = 0;       // median of length_ratios
+  std::vector<ValidateRow> validate;
+  double seconds = 0;            // the whole suite [s]
+};
+
+// between[i] / the mean of around[i] and around[i + 1]: each run of one kind against the runs of
+// the other kind on either side of it. Throws kinefit::Error unless around has one more run.
+std::vector<double> bracketedRatios(const std::vector<double>& around, const std::vector<double>& between);
+
+// The median over repeats r of baseline.seconds[r] / faster.seconds[r]: each run against the one
+// of the other row made next to it in time (the rows take turns), not the ratio of medians,
+// so that the machine's spells fall on both sides of a ratio. 0 when either row has no runs.
+double pairedSpeedup(const SpeedRow& baseline, const SpeedRow& faster);
+
+// Runs the suite by re-executing `executable` (kinefit; "/proc/self/exe" from the command line)
+// with `bench --speed-case`. Progress goes to err unless command.quiet. Throws kinefit::Error
+// when a child fails.
+SpeedResult runSpeedBench(const BenchCommand& command, const std::string& executable, std::ostream& err);
+
+// The suite's Markdown: machine and method notes, the per-mode table, the threads table, the
+// length table and the validate table, each with the issue's targets.
+std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& result);
+
+}  // namespace kinefit

@@ -1,0 +1,756 @@
+#include "io/keypoint_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+
+#include "kinefit/error.hpp"
+#include "util/npy.hpp"
+
+namespace kinefit {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string trim(const std::string& text) {
+  const char* space = " \t\r\n\v\f";
+  const size_t first = text.find_first_not_of(space);
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(space) - first + 1);
+}
+
+// Tokens are echoed in messages, which must stay on one readable line.
+std::string quoted(const std::string& token) {
+  std::string out;
+  for (char c : token.substr(0, 40)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  return "'" + out + (token.size() > 40 ? "...'" : "'");
+}
+
+std::string where(const std::string& path, size_t line) { return path + ":" + std::to_string(line); }
+
+void requireRegularFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw Error(path + ": no such file");
+  if (fs::is_directory(status)) throw Error(path + ": is a directory, expected a keypoint file");
+}
+
+std::string readWholeFile(const std::string& path) {
+  requireRegularFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading (permissions?)");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(path + ": read error");
+  if (bytes.empty()) throw Error(path + ": file is empty, expected keypoints");
+  return bytes;
+}
+
+struct Line {
+  size_t number;  // 1-based, as an editor shows it
+  std::string text;
+};
+
+// The non-blank, non-comment lines of a text file, trimmed; tolerates CRLF and a UTF-8 BOM
+// (spreadsheet exports).
+std::vector<Line> contentLines(const std::string& path) {
+  std::string bytes = readWholeFile(path);
+  if (bytes.compare(0, 6, "\x93NUMPY") == 0)
+    throw Error(path + ": is an .npy file but is being read as text; name it *.npy or pass the npy format");
+  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
+  std::vector<Line> lines;
+  size_t start = 0;
+  for (size_t number = 1; start <= bytes.size(); ++number) {
+    size_t end = bytes.find('\n', start);
+    if (end == std::string::npos) end = bytes.size();
+    const std::string text = trim(bytes.substr(start, end - start));
+    if (!text.empty() && text[0] != '#') lines.push_back({number, text});
+    start = end + 1;
+  }
+  return lines;
+}
+
+// strtod with a whole-token check, so "1.2abc" is an error rather than 1.2. NaN (any case) is a
+// missing value; infinities (and overflowing literals such as 1e999) are errors because they
+// are never coordinates. strtod follows LC_NUMERIC, so this relies on the program never calling
+// setlocale (a ',' decimal locale would reject "0.5").
+double parseNumber(const std::string& token, const std::string& location) {
+  if (token.empty()) return kNaN;
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  if (end == token.c_str() || *end != '\0')
+    throw Error(location + ": expected a number, found " + quoted(token));
+  if (std::isnan(value)) return kNaN;
+  if (std::isinf(value)) throw Error(location + ": expected a finite number, found " + quoted(token));
+  return value;
+}
+
+std::vector<std::string> splitTextRow(const std::string& text) {
+  std::vector<std::string> tokens;
+  std::string current;
+  for (char c : text) {
+    if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+      if (!current.empty()) tokens.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  if (!current.empty()) tokens.push_back(current);
+  return tokens;
+}
+
+// CSV cells keep their position (an empty cell is a missing value), minus spaces and quotes.
+std::vector<std::string> splitCsvRow(const std::string& text) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    std::string cell =
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
+      cell = trim(cell.substr(1, cell.size() - 2));
+    cells.push_back(cell);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+KeypointSequence emptySequence(const std::string& path, const KeypointReadOptions& options, int frames) {
+  KeypointSequence sequence;
+  sequence.frames = frames;
+  sequence.keypoints = options.keypoints;
+  sequence.fps = options.fps;
+  sequence.source = path;
+  sequence.xyz.assign(static_cast<size_t>(frames) * options.keypoints * 3, kNaN);
+  return sequence;
+}
+
+// Applies one confidence value: NaN (an empty cell) makes the keypoint missing, like a NaN
+// coordinate; a negative or infinite confidence is a broken file, not a weight.
+void setConfidence(KeypointSequence& sequence, int frame, int keypoint, double value,
+                   const std::string& location) {
+  if (std::isinf(value) || value < 0)
+    throw Error(location + ": confidence " + std::to_string(value) + " of keypoint " +
+                std::to_string(keypoint) + " in frame " + std::to_string(frame) +
+                " is invalid; expected a finite value >= 0");
+  const size_t index = static_cast<size_t>(frame) * sequence.keypoints + keypoint;
+  if (std::isnan(value)) {
+    sequence.point(frame, keypoint).setConstant(kNaN);
+    value = 0.0;
+  }
+  sequence.confidence[index] = value;
+}
+
+bool isOptional(const KeypointReadOptions& options, int keypoint) {
+  return !options.optional.empty() && options.optional[keypoint];
+}
+
+// Lowercased name or alias -> keypoint index, for matching file headers case-insensitively.
+std::map<std::string, int> nameLookup(const KeypointReadOptions& options) {
+  std::map<std::string, int> lookup;
+  for (size_t k = 0; k < options.names.size(); ++k) {
+    lookup[lowercase(options.names[k])] = static_cast<int>(k);
+    if (k < options.aliases.size()) {
+      for (const std::string& alias : options.aliases[k]) lookup.emplace(lowercase(alias), static_cast<int>(k));
+    }
+  }
+  return lookup;
+}
+
+// The keypoint's name with its aliases, as a message shows what a file could have called it.
+std::string nameWithAliases(const KeypointReadOptions& options, int keypoint) {
+  std::string text = options.names[keypoint];
+  if (static_cast<size_t>(keypoint) < options.aliases.size() && !options.aliases[keypoint].empty()) {
+    std::string list;
+    for (const std::string& alias : options.aliases[keypoint]) list += (list.empty() ? "" : "/") + alias;
+    text += " (" + list + ")";
+  }
+  return text;
+}
+
+KeypointSequence readText(const std::string& path, const KeypointReadOptions& options) {
+  const std::vector<Line> lines = contentLines(path);
+  std::vector<double> values;
+  values.reserve(lines.size() * 3);
+  for (const Line& line : lines) {
+    const std::vector<std::string> tokens = splitTextRow(line.text);
+    if (tokens.size() != 3)
+      throw Error(where(path, line.number) + ": expected 3 numbers (x y z), found " +
+                  std::to_string(tokens.size()) + " in " + quoted(line.text));
+    for (const std::string& token : tokens) values.push_back(parseNumber(token, where(path, line.number)));
+  }
+  const size_t rows = lines.size();
+  if (rows == 0) throw Error(path + ": no keypoint rows found, only blank lines and comments");
+  const size_t j = static_cast<size_t>(options.keypoints);
+  if (rows % j != 0)
+    throw Error(path + ": " + std::to_string(rows) + " rows is not a multiple of " + std::to_string(j) +
+                " keypoints per frame (wrong layout, or a truncated file?)");
+  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(rows / j));
+  sequence.xyz = std::move(values);
+  return sequence;
+}
+
+KeypointSequence readNpyKeypoints(const std::string& path, const KeypointReadOptions& options) {
+  const NpyArray array = readNpy(path);
+  const size_t j = static_cast<size_t>(options.keypoints);
+  const std::vector<size_t>& shape = array.shape;
+  if (shape.size() != 3 || shape[1] != j || (shape[2] != 3 && shape[2] != 4)) {
+    std::string found = "(";
+    for (size_t i = 0; i < shape.size(); ++i) found += (i ? ", " : "") + std::to_string(shape[i]);
+    found += shape.size() == 1 ? ",)" : ")";
+    throw Error(path + ": array shape " + found + " is not supported; expected (frames, " +
+                std::to_string(j) + ", 3), or (frames, " + std::to_string(j) + ", 4) with confidence last");
+  }
+  if (shape[0] == 0) throw Error(path + ": array has 0 frames; expected at least one");
+  if (shape[0] > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw Error(path + ": array has too many frames (" + std::to_string(shape[0]) + ")");
+
+  const int frames = static_cast<int>(shape[0]);
+  KeypointSequence sequence = emptySequence(path, options, frames);
+  const size_t stride = shape[2];
+  if (stride == 4) sequence.confidence.assign(static_cast<size_t>(frames) * j, 1.0);
+  for (int f = 0; f < frames; ++f) {
+    for (size_t k = 0; k < j; ++k) {
+      const double* source = &array.data[(f * j + k) * stride];
+      sequence.point(f, static_cast<int>(k)) = Eigen::Vector3d(source[0], source[1], source[2]);
+      if (stride == 4) setConfidence(sequence, f, static_cast<int>(k), source[3], path);
+    }
+  }
+  return sequence;
+}
+
+enum class CsvRole { Ignored, X, Y, Z, Confidence };
+
+struct CsvColumn {
+  CsvRole role = CsvRole::Ignored;
+  int keypoint = -1;
+};
+
+bool isIndexColumn(const std::string& lower) {
+  return lower.empty() || lower == "frame" || lower == "time" || lower == "timestamp" || lower == "index";
+}
+
+// Splits "<name>_<suffix>" into a layout keypoint and role; returns false for any other name.
+bool matchNamedColumn(const std::string& lower, const std::map<std::string, int>& names, CsvColumn* column,
+                      std::string* prefix) {
+  static const std::vector<std::pair<std::string, CsvRole>> suffixes = {{"_confidence", CsvRole::Confidence},
+                                                                        {"_conf", CsvRole::Confidence},
+                                                                        {"_c", CsvRole::Confidence},
+                                                                        {"_x", CsvRole::X},
+                                                                        {"_y", CsvRole::Y},
+                                                                        {"_z", CsvRole::Z}};
+  for (const auto& [suffix, role] : suffixes) {
+    if (lower.size() <= suffix.size() ||
+        lower.compare(lower.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    *prefix = lower.substr(0, lower.size() - suffix.size());
+    const auto it = names.find(*prefix);
+    if (it == names.end()) return false;
+    column->role = role;
+    column->keypoint = it->second;
+    return true;
+  }
+  return false;
+}
+
+const char* roleSuffix(CsvRole role) {
+  switch (role) {
+    case CsvRole::X:
+      return "_x";
+    case CsvRole::Y:
+      return "_y";
+    case CsvRole::Z:
+      return "_z";
+    default:
+      return "_c";
+  }
+}
+
+// Maps header cells to roles by name; returns false when no cell names a layout keypoint, so the
+// caller falls back to positional columns.
+bool mapNamedHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
+                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+  const std::map<std::string, int> names = nameLookup(options);
+  std::vector<std::string> unmatched;
+  bool any = false;
+  columns->assign(cells.size(), CsvColumn());
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const std::string lower = lowercase(cells[c]);
+    std::string prefix;
+    if (matchNamedColumn(lower, names, &(*columns)[c], &prefix)) {
+      any = true;
+    } else if (!prefix.empty()) {
+      unmatched.push_back(cells[c]);
+    }
+  }
+  if (!any) return false;
+
+  // Every coordinate of every layout keypoint must have exactly one column; confidence is optional.
+  std::map<std::pair<int, CsvRole>, size_t> seen;
+  for (size_t c = 0; c < columns->size(); ++c) {
+    const CsvColumn& column = (*columns)[c];
+    if (column.role == CsvRole::Ignored) continue;
+    const auto [it, inserted] = seen.emplace(std::make_pair(column.keypoint, column.role), c);
+    if (!inserted)
+      throw Error(where(path, header.number) + ": CSV header names " + options.names[column.keypoint] +
+                  roleSuffix(column.role) + " twice (columns " + std::to_string(it->second + 1) + " and " +
+                  std::to_string(c + 1) + ")");
+  }
+  std::string missing;
+  for (int k = 0; k < options.keypoints; ++k) {
+    const bool any_column = seen.count({k, CsvRole::X}) || seen.count({k, CsvRole::Y}) || seen.count({k, CsvRole::Z});
+    if (isOptional(options, k) && !any_column) continue;
+    for (CsvRole role : {CsvRole::X, CsvRole::Y, CsvRole::Z}) {
+      if (!seen.count({k, role}))
+        missing += (missing.empty() ? "" : ", ") + options.names[k] + roleSuffix(role);
+    }
+  }
+  if (!missing.empty()) {
+    std::string message =
+        where(path, header.number) + ": CSV header lacks columns for layout keypoints: " + missing;
+    if (!unmatched.empty()) {
+      message += " (columns not in the layout:";
+      for (const std::string& name : unmatched) message += " " + name;
+      message += ")";
+    }
+    throw Error(message);
+  }
+  return true;
+}
+
+// Positional header: optional leading frame/time columns, then x, y, z per keypoint in layout
+// order.
+void mapPositionalHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
+                         const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+  size_t first = 0;
+  while (first < cells.size() && isIndexColumn(lowercase(cells[first]))) ++first;
+  const size_t expected = static_cast<size_t>(options.keypoints) * 3;
+  if (cells.size() - first != expected) {
+    std::string hint = options.names.empty() ? "" : ", or named columns such as " + options.names[0] + "_x";
+    throw Error(where(path, header.number) + ": CSV header has " + std::to_string(cells.size() - first) +
+                " value columns; expected " + std::to_string(expected) + " (x, y, z for each of " +
+                std::to_string(options.keypoints) + " keypoints in layout order" + hint + ")");
+  }
+  columns->assign(cells.size(), CsvColumn());
+  for (size_t i = 0; i < expected; ++i) {
+    CsvColumn& column = (*columns)[first + i];
+    column.keypoint = static_cast<int>(i / 3);
+    column.role = i % 3 == 0 ? CsvRole::X : i % 3 == 1 ? CsvRole::Y : CsvRole::Z;
+  }
+}
+
+KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& options) {
+  if (!options.names.empty() && options.names.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": the layout has " + std::to_string(options.names.size()) + " names for " +
+                std::to_string(options.keypoints) + " keypoints");
+  const std::vector<Line> lines = contentLines(path);
+  if (lines.empty()) throw Error(path + ": no CSV header found, only blank lines and comments");
+  const std::vector<std::string> header = splitCsvRow(lines[0].text);
+  std::vector<CsvColumn> columns;
+  if (!mapNamedHeader(path, lines[0], header, options, &columns))
+    mapPositionalHeader(path, lines[0], header, options, &columns);
+  if (lines.size() == 1) throw Error(path + ": CSV has a header but no data rows");
+  if (lines.size() - 1 > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw Error(path + ": too many rows");
+
+  const int frames = static_cast<int>(lines.size() - 1);
+  KeypointSequence sequence = emptySequence(path, options, frames);
+  const bool has_confidence = std::any_of(columns.begin(), columns.end(),
+                                          [](const CsvColumn& c) { return c.role == CsvRole::Confidence; });
+  if (has_confidence) sequence.confidence.assign(static_cast<size_t>(frames) * options.keypoints, 1.0);
+
+  for (int f = 0; f < frames; ++f) {
+    const Line& line = lines[f + 1];
+    const std::string location = where(path, line.number);
+    const std::vector<std::string> cells = splitCsvRow(line.text);
+    if (cells.size() != columns.size())
+      throw Error(location + ": expected " + std::to_string(columns.size()) +
+                  " cells as in the header, found " + std::to_string(cells.size()));
+    std::vector<std::pair<int, double>> confidences;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      const CsvColumn& column = columns[c];
+      if (column.role == CsvRole::Ignored) continue;
+      const double value = parseNumber(cells[c], location);
+      if (column.role == CsvRole::Confidence) {
+        confidences.emplace_back(column.keypoint, value);
+      } else {
+        sequence.point(f, column.keypoint)[static_cast<int>(column.role) - static_cast<int>(CsvRole::X)] =
+            value;
+      }
+    }
+    // After the coordinates, so a NaN confidence can still mark its keypoint missing.
+    for (const auto& [keypoint, value] : confidences) setConfidence(sequence, f, keypoint, value, location);
+  }
+  return sequence;
+}
+
+// The non-blank lines of a TRC file, with tabs kept: an empty cell between two tabs is a missing
+// value, so a row must not be trimmed before it is split.
+std::vector<Line> trcLines(const std::string& path) {
+  std::string bytes = readWholeFile(path);
+  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
+  std::vector<Line> lines;
+  size_t start = 0;
+  for (size_t number = 1; start <= bytes.size(); ++number) {
+    size_t end = bytes.find('\n', start);
+    if (end == std::string::npos) end = bytes.size();
+    std::string text = bytes.substr(start, end - start);
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (!trim(text).empty()) lines.push_back({number, text});
+    start = end + 1;
+  }
+  return lines;
+}
+
+// Tab-separated cells, trimmed; a row without any tab is split at whitespace instead (some tools
+// write spaces), where no cell can be empty.
+std::vector<std::string> splitTrcRow(const std::string& text) {
+  std::vector<std::string> cells;
+  if (text.find('\t') == std::string::npos) {
+    size_t start = 0;
+    while ((start = text.find_first_not_of(" \r\v\f", start)) != std::string::npos) {
+      const size_t end = text.find_first_of(" \r\v\f", start);
+      cells.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+      start = end;
+    }
+    return cells;
+  }
+  size_t start = 0;
+  while (true) {
+    const size_t tab = text.find('\t', start);
+    cells.push_back(trim(text.substr(start, tab == std::string::npos ? std::string::npos : tab - start)));
+    if (tab == std::string::npos) break;
+    start = tab + 1;
+  }
+  return cells;
+}
+
+// A whole-token non-negative integer, or -1.
+long long parseCount(const std::string& token) {
+  if (token.empty() || token.size() > 12 || token.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stoll(token);
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
+}
+
+KeypointSequence readTrc(const std::string& path, const KeypointReadOptions& options) {
+  if (options.names.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": reading a TRC file needs the layout's " + std::to_string(options.keypoints) +
+                " keypoint names to match its markers; " + std::to_string(options.names.size()) + " given");
+  const std::vector<Line> lines = trcLines(path);
+  if (lines.empty() || lowercase(trim(lines[0].text)).compare(0, 12, "pathfiletype") != 0)
+    throw Error(where(path, lines.empty() ? 1 : lines[0].number) +
+                ": expected a TRC header starting with PathFileType");
+  if (lines.size() < 4)
+    throw Error(path + ": the TRC header is incomplete; expected the PathFileType row, a row of keys (DataRate "
+                       "... NumMarkers Units ...), a row of values and the Frame# Time marker-name row");
+
+  // Header keys and values, matched by position.
+  const Line& key_line = lines[1];
+  const Line& value_line = lines[2];
+  const std::vector<std::string> keys = splitTrcRow(key_line.text);
+  const std::vector<std::string> values = splitTrcRow(value_line.text);
+  std::map<std::string, std::string> header;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (!keys[i].empty()) header[lowercase(keys[i])] = i < values.size() ? values[i] : "";
+  }
+  if (!header.count("nummarkers") && !header.count("datarate"))
+    throw Error(where(path, key_line.number) + ": expected the TRC header keys DataRate CameraRate NumFrames "
+                "NumMarkers Units ..., found " + quoted(trim(key_line.text)));
+  const std::string value_location = where(path, value_line.number);
+  const auto value = [&](const std::string& key) {
+    const auto it = header.find(key);
+    return it == header.end() ? std::string() : it->second;
+  };
+  double data_rate = 0;
+  if (!value("datarate").empty()) {
+    data_rate = parseNumber(value("datarate"), value_location);
+    if (!(data_rate > 0))
+      throw Error(value_location + ": DataRate " + quoted(value("datarate")) + " is not a positive frame rate");
+  }
+  long long declared_frames = -1, declared_markers = -1;
+  for (const auto& [key, target] : {std::make_pair("numframes", &declared_frames),
+                                    std::make_pair("nummarkers", &declared_markers)}) {
+    if (value(key).empty()) continue;
+    *target = parseCount(value(key));
+    if (*target < 0)
+      throw Error(value_location + ": " + (target == &declared_frames ? "NumFrames " : "NumMarkers ") +
+                  quoted(value(key)) + " is not a whole number");
+  }
+  const std::string units = lowercase(value("units"));
+  if (!units.empty() && units != "m" && units != "cm" && units != "mm")
+    throw Error(value_location + ": TRC units " + quoted(value("units")) + " are not supported; expected m, cm or mm");
+
+  // Marker names: one cell each, followed by two empty cells under which Y and Z sit.
+  const Line& marker_line = lines[3];
+  const std::vector<std::string> marker_cells = splitTrcRow(marker_line.text);
+  if (marker_cells.size() < 2 || lowercase(marker_cells[0]).compare(0, 5, "frame") != 0)
+    throw Error(where(path, marker_line.number) + ": expected the TRC marker row 'Frame# Time <marker names>', found " +
+                quoted(trim(marker_line.text)));
+  const std::vector<std::string> markers = [&] {
+    std::vector<std::string> names;
+    for (size_t i = 2; i < marker_cells.size(); ++i) {
+      if (!marker_cells[i].empty()) names.push_back(marker_cells[i]);
+    }
+    return names;
+  }();
+  if (markers.empty()) throw Error(where(path, marker_line.number) + ": the TRC marker row names no markers");
+  if (declared_markers >= 0 && static_cast<size_t>(declared_markers) != markers.size())
+    throw Error(where(path, marker_line.number) + ": the marker row names " + std::to_string(markers.size()) +
+                " markers but the header says NumMarkers " + std::to_string(declared_markers) + " (line " +
+                std::to_string(value_line.number) + ")");
+  size_t first_data = 4;
+  if (lines.size() > 4) {
+    std::vector<std::string> labels;
+    for (const std::string& cell : splitTrcRow(lines[4].text)) {
+      if (!cell.empty()) labels.push_back(cell);
+    }
+    if (!labels.empty() && lowercase(labels[0]) == "x1") {
+      if (labels.size() != 3 * markers.size())
+        throw Error(where(path, lines[4].number) + ": " + std::to_string(labels.size()) +
+                    " coordinate labels (X1 Y1 Z1 ...) for " + std::to_string(markers.size()) +
+                    " markers; expected " + std::to_string(3 * markers.size()));
+      first_data = 5;
+    }
+  }
+
+  const std::map<std::string, int> lookup = nameLookup(options);
+  std::vector<int> marker_keypoint(markers.size(), -1);
+  std::vector<int> keypoint_marker(options.keypoints, -1);
+  for (size_t m = 0; m < markers.size(); ++m) {
+    const auto it = lookup.find(lowercase(markers[m]));
+    if (it == lookup.end()) continue;  // markers the layout does not use
+    if (keypoint_marker[it->second] >= 0)
+      throw Error(where(path, marker_line.number) + ": markers " + quoted(markers[keypoint_marker[it->second]]) +
+                  " and " + quoted(markers[m]) + " both name layout keypoint " + options.names[it->second]);
+    keypoint_marker[it->second] = static_cast<int>(m);
+    marker_keypoint[m] = it->second;
+  }
+  std::vector<std::string> absent;
+  for (int k = 0; k < options.keypoints; ++k) {
+    if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
+  }
+  if (!absent.empty())
+    throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
+                "; its markers are: " + joined(markers));
+
+  const size_t frames = lines.size() - first_data;
+  if (frames == 0) throw Error(path + ": the TRC file has a header but no data rows");
+  if (declared_frames >= 0 && static_cast<size_t>(declared_frames) != frames)
+    throw Error(value_location + ": the header says NumFrames " + std::to_string(declared_frames) +
+                " but the file has " + std::to_string(frames) + " data rows (truncated, or edited?)");
+  if (frames > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
+
+  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(frames));
+  const size_t expected = 2 + 3 * markers.size();
+  for (size_t f = 0; f < frames; ++f) {
+    const Line& line = lines[first_data + f];
+    const std::string location = where(path, line.number);
+    std::vector<std::string> cells = splitTrcRow(line.text);
+    // Writers differ in whether a row ends with a tab.
+    while (cells.size() > expected && cells.back().empty()) cells.pop_back();
+    if (cells.size() != expected)
+      throw Error(location + ": expected " + std::to_string(expected) + " values (Frame#, Time, then X Y Z of " +
+                  std::to_string(markers.size()) + " markers), found " + std::to_string(cells.size()));
+    parseNumber(cells[0], location);
+    parseNumber(cells[1], location);
+    for (size_t m = 0; m < markers.size(); ++m) {
+      if (marker_keypoint[m] < 0) continue;
+      auto point = sequence.point(static_cast<int>(f), marker_keypoint[m]);
+      for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
+    }
+  }
+  sequence.units = units;
+  if (data_rate > 0) {
+    sequence.fps = data_rate;
+    sequence.fps_from_file = true;
+  }
+  return sequence;
+}
+
+KeypointFormat formatFromExtension(const std::string& path) {
+  const std::string extension = lowercase(fs::path(path).extension().string());
+  if (extension == ".npy") return KeypointFormat::Npy;
+  if (extension == ".csv") return KeypointFormat::Csv;
+  if (extension == ".trc") return KeypointFormat::Trc;
+  return KeypointFormat::Text;
+}
+
+// Each output axis (x, y, z) as a signed input axis; see toWorldFrame.
+struct AxisMap {
+  int source[3];
+  double sign[3];
+};
+
+AxisMap worldAxisMap(int up_axis, int up_sign) {
+  // Up +a: the cyclic permutation (a+1, a+2, a), so +y gives (z, x, y). Up -a: the quarter turn
+  // about the horizontal axis that brings -a to +z (-x: (z, y, -x), -y: (x, z, -y)), and for -z
+  // the half turn about x, (x, -y, -z), which keeps x as the camera-style "right".
+  static const AxisMap positive[3] = {{{1, 2, 0}, {1, 1, 1}}, {{2, 0, 1}, {1, 1, 1}}, {{0, 1, 2}, {1, 1, 1}}};
+  static const AxisMap negative[3] = {
+      {{2, 1, 0}, {1, 1, -1}}, {{0, 2, 1}, {1, 1, -1}}, {{0, 1, 2}, {1, -1, -1}}};
+  return up_sign > 0 ? positive[up_axis] : negative[up_axis];
+}
+
+}  // namespace
+
+KeypointReadOptions keypointReadOptions(const Layout& layout) {
+  KeypointReadOptions options;
+  options.keypoints = layout.input_keypoints;
+  options.names = layout.inputNames();
+  options.aliases = layout.aliases;
+  options.optional = layout.optional;
+  return options;
+}
+
+KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options) {
+  if (options.keypoints <= 0)
+    throw Error(path + ": cannot read keypoints: the layout's keypoint count is " +
+                std::to_string(options.keypoints) + "; expected a positive number");
+  if (!options.aliases.empty() && options.aliases.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": " + std::to_string(options.aliases.size()) + " alias lists for " +
+                std::to_string(options.keypoints) + " keypoints; expected one per keypoint or none");
+  if (!options.optional.empty() && options.optional.size() != static_cast<size_t>(options.keypoints))
+    throw Error(path + ": " + std::to_string(options.optional.size()) + " optional flags for " +
+                std::to_string(options.keypoints) + " keypoints; expected one per keypoint or none");
+  const KeypointFormat format =
+      options.format == KeypointFormat::Auto ? formatFromExtension(path) : options.format;
+  requireRegularFile(path);
+  switch (format) {
+    case KeypointFormat::Npy:
+      return readNpyKeypoints(path, options);
+    case KeypointFormat::Csv:
+      return readCsv(path, options);
+    case KeypointFormat::Trc:
+      return readTrc(path, options);
+    default:
+      return readText(path, options);
+  }
+}
+
+void parseUpAxis(const std::string& text, int* axis, int* sign) {
+  const std::string lower = lowercase(trim(text));
+  std::string name = lower;
+  int parsed_sign = 1;
+  if (!name.empty() && (name[0] == '+' || name[0] == '-')) {
+    parsed_sign = name[0] == '-' ? -1 : 1;
+    name.erase(0, 1);
+  }
+  if (name.size() != 1 || name[0] < 'x' || name[0] > 'z')
+    throw Error("up axis " + quoted(text) +
+                " is not supported; expected x, y or z with an optional sign (+z, -y, ...)");
+  if (axis) *axis = name[0] - 'x';
+  if (sign) *sign = parsed_sign;
+}
+
+double parseUnits(const std::string& text) {
+  const std::string lower = lowercase(trim(text));
+  if (lower == "m") return 1.0;
+  if (lower == "cm") return 0.01;
+  if (lower == "mm") return 0.001;
+  if (lower == "auto") return 0.0;
+  throw Error("units " + quoted(text) + " are not supported; expected m, cm, mm or auto");
+}
+
+void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double metres_per_unit) {
+  if (up_axis < 0 || up_axis > 2 || (up_sign != 1 && up_sign != -1))
+    throw Error(sequence.source + ": up axis " + std::to_string(up_axis) + " with sign " +
+                std::to_string(up_sign) + " is invalid; expected axis 0..2 and sign +-1");
+  // 0 is parseUnits' "auto": the caller must settle the units before converting.
+  if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit))
+    throw Error(sequence.source + ": metres per unit is " + std::to_string(metres_per_unit) +
+                "; expected a positive number (resolve 'auto' units first)");
+  if (sequence.xyz.size() != static_cast<size_t>(sequence.frames) * sequence.keypoints * 3)
+    throw Error(sequence.source + ": keypoint data holds " + std::to_string(sequence.xyz.size()) +
+                " values; expected frames x keypoints x 3 = " +
+                std::to_string(static_cast<size_t>(sequence.frames) * sequence.keypoints * 3));
+  const AxisMap map = worldAxisMap(up_axis, up_sign);
+  for (size_t i = 0; i < sequence.xyz.size(); i += 3) {
+    const double in[3] = {sequence.xyz[i], sequence.xyz[i + 1], sequence.xyz[i + 2]};
+    for (int k = 0; k < 3; ++k) sequence.xyz[i + k] = map.sign[k] * in[map.source[k]] * metres_per_unit;
+  }
+}
+
+int dropLowConfidence(KeypointSequence& sequence, double threshold) {
+  if (!(threshold >= 0) || std::isinf(threshold))
+    throw Error(sequence.source + ": minimum confidence " + std::to_string(threshold) +
+                " is invalid; expected a finite number >= 0");
+  if (sequence.confidence.empty()) return 0;
+  if (sequence.confidence.size() != static_cast<size_t>(sequence.frames) * sequence.keypoints)
+    throw Error(sequence.source + ": holds " + std::to_string(sequence.confidence.size()) +
+                " confidences; expected frames x keypoints = " +
+                std::to_string(static_cast<size_t>(sequence.frames) * sequence.keypoints));
+  int dropped = 0;
+  for (int f = 0; f < sequence.frames; ++f) {
+    for (int k = 0; k < sequence.keypoints; ++k) {
+      if (sequence.confidence[static_cast<size_t>(f) * sequence.keypoints + k] < threshold && sequence.present(f, k)) {
+        sequence.point(f, k).setConstant(kNaN);
+        ++dropped;
+      }
+    }
+  }
+  return dropped;
+}
+
+namespace {
+
+// An optional sign and digits, nothing else; false for anything else or a value beyond int.
+bool parseFrameIndex(const std::string& text, long long* value) {
+  const size_t digits = text.find_first_not_of("+-") == 1 ? 1 : 0;
+  if (text.size() <= digits || text.size() - digits > 10 ||
+      text.find_first_not_of("0123456789", digits) != std::string::npos)
+    return false;
+  *value = std::stoll(text.substr(digits)) * (text[0] == '-' ? -1 : 1);
+  return true;
+}
+
+}  // namespace
+
+void selectFrames(KeypointSequence& sequence, const std::string& spec) {
+  const std::string text = trim(spec);
+  const size_t colon = text.find(':');
+  long long start = 0, stop = sequence.frames;
+  const bool well_formed = colon != std::string::npos && text.find(':', colon + 1) == std::string::npos &&
+                           (trim(text.substr(0, colon)).empty() || parseFrameIndex(trim(text.substr(0, colon)), &start)) &&
+                           (trim(text.substr(colon + 1)).empty() || parseFrameIndex(trim(text.substr(colon + 1)), &stop));
+  if (!well_formed)
+    throw Error("frames " + quoted(spec) +
+                " is not a frame range; expected A:B (0-based, B excluded), A: to the end, :B from the start, "
+                "negative numbers counting from the end");
+  if (start < 0) start += sequence.frames;
+  if (stop < 0) stop += sequence.frames;
+  if (start < 0 || start >= sequence.frames || stop < 0 || stop > sequence.frames)
+    throw Error("frames " + text + " is outside the " + std::to_string(sequence.frames) + " frames of " +
+                sequence.source + " (0-based, end excluded: 0:" + std::to_string(sequence.frames) +
+                " is all of them)");
+  if (start >= stop)
+    throw Error("frames " + text + " selects no frame of " + sequence.source + " (frame " + std::to_string(start) +
+                " up to, not including, " + std::to_string(stop) + ")");
+  const size_t j = static_cast<size_t>(sequence.keypoints);
+  sequence.xyz = std::vector<double>(sequence.xyz.begin() + start * j * 3, sequence.xyz.begin() + stop * j * 3);
+  if (!sequence.confidence.empty())
+    sequence.confidence =
+        std::vector<double>(sequence.confidence.begin() + start * j, sequence.confidence.begin() + stop * j);
+  sequence.frames = static_cast<int>(stop - start);
+  sequence.first_frame += static_cast<int>(start);
+}
+
+}  // namespace kinefit

@@ -1,0 +1,75 @@
+// Reading keypoint files (reference text layout, NPY, CSV, TRC) and bringing them into kinefit's
+// world frame (metres, z up); choosing frames and dropping low-confidence keypoints.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "kinefit/keypoints.hpp"
+#include "model/layout.hpp"
+
+namespace kinefit {
+
+enum class KeypointFormat { Auto, Text, Npy, Csv, Trc };
+
+struct KeypointReadOptions {
+  KeypointFormat format = KeypointFormat::Auto;  // Auto: by extension (.txt .npy .csv .trc), else text
+  int keypoints = 0;  // J, the keypoints a file holds per frame: Layout::input_keypoints (required)
+  std::vector<std::string> names;                 // their names, for CSV headers and TRC markers
+  std::vector<std::vector<std::string>> aliases;  // per keypoint, other names accepted; may be empty
+  std::vector<bool> optional;  // per keypoint: a CSV or TRC file may lack it; empty = none optional
+  double fps = 30.0;           // the sequence's fps unless the file gives its own (TRC DataRate)
+};
+
+// Options for reading the input keypoints of a layout: keypoints, names, aliases and optional
+// filled from it (virtual keypoints excluded); format and fps left at their defaults.
+KeypointReadOptions keypointReadOptions(const Layout& layout);
+
+// Reads a keypoint file into frames x J x 3, unconverted (the file's own axes and units).
+// Formats:
+//  - text: F*J rows of "x y z" (whitespace or comma separated, '#' comments and blank lines
+//    ignored), the reference tool's layout; a row count not divisible by J is an error.
+//  - npy: float32/float64, shape F x J x 3 (or F x J x 4 with a confidence last column).
+//  - csv: a header row, then one row per frame. Header either "<name>_x,<name>_y,<name>_z" per
+//    keypoint (any order, matched case-insensitively to options.names, optional "<name>_c",
+//    "_conf" or "_confidence" confidence columns; "frame"/"time" and other columns ignored), or,
+//    when no column names a layout keypoint, optional leading "frame"/"time"/"index" columns and
+//    then exactly 3*J value columns, x y z per keypoint in layout order (no confidence).
+//    Aliases name keypoints too; an optional keypoint may have no columns at all.
+//  - trc: OpenSim / Pose2Sim marker file, tab-separated: "PathFileType 4 (X/Y/Z) name", a row of
+//    keys (DataRate CameraRate NumFrames NumMarkers Units OrigDataRate ...) and one of values,
+//    "Frame# Time marker1 <tab><tab> marker2 ...", "X1 Y1 Z1 X2 ..." (optional), blank rows
+//    ignored, then per frame: frame number, time, x y z per marker. Marker names are matched
+//    case-insensitively to names and aliases; other markers are ignored, and every keypoint that
+//    is not optional needs one. The sequence gets units (m, cm, mm; others are an error) and fps
+//    from the header; the marker count must equal NumMarkers and the row count NumFrames.
+// Empty cells and "nan" are missing keypoints; a NaN confidence also makes its keypoint missing,
+// a negative one is an error. Throws kinefit::Error naming file and line.
+KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options);
+
+// Makes every present keypoint whose confidence is below threshold missing (NaN); returns how
+// many it dropped. A sequence without confidences is left as it is (returns 0). Throws
+// kinefit::Error for a negative or non-finite threshold.
+int dropLowConfidence(KeypointSequence& sequence, double threshold);
+
+// Keeps frames [A, B) of the sequence for spec "A:B": 0-based, B excluded, as in Python; "A:"
+// runs to the end, ":B" starts at 0, a negative A or B counts from the end ("-30:" is the last
+// 30 frames). Unlike Python, a range reaching outside the sequence or selecting no frame is an
+// error ("frames 300:400 is outside the 277 frames of FILE"), as is anything but two optional
+// integers around one ':'. Adds A to sequence.first_frame.
+void selectFrames(KeypointSequence& sequence, const std::string& spec);
+
+// Parses an up-axis name: "x", "+x", "-x", "y", "-y", "z", "-z" (case-insensitive).
+// Returns the axis index 0..2 and sign +-1; throws kinefit::Error for anything else.
+void parseUpAxis(const std::string& text, int* axis, int* sign);
+
+// Metres per input unit for "m", "cm", "mm" (or "auto", which returns 0 so the caller can
+// decide from the data); throws kinefit::Error for anything else. Accepts KeypointSequence::units.
+double parseUnits(const std::string& text);
+
+// Rotates the sequence so that the given input axis becomes +z (a proper rotation, det +1: for +a
+// the cyclic permutation, e.g. +y maps (x, y, z) to (z, x, y); -x, -y, -z map it to (z, y, -x),
+// (x, z, -y), (x, -y, -z)) and multiplies by metres_per_unit (> 0). NaNs stay NaN.
+void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double metres_per_unit);
+
+}  // namespace kinefit

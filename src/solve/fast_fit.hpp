@@ -1,0 +1,147 @@
+// kinefit's own solver for the KinePose losses: Levenberg-Marquardt on the least-squares form of
+// the link-direction terms (link_residuals.hpp), joint ranges as an active set, analytic
+// Jacobians from MuJoCo, and for sequences temporal terms (temporal_terms.hpp: first and second
+// differences of every variable between frames) solved over overlapping windows as one banded
+// system (block_pentadiagonal.hpp), so that a frame sees the frames after it as well as before
+// (the twist of an extended limb comes from the nearest bent frames on either side) and cost
+// grows linearly with length.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "solve/block_pentadiagonal.hpp"
+#include "kinefit/keypoints.hpp"
+#include "solve/link_loss.hpp"
+#include "solve/link_residuals.hpp"
+#include "model/model.hpp"
+#include "solve/temporal_terms.hpp"
+#include "kinefit/trajectory.hpp"
+#include "model/workspace.hpp"
+
+namespace kinefit {
+
+struct FastFitOptions {
+  ResidualOptions residual;
+  double lambda = -1;        // temporal weight (per squared radian of change); < 0: automatic
+  // Change of one variable between neighbouring frames [rad] beyond which the temporal term
+  // grows linearly instead of quadratically (Huber): a knee snapping straight in one frame then
+  // costs in proportion to the jump, and is not spread over its neighbours, while smooth motion
+  // stays in the quadratic part that interpolates an unseen twist. < 0: automatic; 0: quadratic
+  // everywhere. (Automatic: autoTemporalTerms, motion_statistics.hpp.)
+  double temporal_huber = -1;
+  int window = 96;           // frames solved jointly
+  int lookahead = 16;        // frames a window solves past the ones it keeps
+  int max_iterations = 30;   // Levenberg-Marquardt iterations per frame or window
+  // The iterations end when the cost falls by less than tolerance * cost + cost_tolerance
+  // (a window's: window_cost_tolerance per frame), or no variable moves by step_tolerance [rad].
+  // On exact data the cost falls towards rounding level (1e-31) and a relative test alone never
+  // fires; 1e-14 is a mean link angle of about 1e-7 rad, 1e-12 one of 1.4e-6 rad, both far below
+  // anything the keypoints resolve.
+  // Windows: the last iterations creep along what the keypoints barely see (with h36m17 on the
+  // humanoid: the head's roll against the neck's bend and turn, the lumbar twist) by 1e-4 rad
+  // and less. On the paper's protocol (seeds 1-3) and the robustness suite, 1e-14 to 1e-11 gave
+  // the same MPJAS to 3e-4 rad; from 1e-10 on the bent frames of the boundary cases began to
+  // move (case 1's ratio 37.7 -> 48.3, seed 1). On the humanoid's own motion the limbs do not
+  // move; the barely seen joints, whose error is of the order of their whole range of motion,
+  // settle elsewhere (MPJAS of all bodies 0.0043 -> 0.0047 on 200 frames of seed 1, unchanged
+  // on 100 and 500 frames and on 300 frames of seeds 1-5). 1e-12 stops those windows one to
+  // three iterations earlier than 1e-14: 13% fewer instructions for the whole sequence fit. The
+  // frame solver keeps 1e-14: it starts the windows, and 1e-12 there gained 3% and left
+  // bone-length wobble 0.0003 rad worse.
+  double tolerance = 1e-10;
+  double cost_tolerance = 1e-14;
+  double window_cost_tolerance = 1e-12;
+  double step_tolerance = 1e-10;
+  // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
+  // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)
+  // where the last frame left it instead of leaving it to the Levenberg-Marquardt damping, whose
+  // effect depends on how many iterations ran, and it gives every direction some curvature, so
+  // that Gauss-Newton converges in a few iterations instead of creeping along weakly seen
+  // directions. 3e-6 is about 1/20000 of one link's weight. On the paper's protocol (seeds 1-3)
+  // it lowered E of both modes, and the link errors on real data did not change; the price is a
+  // lag in weakly seen joints of smooth motion (the humanoid's lumbar/thorax split: about 1 deg
+  // on its own synthetic motion, 1e-5 doubled that).
+  double start_pull = 3e-6;
+  // Frame by frame: the largest change of any variable in one Levenberg-Marquardt step [rad]
+  // (a trust region; a longer step is damped until it fits). Between neighbouring frames a
+  // joint rarely turns by half a radian; a longer Gauss-Newton step comes from a direction the
+  // keypoints barely see, such as a shoulder near gimbal lock, a limb's twist as it straightens,
+  // where the linearisation does not hold, and it can carry a limb into another basin of the
+  // same fit (on the paper's protocol a straightening arm turned 2 rad about itself and stayed
+  // at its joint limits). From rest, the first frame takes a few more iterations under it, and
+  // on the protocol its fit came out better (E 0.0037 -> 0.0034, seed 1).
+  double max_step = 0.5;
+  // Weight (per squared radian) of the second difference of every variable over three frames
+  // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
+  // where some bend joint starts within straight_bend [rad] of straight.
+  double acceleration = -1;
+  double straight_bend = 0.1;
+  // The window's linear solve (block_pentadiagonal.hpp): conjugate-gradient iterations at most,
+  // and the residual reduction that ends them. Where no keypoint sees a joint the iterations
+  // converge slowly and stop at the cap: the step is still a descent direction (it starts from
+  // the majorant's solution and only improves on it), and on the protocol 3, 6, 10 and 20
+  // iterations gave the same E to 1e-4 rad, while fewer than 6 cost more Gauss-Newton iterations.
+  int linear_iterations = 10;
+  double linear_tolerance = 1e-8;
+};
+
+// Everything the solver writes while it works, allocated once for a model.
+struct FastScratch {
+  FastScratch(const Model& model, const FitColumns& columns, int window);
+  ResidualBuffers residuals;
+  BlockPentadiagonal system;
+  std::vector<Eigen::MatrixXd> hessian;   // per window frame: data J^T J
+  std::vector<Eigen::VectorXd> gradient;  // per window frame: data + temporal gradient
+  std::vector<Eigen::MatrixXd> trial_hessian;   // the same at a window's trial point
+  std::vector<Eigen::VectorXd> trial_gradient;
+  std::vector<double> data_cost;
+  // Per window frame f: IRLS weight of each variable's temporal term between frames f-1 and f
+  // (frame 0: the fixed frame before the window), at the current and at the trial point.
+  std::vector<Eigen::VectorXd> temporal_weight, trial_temporal_weight;
+  // Per window frame k: IRLS weight of each variable's second difference over frames k-2..k.
+  std::vector<Eigen::VectorXd> acceleration_weight, trial_acceleration_weight;
+  std::vector<FrameTargets> targets;
+  QposTrajectory trial;
+  Eigen::VectorXd step, change, earlier_change, qpos;
+  Eigen::VectorXd start;                  // a frame's starting qpos
+  Eigen::MatrixXd frame_matrix;            // one frame's damped normal equations, then their factor
+  std::vector<char> fixed;                // per window frame x column: held at a bound
+  // Every link's columns lie along one chain of the column tree (residuals.column_parent), so
+  // that a frame's system has the tree's sparsity and is factorised without fill-in.
+  bool tree_sparse = false;
+};
+
+struct FastFrameResult {
+  int iterations = 0;
+  bool converged = false;
+  double data_cost = 0;  // the link terms' cost at the solution, without the pull to the start
+};
+
+// The link terms' least-squares cost of one frame at qpos. Places only what the link terms
+// read in ws (updateLinkSitePositions): other sites, geoms and inertial frames are stale.
+double frameDataCost(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const FastFitOptions& options, FastScratch& scratch, const double* qpos);
+
+// Fits one frame from *qpos (in place): Levenberg-Marquardt with bounds.
+FastFrameResult solveFrameFast(const Model& model, Workspace& ws, const FrameTargets& targets,
+                               const FitColumns& columns, const FastFitOptions& options, FastScratch& scratch,
+                               Eigen::VectorXd* qpos);
+
+// The cost the windows minimise over frames 0..frames-1 of qpos, with the link targets in
+// scratch.targets and the committed frames before the window (previous = frame -1, earlier =
+// frame -2; null: none); with_gradient also fills scratch.gradient (per frame, per column, for
+// steps as applyColumnStep takes them) and scratch.hessian (the link terms' J^T J).
+double windowCost(const Model& model, Workspace& ws, const FitColumns& columns, const FastFitOptions& options,
+                  const TemporalTerms& temporal, FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                  const double* previous, const double* earlier, bool with_gradient);
+
+// Refines rows of *qpos (a frame-by-frame result) with the temporal terms, window by window;
+// iterations[f] receives the iterations of the window that committed frame f. Returns how many
+// windows used the second differences (see FastFitOptions::straight_bend).
+int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
+                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
+
+}  // namespace kinefit

@@ -1,0 +1,103 @@
+// The link-direction loss as least squares, for the Gauss-Newton solver: per present link the
+// residual e = u - v (model unit link vector minus observed one, 3 values, |e| = 2 sin(a/2) for
+// link angle a), weighted like the paper's means (1 / links of its term), with a Huber loss that
+// keeps single-frame outliers from pulling the fit; plus a weak pull of each fitted joint towards
+// qpos0. Only the columns of the fitted variables are assembled.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "solve/link_loss.hpp"
+#include "model/model.hpp"
+#include "model/workspace.hpp"
+
+namespace kinefit {
+
+// The variables a Gauss-Newton solver moves: first the root's rotation (3 body-frame tangent
+// columns), then scalar qpos entries: the joints that some link can see for the fit (the others
+// keep their value), also the root position and every joint for the contact stage.
+struct FitColumns {
+  std::vector<int> dofs;             // Jacobian column (dof) of each variable
+  std::vector<int> qpos;             // qpos address, -1 for the root rotation
+  std::vector<double> lower, upper;  // bounds; +-inf for the root rotation and position
+  int size() const { return static_cast<int>(dofs.size()); }
+};
+
+// Columns for model: root rotation, then every observable scalar joint (observableJoints).
+FitColumns fitColumns(const Model& model);
+
+// qpos moved by step (one value per column): the root turned in its body frame, the other
+// columns moved and clamped into their bounds.
+void applyColumnStep(const Model& model, const FitColumns& columns, const double* step, double* qpos);
+
+// Change from configuration a to b per column: the root's relative rotation (in a's body frame),
+// then differences.
+void columnChange(const Model& model, const FitColumns& columns, const double* a, const double* b, double* change);
+
+// Column c sits at a bound and its gradient points out of the range: a solver holds it there.
+bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gradient);
+
+struct ResidualOptions {
+  // Chord length beyond which a residual counts linearly (0 = plain least squares). Off by
+  // default: a genuine jump of a limb (an elbow snapping straight) looks like an outlier to a
+  // frame started from the previous pose, and the weaker pull can leave it half followed.
+  double huber = 0;
+  // Weight of (q - qpos0)^2 per fitted joint. The temporal term already decides what the
+  // keypoints leave open; a pull towards rest would bias weakly seen joints (the spine).
+  double neutral_weight = 0;
+  // Weight of the links that are not bones (SiteLink::bone) relative to the bones. 1 for rigid
+  // input; unsteadyLinkWeight lowers it when the keypoints' bone lengths wobble.
+  double unsteady_link_weight = 1;
+};
+
+// Preallocated buffers: rows = 3 * links + fitted joints.
+struct ResidualBuffers {
+  ResidualBuffers(const Model& model, const FitColumns& columns);
+  Eigen::VectorXd r;      // residuals, already multiplied by sqrt(weight)
+  Eigen::MatrixXd J;      // rows x columns, same weighting
+  int rows = 0;           // rows used
+  Eigen::MatrixXd link_jac;  // 3 x columns scratch
+  // Per local / global link: the columns whose dof moves either of its sites (the others have
+  // a zero Jacobian there).
+  std::vector<std::vector<int>> local_columns, global_columns;
+  static constexpr char kMovesTo = 1, kMovesFrom = 2;
+  // The same split for linkNormalEquations' assembly: the columns that move both sites of a
+  // link are a chain of the column tree (those above both sites' bodies), named by its deepest
+  // column (-1: none), summed in its tree pass; the rest move one site. Where the columns are
+  // not in parent-first order there is no chain, and every column is in single.
+  struct LinkSplit {
+    int shared_last = -1;
+    std::vector<int> single;         // ascending
+    std::vector<char> single_moves;  // which sites each moves (kMovesTo, kMovesFrom or both)
+  };
+  std::vector<LinkSplit> local_split, global_split;
+  // Per column, the nearest column whose dof is an ancestor of its dof (-1: none); also the
+  // fast solver's tree-sparse factorisation follows it.
+  std::vector<int> column_parent;
+  Eigen::Matrix3Xd link_rows;  // 3 x columns scratch: one link's weighted Jacobian, touched columns
+  // Per column: whether its dof turns, and at the pose its world axis and anchor (motion_axes.hpp).
+  std::vector<char> column_turns;
+  Eigen::Matrix3Xd column_axis, column_anchor;
+  // Per column, summed over the links whose shared chain ends at or below it: the 3 x 3 metric
+  // w^2 (I - u u^T) (w: a link's row weight) and the gradient vector of the tree pass.
+  std::vector<Eigen::Matrix3d> subtree_metric;
+  Eigen::Matrix3Xd subtree_gradient;
+};
+
+// Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with
+// buffers non-null fills the IRLS-weighted residuals and their Jacobian (needs
+// updateLinkJacobians). Huber rho(s) = s^2 for s <= d, 2 d s - d^2 beyond.
+double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
+                     const ResidualOptions& options, ResidualBuffers* buffers);
+
+// The same cost as linkResiduals, and with hessian and gradient non-null (n x n and n, n =
+// columns.size()) the Gauss-Newton normal equations J^T J and J^T r of its weighted residuals,
+// overwritten. Assembled link by link from the few columns each link touches, without forming J
+// (buffers gives those columns and scratch space), from the columns' motion axes at ws's
+// kinematics (motion_axes.hpp): needs no Jacobians, and no mj_comPos.
+double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
+                           const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
+                           Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient);
+
+}  // namespace kinefit

@@ -1,0 +1,110 @@
+#include "solve/motion_statistics.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "util/median.hpp"
+
+namespace kinefit {
+namespace {
+
+// Median norms of Gaussian noise of deviation 1: |x| in 1-D, |(x, y)| in 2-D.
+constexpr double kMedianAbs1 = 0.6745;
+constexpr double kMedianNorm2 = 1.177;
+constexpr int kStepLag = 3;
+
+// The link's vector at frame f, false when either keypoint is missing or they coincide.
+bool linkVector(const KeypointSequence& keypoints, const SiteLink& link, int f, Eigen::Vector3d* v) {
+  if (!keypoints.present(f, link.keypoint_from) || !keypoints.present(f, link.keypoint_to)) return false;
+  *v = keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from);
+  return v->norm() > 1e-9;
+}
+
+double fourthDifference(const double* x) { return x[0] - 4 * x[1] + 6 * x[2] - 4 * x[3] + x[4]; }
+
+}  // namespace
+
+MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints) {
+  const int frames = keypoints.frames;
+  MotionStatistics stats;
+  std::vector<double> lagged, wiggles;
+  // Per bone: the square of its length wobble minus that of its direction noise.
+  std::vector<double> excess;
+  for (const SiteLink& link : model.local_links) {
+    std::vector<double> lengths, length_wiggles, direction_wiggles;
+    Eigen::Vector3d v[5], d[5];
+    for (int f = 0; f + kStepLag < frames; ++f) {
+      if (!linkVector(keypoints, link, f, &v[0]) || !linkVector(keypoints, link, f + kStepLag, &v[1])) continue;
+      lagged.push_back((v[1].normalized() - v[0].normalized()).norm());
+    }
+    for (int f = 0; f < frames; ++f) {
+      if (linkVector(keypoints, link, f, &v[0])) lengths.push_back(v[0].norm());
+    }
+    const double typical = lengths.empty() ? 0.0 : upperMedian(lengths);
+    for (int f = 2; f + 2 < frames; ++f) {
+      bool ok = true;
+      for (int k = 0; k < 5 && ok; ++k) ok = linkVector(keypoints, link, f - 2 + k, &v[k]);
+      if (!ok) continue;
+      double l[5];
+      for (int k = 0; k < 5; ++k) {
+        l[k] = v[k].norm();
+        d[k] = v[k] / l[k];
+      }
+      const double wiggle = (d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm();
+      wiggles.push_back(wiggle);
+      if (!link.bone) continue;
+      direction_wiggles.push_back(wiggle);
+      length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
+    }
+    if (length_wiggles.size() < 3) continue;
+    // White position noise moves a bone's relative length as much as its direction (sigma
+    // sqrt(2) / length along the bone and across it); a lifter's length estimate only the first.
+    const double length_noise = upperMedian(length_wiggles) / (kMedianAbs1 * std::sqrt(70.0));
+    const double direction_noise = upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+    excess.push_back(length_noise * length_noise - direction_noise * direction_noise);
+  }
+  stats.samples = wiggles.size();
+  if (wiggles.empty()) return stats;
+  stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+  if (!lagged.empty()) {
+    // Two independent noisy directions differ by noise of sqrt(2) sigma per component.
+    const double change = upperMedian(lagged);
+    const double noise_part = kMedianNorm2 * std::sqrt(2.0) * stats.noise;
+    stats.step = std::sqrt(std::max(change * change - noise_part * noise_part, 0.0)) / kStepLag;
+  }
+  if (!excess.empty()) stats.length_wobble = std::sqrt(std::max(upperMedian(excess), 0.0));
+  return stats;
+}
+
+TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats) {
+  TemporalTerms terms;
+  if (stats.samples < 3) {
+    terms.lambda = 1e-3;  // too short to tell a jump from motion: weak and quadratic
+    return terms;
+  }
+  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  const double sigma = stats.noise, step = stats.step;
+  terms.huber = terms.acceleration_huber = std::max(step, 0.02);
+  terms.acceleration = 1e-3;
+  if (!(step > 1e-12) && !(sigma > 1e-12)) {
+    terms.lambda = 10.0;  // no motion and no noise: hold still
+    return terms;
+  }
+  const double gaussian = step > 1e-12 ? link_weight * sigma * sigma / (step * step)
+                                       : std::numeric_limits<double>::infinity();
+  const double slope_bound = 3 * link_weight * sigma / terms.huber;
+  terms.lambda = std::clamp(std::min(gaussian, slope_bound), 3e-5, 10.0);
+  return terms;
+}
+
+double unsteadyLinkWeight(const MotionStatistics& stats) {
+  // The relative length error below which these links still split the trunk's twist right.
+  const double trusted = 0.001;
+  const double seen = stats.noise * stats.noise + trusted * trusted;
+  return seen / (seen + stats.length_wobble * stats.length_wobble);
+}
+
+}  // namespace kinefit

@@ -1,0 +1,53 @@
+// What a sequence's keypoints say about how to weigh the fit's terms, measured before fitting:
+// how far the link directions move per frame, how noisy they are, and whether the bones keep
+// their lengths; and the rules that turn these into the temporal terms' weights and the weight
+// of the links that depend on bone lengths. The README's "Automatic weights" section gives the
+// reasoning and the measurements behind the constants.
+#pragma once
+
+#include <cstddef>
+
+#include "kinefit/keypoints.hpp"
+#include "model/model.hpp"
+#include "solve/temporal_terms.hpp"
+
+namespace kinefit {
+
+struct MotionStatistics {
+  // Median change of an observed local link direction per frame [rad], from its change over
+  // three frames with the noise's share taken out, so that noise alone does not pass for motion.
+  double step = 0;
+  // Deviation of one link direction's noise per tangent component [rad], from fourth
+  // differences: white noise has 70 times its variance there, smooth motion almost nothing.
+  double noise = 0;
+  size_t samples = 0;  // 5-frame stretches in which a local link was seen
+  // Relative frame-to-frame wobble of the bones' lengths (SiteLink::bone) beyond what the noise
+  // explains (fourth differences, the same way): a monocular lifter's bone lengths, not noise.
+  double length_wobble = 0;
+};
+MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
+
+// The temporal terms of the sequence mode (temporal_terms.hpp) from the keypoints. A MAP
+// reading of the fit's cost, c/2 |link residuals|^2 + lambda/2 rho_h(change), with c the
+// weight of one link and link directions of noise sigma:
+// - ordinary motion (changes up to the typical step s) is Gaussian: lambda = c sigma^2 / s^2;
+// - larger changes (a limb snapping straight, a phase change) count linearly from h = s, at
+//   least 0.02 rad: there the cost is Laplacian with slope lambda h;
+// - that slope is held at or below 3 c sigma, a Laplace scale of a third of the noise: when the
+//   noise swamps the motion, s is a small difference of two large numbers, and trusting it
+//   would freeze every jump;
+// - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and threshold h.
+// Too short an input (under three 5-frame stretches) gets a weak quadratic first-order term
+// (lambda 1e-3, h = 0) and no acceleration term.
+TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);
+
+// ResidualOptions::unsteady_link_weight: a link that is not a bone tilts when bone lengths
+// wobble by w (relative), so it gets (sigma^2 + t^2) / (sigma^2 + t^2 + w^2), t = 0.001. Some
+// directions only these links see: on the paper's chain the shoulders' distances from the spine
+// alone split the trunk's twist from the clavicles'. There an error in them is taken whole, not
+// averaged against the bones, so without noise (sigma) they go almost as soon as the lengths
+// wobble at all (lengths within +-1%, w = 0.6%, leave them 1/34; w = 6%, 1/3600). Rigid input
+// keeps weight 1.
+double unsteadyLinkWeight(const MotionStatistics& stats);
+
+}  // namespace kinefit

@@ -1,0 +1,389 @@
+#include "solve/sequence_fit.hpp"
+
+#include <algorithm>
+
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "kinefit/error.hpp"
+#include "solve/limb_restart.hpp"
+#include "solve/motion_statistics.hpp"
+#include "solve/patch_fit.hpp"
+#include "util/progress.hpp"
+#include "solve/root_alignment.hpp"
+#include "solve/spike_filter.hpp"
+#include "model/observable_joints.hpp"
+#include "model/workspace.hpp"
+
+namespace kinefit {
+
+double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints) {
+  Workspace ws(model);
+  return estimateKeypointScale(model, ws, keypoints);
+}
+
+double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints) {
+  const mjModel* m = model.mj.get();
+  ws.qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  updateSitePositions(model, ws);
+  const mjData* d = ws.data.get();
+  double model_sum = 0, keypoint_sum = 0;
+  std::vector<double> lengths;
+  for (const SiteLink& link : model.local_links) {
+    // A link that points a model site at another keypoint's site (a layout override) has no
+    // length in common with its keypoints.
+    if (link.site_from != model.keypoint_site[link.keypoint_from] ||
+        link.site_to != model.keypoint_site[link.keypoint_to]) {
+      continue;
+    }
+    lengths.clear();
+    for (int f = 0; f < keypoints.frames; ++f) {
+      if (keypoints.present(f, link.keypoint_from) && keypoints.present(f, link.keypoint_to)) {
+        lengths.push_back((keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from)).norm());
+      }
+    }
+    if (lengths.empty()) continue;
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    keypoint_sum += lengths[lengths.size() / 2];
+    const Eigen::Map<const Eigen::Vector3d> a(d->site_xpos + 3 * link.site_from);
+    const Eigen::Map<const Eigen::Vector3d> b(d->site_xpos + 3 * link.site_to);
+    model_sum += (b - a).norm();
+  }
+  return keypoint_sum > 0 ? model_sum / keypoint_sum : 1.0;
+}
+
+void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos) {
+  ws.qpos = *qpos;
+  updateKinematics(model, ws);
+  const Eigen::Map<const Eigen::Vector3d> site(ws.data->site_xpos + 3 * model.root_site);
+  qpos->segment<3>(model.root_qpos) += target - site;
+}
+
+namespace {
+
+// The first frame fitted from the rest pose can settle in a local minimum (an arm twisted half a
+// turn, its elbow bent the other way round). Solve it from several starts, each turned to face
+// the keypoints: the rest pose, the model's keyframes and a few in-range poses drawn with a fixed
+// seed, and keep the start whose solution has clearly the lowest loss.
+// solve(start) fits the frame from start in place and returns the loss it reached.
+Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
+                                    const std::function<double(Eigen::VectorXd*)>& solve) {
+  const mjModel* m = model.mj.get();
+  std::vector<Eigen::VectorXd> starts;
+  starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
+  for (int k = 0; k < m->nkey; ++k) starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + k * m->nq, m->nq));
+  // Only the limbs are drawn: the bodies from the parent of each bend joint (knee, elbow) down.
+  // The trunk is decided by the root alignment, and drawing it would leave a random split of
+  // the bend between pelvis and spine, which the keypoints cannot see.
+  std::vector<char> in_limb(model.scalar_joints.size(), 0);
+  for (const Limb& limb : findLimbs(model)) {
+    for (int j : limb.joints) in_limb[j] = 1;
+  }
+  std::mt19937_64 rng(20221);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 6; ++k) {
+    Eigen::VectorXd q = starts.front();
+    for (size_t j = 0; j < model.scalar_joints.size(); ++j) {
+      const ScalarJoint& sj = model.scalar_joints[j];
+      if (!in_limb[j] || !std::isfinite(sj.lower) || !std::isfinite(sj.upper)) continue;
+      const double mid = 0.5 * (sj.lower + sj.upper), half = 0.5 * (sj.upper - sj.lower);
+      q[sj.qpos] = mid + 0.6 * half * (2 * unit(rng) - 1);
+    }
+    starts.push_back(q);
+  }
+  Eigen::VectorXd best, solved;
+  double best_loss = std::numeric_limits<double>::infinity();
+  for (Eigen::VectorXd& start : starts) {
+    for (const ScalarJoint& sj : model.scalar_joints) start[sj.qpos] = std::clamp(start[sj.qpos], sj.lower, sj.upper);
+    alignRootOrientation(model, ws, keypoints, frame, &start);
+    solved = start;
+    const double loss = solve(&solved);
+    // A later start must be clearly better: where several reach the same fit (to 1e-4 rad of
+    // loss), the rest pose's solution is kept, as it leaves unseen joints nearest to rest.
+    if (loss < best_loss - 1e-4) {
+      best_loss = loss;
+      best = solved;
+    }
+  }
+  return best;
+}
+
+// Frame-by-frame fits (1a: every frame from the initial pose; 1b: from the previous result).
+void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
+                     Workspace& ws, SequenceFit* fit, std::ostream& log) {
+  const mjModel* m = model.mj.get();
+  const Eigen::VectorXd initial = options.initial_qpos.size() == m->nq
+                                      ? options.initial_qpos
+                                      : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
+  const bool from_rest = options.initial_qpos.size() != m->nq;
+  const bool restart_every_frame = options.algorithm == Algorithm::FromInitialPose;
+  FrameTargets targets;
+  Eigen::VectorXd previous = initial;
+  Eigen::VectorXd solved(m->nq);
+  bool aligned = false;
+  Progress progress(restart_every_frame ? "fit 1a" : "fit 1b", keypoints.frames, options.quiet, log);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    FrameReport& report = fit->frames[f];
+    report.links = targets.local_count + targets.global_count;
+    Eigen::VectorXd start = restart_every_frame ? initial : previous;
+    // Starting from the rest pose, the root may face any way: turn it towards the keypoints
+    // first, or the fit can settle in a local minimum facing the wrong way. 1a keeps the
+    // paper's single start from rest; 1b's first frame tries several.
+    if (from_rest && (restart_every_frame || !aligned) && !targets.empty()) {
+      if (restart_every_frame || !options.multi_start) {
+        alignRootOrientation(model, ws, keypoints, f, &start);
+      } else {
+        start = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
+          Eigen::VectorXd out;
+          const double loss = fitFrame(model, ws, targets, *q, options.frame, &out).loss;
+          *q = out;
+          return loss;
+        });
+      }
+      aligned = true;
+    }
+    report.fit = fitFrame(model, ws, targets, start, options.frame, &solved);
+    if (targets.empty()) fit->empty_frames.push_back(f);
+    fit->qpos.row(f) = solved.transpose();
+    previous = solved;
+    progress.update(f + 1);
+  }
+  progress.finish();
+}
+
+// Algorithm 2_M: consecutive patches of M frames, each started from the frame-by-frame result and
+// stitched to the previous patch's last frame.
+void refineInPatches(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
+                     Workspace& ws, SequenceFit* fit, std::ostream& log) {
+  const int frames = keypoints.frames;
+  std::vector<FrameTargets> targets;
+  QposTrajectory solved;
+  Eigen::VectorXd previous;
+  Progress progress("fit 2_" + std::to_string(options.patch_frames), frames, options.quiet, log);
+  for (int first = 0; first < frames; first += options.patch_frames) {
+    const int count = std::min(options.patch_frames, frames - first);
+    targets.resize(count);
+    for (int k = 0; k < count; ++k) observedTargets(model, keypoints, first + k, &targets[k]);
+    const QposTrajectory start = fit->qpos.middleRows(first, count);
+    const PatchFitResult result =
+        fitPatch(model, ws, targets, start, first > 0 ? &previous : nullptr, options.patch, &solved);
+    for (int k = 0; k < count; ++k) {
+      FrameReport& report = fit->frames[first + k];
+      ws.qpos = solved.row(k).transpose();
+      updateKinematics(model, ws);
+      report.fit.mean_angle = meanLinkAngle(model, ws, targets[k]);
+      report.fit.loss = linkDirectionLoss(model, ws, targets[k], options.frame.angle_smoothing, nullptr);
+      report.fit.evaluations += result.evaluations / count;  // the patch's share
+      report.fit.status = targets[k].empty() ? "empty" : result.status;
+    }
+    fit->qpos.middleRows(first, count) = solved;
+    previous = solved.row(count - 1).transpose();
+    progress.update(first + count);
+  }
+  progress.finish();
+}
+
+// kinefit's solver frame by frame, each frame from the previous result; then, for the sequence
+// mode, the windowed temporal refinement.
+void fitFast(const Model& model, const KeypointSequence& keypoints, const MotionStatistics& motion,
+             const SequenceFitOptions& options, Workspace& ws, SequenceFit* fit, std::ostream& log) {
+  const mjModel* m = model.mj.get();
+  const FitColumns columns = fitColumns(model);
+  FastScratch scratch(model, columns, std::max(options.fast.window, 2));
+  const bool from_rest = options.initial_qpos.size() != m->nq;
+  Eigen::VectorXd qpos = from_rest ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq))
+                                   : options.initial_qpos;
+  FrameTargets targets;
+  bool aligned = false, started = false;
+  // The first fitted frame starts from no estimate of its own pose: no pull towards its start.
+  FastFitOptions cold = options.fast;
+  cold.start_pull = 0;
+  std::vector<int> iterations(keypoints.frames, 0);
+  LimbWatch watch(model);
+  int first_fitted = -1;
+  Progress progress("fit frames", keypoints.frames, options.quiet, log);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    if (from_rest && !aligned && !targets.empty()) {
+      if (options.multi_start) {
+        qpos = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
+          solveFrameFast(model, ws, targets, columns, cold, scratch, q);
+          ws.qpos = *q;
+          updateKinematics(model, ws);
+          return linkDirectionLoss(model, ws, targets, 0, nullptr);
+        });
+      } else {
+        alignRootOrientation(model, ws, keypoints, f, &qpos);
+      }
+      aligned = true;
+    }
+    const FastFrameResult result =
+        solveFrameFast(model, ws, targets, columns, started ? options.fast : cold, scratch, &qpos);
+    started = started || !targets.empty();
+    FrameReport& report = fit->frames[f];
+    report.links = targets.local_count + targets.global_count;
+    report.fit.evaluations = result.iterations;
+    report.fit.status = targets.empty() ? "empty" : (result.converged ? "converged" : "max_iterations");
+    if (targets.empty()) fit->empty_frames.push_back(f);
+    fit->qpos.row(f) = qpos.transpose();
+    if (first_fitted < 0 && !targets.empty()) first_fitted = f;
+    if (options.restart_stuck_limbs &&
+        recoverStuckLimbs(model, ws, keypoints, columns, options.fast, scratch, targets, f, first_fitted, &watch,
+                          &fit->qpos) > 0) {
+      qpos = fit->qpos.row(f).transpose();
+      ++fit->limb_restarts;
+    }
+    progress.update(f + 1);
+  }
+  progress.finish();
+  if (options.algorithm == Algorithm::FastSequence && static_cast<int>(fit->empty_frames.size()) < keypoints.frames) {
+    // A backward pass: twist the opening frames could not see comes from the first frames that
+    // show it, before the windows refine (SPEC.md, boundary case 2).
+    resolveBackwards(model, ws, keypoints, columns, options.fast, scratch, watch, keypoints.frames - 1, 0, false,
+                     &fit->qpos);
+    // The automatic terms, each replaced by the options' value where that is set.
+    TemporalTerms temporal = autoTemporalTerms(model, motion);
+    if (options.fast.lambda >= 0) temporal.lambda = options.fast.lambda;
+    if (options.fast.temporal_huber >= 0) temporal.huber = temporal.acceleration_huber = options.fast.temporal_huber;
+    if (options.fast.acceleration >= 0) temporal.acceleration = options.fast.acceleration;
+    fit->lambda = temporal.lambda;
+    fit->temporal_huber = temporal.huber;
+    Progress refine("fit sequence", keypoints.frames, options.quiet, log);
+    const int with_acceleration =
+        refineSequenceFast(model, ws, keypoints, columns, options.fast, temporal, scratch, &fit->qpos, &iterations);
+    fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
+    refine.finish();
+    for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
+  }
+  // Report the paper's frame loss and mean link angle of the result.
+  for (int f = 0; f < keypoints.frames; ++f) {
+    observedTargets(model, keypoints, f, &targets);
+    ws.qpos = fit->qpos.row(f).transpose();
+    updateKinematics(model, ws);
+    fit->frames[f].fit.loss = linkDirectionLoss(model, ws, targets, 0, nullptr);
+    fit->frames[f].fit.mean_angle = meanLinkAngle(model, ws, targets);
+  }
+}
+
+}  // namespace
+
+void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
+  if (text == "frame") {
+    options->algorithm = Algorithm::FastFrames;
+    return;
+  }
+  if (text == "sequence") {
+    options->algorithm = Algorithm::FastSequence;
+    return;
+  }
+  if (text == "1a") {
+    options->algorithm = Algorithm::FromInitialPose;
+    return;
+  }
+  if (text == "1b") {
+    options->algorithm = Algorithm::FromPreviousFrame;
+    return;
+  }
+  if (text.size() > 2 && text.compare(0, 2, "2_") == 0 &&
+      text.find_first_not_of("0123456789", 2) == std::string::npos && text.size() < 8) {
+    const int m = std::stoi(text.substr(2));
+    if (m >= 2) {
+      options->algorithm = Algorithm::Patches;
+      options->patch_frames = m;
+      return;
+    }
+  }
+  throw Error("unknown algorithm '" + text +
+              "'; expected sequence, frame, 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
+}
+
+std::string algorithmName(const SequenceFitOptions& options) {
+  switch (options.algorithm) {
+    case Algorithm::FromInitialPose: return "1a";
+    case Algorithm::FromPreviousFrame: return "1b";
+    case Algorithm::Patches: return "2_" + std::to_string(options.patch_frames);
+    case Algorithm::FastFrames: return "frame";
+    case Algorithm::FastSequence: return "sequence";
+  }
+  return "?";
+}
+
+SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const SequenceFitOptions& options,
+                        std::ostream& log) {
+  const mjModel* m = model.mj.get();
+  const auto started = std::chrono::steady_clock::now();
+  SequenceFit fit;
+  // kinefit's own modes fit without the tracks' single-frame spikes (spike_filter.hpp); the
+  // paper's algorithms see the input as the paper's did.
+  const bool own_solver = options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence;
+  if (own_solver && options.drop_spikes) {
+    fit.spikes = findSingleFrameSpikes(given, SpikeOptions(), model.layout.input_keypoints);
+  }
+  if (!fit.spikes.empty()) fit.despiked = withoutSpikes(model.layout, given, fit.spikes);
+  const KeypointSequence& keypoints = fittedKeypoints(fit, given);
+  if (keypoints.keypoints != static_cast<int>(model.layout.keypoints.size())) {
+    throw Error(keypoints.source + ": has " + std::to_string(keypoints.keypoints) +
+                " keypoints per frame, layout '" + model.layout.name + "' has " +
+                std::to_string(model.layout.keypoints.size()));
+  }
+  if (options.algorithm == Algorithm::Patches && options.patch_frames < 2) {
+    throw Error("algorithm 2_M needs a patch of M >= 2 frames, got " + std::to_string(options.patch_frames));
+  }
+  fit.qpos.resize(keypoints.frames, m->nq);
+  fit.frames.resize(keypoints.frames);
+  Workspace ws(model);
+  fit.scale = options.scale > 0 ? options.scale : estimateKeypointScale(model, ws, keypoints);
+
+  if (options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence) {
+    // The keypoints' motion, noise and bone-length wobble set the weights of the fit's terms.
+    const MotionStatistics motion = measureMotion(model, keypoints);
+    SequenceFitOptions weighed = options;
+    if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
+    fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
+    fitFast(model, keypoints, motion, weighed, ws, &fit, log);
+  } else {
+    fitFrameByFrame(model, keypoints, options, ws, &fit, log);
+  }
+  if (static_cast<int>(fit.empty_frames.size()) == keypoints.frames) {
+    throw Error(keypoints.source + ": no frame has enough keypoints to fit (every frame lacks the pairs of layout '" +
+                model.layout.name + "' that make its link vectors)");
+  }
+  if (options.algorithm == Algorithm::Patches) {
+    fit.lambda = options.patch.lambda;
+    refineInPatches(model, keypoints, options, ws, &fit, log);
+  }
+
+  // Place the root where the keypoints are; a frame without the root keypoint keeps the
+  // previous frame's offset from the start.
+  Eigen::VectorXd qpos(m->nq);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    qpos = fit.qpos.row(f).transpose();
+    if (keypoints.present(f, model.root_keypoint)) {
+      placeRoot(model, ws, fit.scale * Eigen::Vector3d(keypoints.point(f, model.root_keypoint)), &qpos);
+    } else if (f > 0) {
+      qpos.segment<3>(model.root_qpos) = fit.qpos.row(f - 1).segment<3>(model.root_qpos).transpose();
+    }
+    fit.qpos.row(f) = qpos.transpose();
+  }
+  fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return fit;
+}
+
+void remeasureFrames(const Model& model, const KeypointSequence& keypoints, SequenceFit* fit) {
+  Workspace ws(model);
+  FrameTargets targets;
+  for (int f = 0; f < keypoints.frames; ++f) {
+    if (fit->frames[f].fit.status == "empty") continue;
+    observedTargets(model, keypoints, f, &targets);
+    ws.qpos = fit->qpos.row(f).transpose();
+    updateKinematics(model, ws);
+    fit->frames[f].fit.loss = linkDirectionLoss(model, ws, targets, 0, nullptr);
+    fit->frames[f].fit.mean_angle = meanLinkAngle(model, ws, targets);
+  }
+}
+
+}  // namespace kinefit

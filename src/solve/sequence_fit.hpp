@@ -1,0 +1,105 @@
+// Fitting a whole keypoint sequence with one of KinePose's algorithms (1a, 1b, 2_M), and placing
+// the root where the keypoints are.
+#pragma once
+
+#include <Eigen/Core>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "solve/frame_fit.hpp"
+#include "solve/fast_fit.hpp"
+#include "solve/patch_fit.hpp"
+#include "kinefit/keypoints.hpp"
+#include "solve/spike_filter.hpp"
+#include "model/model.hpp"
+#include "kinefit/trajectory.hpp"
+
+namespace kinefit {
+
+// The paper's algorithms (SPEC.md, "Algorithms").
+enum class Algorithm {
+  FromInitialPose,    // 1a: every frame started from the initial pose
+  FromPreviousFrame,  // 1b: frame f started from the result of frame f-1
+  Patches,            // 2_M: patches of M frames solved jointly with the temporal term, from 1b
+  FastFrames,         // "frame": kinefit's Levenberg-Marquardt frame by frame (like 1b)
+  FastSequence,       // "sequence": FastFrames, then overlapping windows of frames
+                      // solved jointly with the temporal term, looking ahead and back
+};
+
+struct SequenceFitOptions {
+  Algorithm algorithm = Algorithm::FromPreviousFrame;
+  int patch_frames = 5;          // M of 2_M
+  FrameFitOptions frame;
+  PatchFitOptions patch;         // lambda and limits of the 2_M patches
+  FastFitOptions fast;           // kinefit's solver (frame and sequence)
+  Eigen::VectorXd initial_qpos;  // (nq) starting pose of the first frame; empty = qpos0
+  double scale = 0;              // model metres per keypoint metre for the root; 0 = estimate
+  bool quiet = false;            // no progress on stderr
+  // Fit the first frame from several starts (bestFirstFrameStart) when starting from rest.
+  bool multi_start = true;
+  // frame and sequence: restart a limb that gets stuck in a wrong basin (limb_restart.hpp).
+  bool restart_stuck_limbs = true;
+  // frame and sequence: weigh the links that are not bones by how much the keypoints' bone
+  // lengths wobble (unsteadyLinkWeight, motion_statistics.hpp); false: fast.residual's weight.
+  bool weigh_unsteady_links = true;
+  // frame and sequence: fit without the keypoint tracks' single-frame spikes (spike_filter.hpp).
+  bool drop_spikes = true;
+};
+
+struct FrameReport {
+  FrameFitResult fit;
+  int links = 0;  // link vectors present in this frame
+};
+
+struct SequenceFit {
+  QposTrajectory qpos;              // frames x nq
+  std::vector<FrameReport> frames;
+  std::vector<int> empty_frames;    // frames with no link to fit: they keep the previous pose
+  double scale = 1;                 // the root-translation scale used
+  double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
+  double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
+  double temporal_acceleration = 0; // sequence: weight of the second differences, 0 if no window used them
+  // frame and sequence: weight of the links that are not bones (unsteadyLinkWeight), 1 if none
+  double unsteady_link_weight = 1;
+  double seconds = 0;               // wall time of the fit
+  std::vector<Spike> spikes;        // frame and sequence: keypoints dropped as single-frame spikes
+  KeypointSequence despiked;        // the input without them, as fitted; empty when spikes is
+  int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
+};
+
+// Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by
+// the sum of the keypoints' median link lengths over frames (missing keypoints ignored), over
+// the local links whose model sites are their keypoints' own sites.
+// Returns 1 when no link has data.
+double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints);
+// The same with the kinematics run in ws (one mjData less to clear).
+double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints);
+
+// Parses "frame", "sequence", "1a", "1b" or "2_M" into options->algorithm and patch_frames;
+// throws kinefit::Error.
+void parseAlgorithm(const std::string& text, SequenceFitOptions* options);
+
+// "frame", "sequence", "1a", "1b" or "2_M".
+std::string algorithmName(const SequenceFitOptions& options);
+
+// The keypoints a fit saw: the input, or fit.despiked when the fit dropped spikes from it.
+inline const KeypointSequence& fittedKeypoints(const SequenceFit& fit, const KeypointSequence& input) {
+  return fit.spikes.empty() ? input : fit.despiked;
+}
+
+// Fits every frame with options.algorithm; the root translation then follows the root keypoint,
+// scaled. Progress goes to log unless options.quiet. Throws kinefit::Error when no frame has any
+// link vector to fit.
+SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
+                        const SequenceFitOptions& options, std::ostream& log);
+
+// Sets every fitted frame's loss and mean link angle from fit->qpos as it is now: after a stage
+// that changed the poses (smoothing, the contact stage), the report must describe the output.
+void remeasureFrames(const Model& model, const KeypointSequence& keypoints, SequenceFit* fit);
+
+// Moves the root translation of qpos so that the root keypoint's site lands on target
+// (runs kinematics in ws).
+void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos);
+
+}  // namespace kinefit

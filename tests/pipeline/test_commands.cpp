@@ -1,0 +1,397 @@
+// The kinefit executable end to end: synth -> fit -> files, inspect, and every kind of bad input
+// giving one clear error line, a non-zero exit and no output files.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "util/npy.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun kinefit(const std::string& args) {
+  CliRun run;
+  run.status = test::runCommand(test::cliPath() + " " + args, &run.output);
+  return run;
+}
+
+std::string q(const std::string& path) { return "'" + path + "'"; }
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Lines of output that are kinefit errors.
+int errorLines(const std::string& output) {
+  std::istringstream in(output);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.rfind("kinefit: error:", 0) == 0;
+  return n;
+}
+
+// Runs a fit expected to fail: exit non-zero, exactly one error line containing every expected
+// fragment, and the output folder left without any file.
+void expectFitError(const std::string& input, const std::string& extra, const std::vector<std::string>& fragments) {
+  const std::string out = test::makeTempDir() + "/out";
+  const CliRun run = kinefit("fit " + q(input) + " --out " + q(out) + " --quiet " + extra);
+  EXPECT_NE(run.status, 0) << run.output;
+  EXPECT_EQ(errorLines(run.output), 1) << run.output;
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(run.output.find(fragment), std::string::npos) << "missing '" << fragment << "' in: " << run.output;
+  }
+  EXPECT_FALSE(fs::exists(out + "/qpos.csv") || fs::exists(out + "/qpos.npy") || fs::exists(out + "/fit.json"));
+}
+
+std::string threeRows(int rows) {
+  std::string text;
+  for (int i = 0; i < rows; ++i) text += "0.1 0.2 " + std::to_string(i) + "\n";
+  return text;
+}
+
+TEST(CommandsTest, SynthThenFitWritesTheThreeFilesAndASummary) {
+  const std::string dir = test::makeTempDir();
+  const CliRun synth = kinefit("synth --out " + q(dir) + " --frames 20 --seed 3 --quiet");
+  ASSERT_EQ(synth.status, 0) << synth.output;
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit"));
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_NE(fit.output.find("fit sequence: 20/20 frames"), std::string::npos) << fit.output;  // progress
+  EXPECT_NE(fit.output.find("mean link-direction error"), std::string::npos) << fit.output;
+  for (const char* file : {"qpos.csv", "qpos.npy", "fit.json"}) EXPECT_TRUE(fs::exists(dir + "/fit/" + file)) << file;
+  const NpyArray qpos = readNpy(dir + "/fit/qpos.npy");
+  EXPECT_EQ(qpos.shape[0], 20u);
+}
+
+TEST(CommandsTest, QuietFitPrintsNoProgress) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --format npy --quiet").status, 0);
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.npy") + " --out " + q(dir + "/fit") + " --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_EQ(fit.output.find("frames/s,"), std::string::npos) << fit.output;
+}
+
+TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 4 --format txt --quiet").status, 0);
+  // Blank out frame 2 (rows 34..50) of the reference text layout.
+  std::ifstream in(dir + "/keypoints.txt");
+  std::string line, text;
+  for (int row = 0; std::getline(in, line); ++row) text += (row >= 34 && row < 51 ? "nan nan nan" : line) + "\n";
+  writeText(dir + "/holes.txt", text);
+  const CliRun fit = kinefit("fit " + q(dir + "/holes.txt") + " --out " + q(dir + "/fit"));
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_NE(fit.output.find("frame 2: no link vector"), std::string::npos) << fit.output;
+  const auto json = nlohmann::json::parse(std::ifstream(dir + "/fit/fit.json"));
+  EXPECT_EQ(json["totals"]["empty_frames"], nlohmann::json::array({2}));
+  EXPECT_EQ(json["frames"][2]["status"], "empty");
+  // The default sequence fit reports the temporal terms it used: this input is too short for
+  // autoTemporalTerms to measure the motion (no 5-frame stretch with every link), so the
+  // fallbacks: lambda 1e-3, a quadratic term and no second differences; and with no bone length
+  // to measure, the links that are not bones keep their weight.
+  EXPECT_EQ(json["totals"]["temporal_lambda"].get<double>(), 1e-3);
+  EXPECT_EQ(json["totals"]["temporal_huber_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["temporal_acceleration"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["unsteady_link_weight"].get<double>(), 1.0);
+  EXPECT_EQ(json["totals"]["limb_restarts"], 0);
+}
+
+TEST(CommandsTest, MissingInputFileIsNamed) {
+  expectFitError("/nonexistent/keys.txt", "", {"/nonexistent/keys.txt"});
+}
+
+TEST(CommandsTest, RowCountNotAMultipleOfTheLayoutIsAnError) {
+  const std::string file = test::makeTempDir() + "/short.txt";
+  writeText(file, threeRows(16));
+  expectFitError(file, "", {"short.txt", "16 rows", "17"});
+}
+
+TEST(CommandsTest, WrongNpyShapeIsAnError) {
+  const std::string file = test::makeTempDir() + "/flat.npy";
+  writeNpy(file, {4, 51}, std::vector<double>(204, 0.0));
+  expectFitError(file, "", {"flat.npy", "(4, 51)"});
+}
+
+TEST(CommandsTest, IntegerNpyIsAnError) {
+  const std::string file = test::makeTempDir() + "/ints.npy";
+  std::string header = "{'descr': '<i4', 'fortran_order': False, 'shape': (1, 17, 3), }";
+  header.append(128 - 10 - header.size() - 1, ' ');  // data starts at byte 128
+  header += '\n';
+  std::string bytes = std::string("\x93NUMPY\x01\x00", 8);
+  bytes += static_cast<char>(header.size() & 0xff);
+  bytes += static_cast<char>(header.size() >> 8);
+  bytes += header;
+  bytes += std::string(17 * 3 * 4, '\0');
+  writeText(file, bytes);
+  expectFitError(file, "", {"ints.npy", "<i4"});
+}
+
+TEST(CommandsTest, NoFrameWithKeypointsIsAnError) {
+  const std::string file = test::makeTempDir() + "/nan.txt";
+  std::string text;
+  for (int i = 0; i < 34; ++i) text += "nan nan nan\n";
+  writeText(file, text);
+  expectFitError(file, "", {"nan.txt", "no frame has enough keypoints"});
+}
+
+TEST(CommandsTest, UnknownLayoutListsTheShippedOnes) {
+  const std::string file = test::makeTempDir() + "/k.txt";
+  writeText(file, threeRows(17));
+  expectFitError(file, "--layout coco99", {"coco99", "h36m17"});
+}
+
+TEST(CommandsTest, MjcfThatMujocoRejectsShowsMujocosMessage) {
+  const std::string dir = test::makeTempDir();
+  writeText(dir + "/bad.xml",
+            "<mujoco><worldbody><body><joint type='hinge' range='0 1'/><geom size='0.1'/></body></worldbody></mujoco>");
+  writeText(dir + "/k.txt", threeRows(17));
+  // MuJoCo 2.2.2 refuses a range without limited="true" (autolimits defaults to false).
+  expectFitError(dir + "/k.txt", "--model " + q(dir + "/bad.xml"), {"bad.xml", "MuJoCo rejected", "limited"});
+}
+
+TEST(CommandsTest, LayoutNamingSitesTheModelLacksListsTheModelsSites) {
+  const std::string dir = test::makeTempDir();
+  writeText(dir + "/two.xml",
+            "<layout name='two'><keypoint name='a'/><keypoint name='b'/>"
+            "<mapping model='kinepose_imvip22' root='a'><site keypoint='a' site='Pelvis'/>"
+            "<site keypoint='b' site='Nowhere'/><local from='a' to='b'/></mapping></layout>");
+  writeText(dir + "/k.txt", threeRows(2));
+  expectFitError(dir + "/k.txt", "--layout " + q(dir + "/two.xml") + " --model mjcf/kinepose_imvip22.xml",
+                 {"Nowhere", "HipR"});
+}
+
+TEST(CommandsTest, BadUpAxisIsAnError) {
+  const std::string file = test::makeTempDir() + "/k.txt";
+  writeText(file, threeRows(17));
+  expectFitError(file, "--up w", {"w"});
+}
+
+TEST(CommandsTest, InspectShowsJointsInDegreesAndTheLayoutCheck) {
+  const CliRun run = kinefit("inspect mjcf/kinepose_imvip22.xml --layout h36m17");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("nq 35, nv 34"), std::string::npos);
+  EXPECT_NE(run.output.find("KneeR_y"), std::string::npos);
+  EXPECT_NE(run.output.find("137.5"), std::string::npos);  // 2.4 rad
+  EXPECT_NE(run.output.find("nose -> not mapped"), std::string::npos);
+}
+
+TEST(CommandsTest, FitsTheRealMotionBertSequences) {
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  const std::string dir = test::makeTempDir();
+  const CliRun baseball = kinefit("fit " + q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy")) +
+                               " --up -y --quiet --out " + q(dir + "/baseball"));
+  EXPECT_EQ(baseball.status, 0) << baseball.output;
+  EXPECT_NE(baseball.output.find("fitted 277 frames (0 empty)"), std::string::npos) << baseball.output;
+  const CliRun cyclist = kinefit("fit " + q(test::sharedPath("data/motionbert_cyclist_fall_15f_h36m17.txt")) +
+                              " --quiet --out " + q(dir + "/cyclist"));
+  EXPECT_EQ(cyclist.status, 0) << cyclist.output;
+  EXPECT_NE(cyclist.output.find("fitted 15 frames (0 empty)"), std::string::npos) << cyclist.output;
+}
+
+// A synthetic sequence (CSV, z up, metres) with every keypoint lifted by lift metres.
+std::string liftedSequence(const std::string& dir, double lift, int frames = 20) {
+  const CliRun synth =
+      kinefit("synth --out " + q(dir) + " --frames " + std::to_string(frames) + " --seed 3 --max-step 0.3 --quiet");
+  EXPECT_EQ(synth.status, 0) << synth.output;
+  std::ifstream in(dir + "/keypoints.csv");
+  std::string header, line, text;
+  std::getline(in, header);
+  std::vector<bool> is_z;
+  {
+    std::istringstream cells(header);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) is_z.push_back(cell.size() > 2 && cell.substr(cell.size() - 2) == "_z");
+  }
+  text = header + "\n";
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (size_t c = 0; std::getline(cells, cell, ','); ++c) {
+      char number[40];
+      std::snprintf(number, sizeof number, "%.17g", std::stod(cell) + (is_z.at(c) ? lift : 0.0));
+      text += (c ? "," : "") + std::string(number);
+    }
+    text += "\n";
+  }
+  const std::string path = dir + "/lifted.csv";
+  writeText(path, text);
+  return path;
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+
+// Per frame, the height of the fitted body's lowest geom above the floor (negative: below it),
+// from fit.json's physics per-frame values.
+std::vector<double> lowestHeights(const nlohmann::json& fit) {
+  const auto& per_frame = fit.at("physics").at("per_frame");
+  std::vector<double> heights;
+  for (size_t f = 0; f < per_frame.at("float_m").size(); ++f) {
+    const auto& above = per_frame["float_m"][f];
+    heights.push_back(above.is_null() ? -per_frame["floor_penetration_m"][f].get<double>() : above.get<double>());
+  }
+  return heights;
+}
+
+TEST(CommandsTest, GroundAutoPutsLiftedFeetOnTheFloorAndNoneLeavesThemUp) {
+  const std::string dir = test::makeTempDir();
+  const std::string lifted = liftedSequence(dir, 1.0);
+  const CliRun placed = kinefit("fit " + q(lifted) + " --out " + q(dir + "/auto"));
+  ASSERT_EQ(placed.status, 0) << placed.output;
+  EXPECT_NE(placed.output.find("ground: reliable"), std::string::npos) << placed.output;
+  EXPECT_NE(placed.output.find("floor_penetration"), std::string::npos) << placed.output;  // the table
+  const auto fit = readJson(dir + "/auto/fit.json");
+  EXPECT_EQ(fit["ground"]["mode"], "auto");
+  EXPECT_TRUE(fit["ground"]["applied"].get<bool>());
+  EXPECT_TRUE(fit["ground"]["reliable"].get<bool>());
+  EXPECT_LT(fit["ground"]["shift_m"].get<double>(), -0.9);
+  for (double h : lowestHeights(fit)) EXPECT_NEAR(h, 0.0, 0.01);
+  std::vector<std::string> names;
+  for (const auto& check : fit["physics"]["checks"]) {
+    names.push_back(check["name"]);
+    for (const char* field : {"worst", "worst_frame", "mean", "threshold", "pass"}) EXPECT_TRUE(check.contains(field));
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"floor_penetration", "float", "self_penetration", "skating", "jitter",
+                                              "joint_range", "link_angle"}));
+  EXPECT_EQ(fit["physics"]["per_frame"]["link_angle_rad"].size(), 20u);
+
+  const CliRun up = kinefit("fit " + q(lifted) + " --out " + q(dir + "/none") + " --ground none --quiet");
+  ASSERT_EQ(up.status, 0) << up.output;
+  EXPECT_EQ(up.output.find("floor_penetration  "), std::string::npos) << up.output;  // quiet: no table
+  EXPECT_NE(up.output.find("physics: 1 of 7 checks FAIL"), std::string::npos) << up.output;  // float
+  const auto raised = readJson(dir + "/none/fit.json");
+  EXPECT_FALSE(raised["ground"]["applied"].get<bool>());
+  for (double h : lowestHeights(raised)) EXPECT_GT(h, 0.9);
+}
+
+TEST(CommandsTest, GroundHeightIsInTheKeypointsFrame) {
+  const std::string dir = test::makeTempDir();
+  const std::string lifted = liftedSequence(dir, 1.0, 10);
+  // The unlifted body's floor, 1 m up, moved to z = 0: the same as auto within the estimate.
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/auto") + " --quiet").status, 0);
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/none") + " --quiet --ground none").status, 0);
+  ASSERT_EQ(kinefit("fit " + q(lifted) + " --out " + q(dir + "/height") + " --quiet --ground 1").status, 0);
+  const auto height = readJson(dir + "/height/fit.json");
+  const double scale = height["totals"]["root_scale"];
+  EXPECT_NEAR(height["ground"]["shift_m"].get<double>(), -scale, 1e-12);
+  const std::vector<double> none = lowestHeights(readJson(dir + "/none/fit.json"));
+  const std::vector<double> given = lowestHeights(height);
+  for (size_t f = 0; f < none.size(); ++f) EXPECT_NEAR(given[f], none[f] - scale, 1e-9);
+}
+
+// Worst per-frame value of a check in fit.json's physics section.
+double worstOf(const nlohmann::json& fit, const std::string& name) {
+  for (const auto& check : fit.at("physics").at("checks")) {
+    if (check["name"] == name) return check["worst"].get<double>();
+  }
+  throw std::runtime_error("no check " + name);
+}
+
+double meanOf(const nlohmann::json& fit, const std::string& name) {
+  for (const auto& check : fit.at("physics").at("checks")) {
+    if (check["name"] == name) return check["mean"].get<double>();
+  }
+  throw std::runtime_error("no check " + name);
+}
+
+TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
+  // Issue 5's acceptance on a real MotionBERT sequence: without --contacts the swing puts a toe
+  // into the floor and the hands into each other; with it no frame penetrates by more than
+  // 10 mm and the mean link-direction error grows by at most 1 degree.
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  const std::string dir = test::makeTempDir();
+  const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
+  const CliRun plain = kinefit("fit " + input + " --up -y --quiet --algorithm frame --out " + q(dir + "/plain"));
+  const CliRun contacts =
+      kinefit("fit " + input + " --up -y --quiet --algorithm frame --contacts --out " + q(dir + "/contacts"));
+  ASSERT_NE(plain.status, 2) << plain.output;
+  ASSERT_NE(contacts.status, 2) << contacts.output;
+  const auto before = readJson(dir + "/plain/fit.json");
+  const auto after = readJson(dir + "/contacts/fit.json");
+  EXPECT_TRUE(before["contacts"].is_null());
+  EXPECT_GT(std::max(worstOf(before, "floor_penetration"), worstOf(before, "self_penetration")), 0.01);
+  EXPECT_LE(worstOf(after, "floor_penetration"), 0.01);
+  EXPECT_LE(worstOf(after, "self_penetration"), 0.01);
+  EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + M_PI / 180);
+  // The summary describes the output, not the fit before the stage.
+  EXPECT_NEAR(after["totals"]["mean_link_angle_deg"].get<double>(), meanOf(after, "link_angle") * 180 / M_PI, 1e-9);
+  EXPECT_GT(after["contacts"]["frames_refined"].get<int>(), 0);
+  EXPECT_EQ(after["contacts"]["per_frame_iterations"].size(), 277u);
+  EXPECT_TRUE(after["options"]["contacts"].get<bool>());
+}
+
+TEST(CommandsTest, BadContactTermsAreAnError) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
+  expectFitError(dir + "/keypoints.csv", "--contacts --contact-terms floor,walls",
+                 {"--contact-terms", "'walls'", "floor, self and stance"});
+}
+
+TEST(CommandsTest, NoChecksLeavesPhysicsOut) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --quiet").status, 0);
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit") + " --no-checks --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_EQ(fit.output.find("physics:"), std::string::npos) << fit.output;
+  EXPECT_TRUE(readJson(dir + "/fit/fit.json")["physics"].is_null());
+}
+
+TEST(CommandsTest, BadGroundScaleExportAndInitAreErrors) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
+  const std::string input = dir + "/keypoints.csv";
+  expectFitError(input, "--ground bogus", {"--ground 'bogus'", "auto, none or a height"});
+  expectFitError(input, "--scale 0", {"scale", "positive", "0"});
+  expectFitError(input, "--scale -1", {"scale", "positive", "-1"});
+  expectFitError(input, "--export mot,bvh", {"unknown --export 'bvh'", "mot, poses, velocities or all"});
+  expectFitError(input, "--init sitting", {"sitting", "keyframes are", "rest", "tpose"});
+  expectFitError(input, "--keyframe 3", {"--keyframe 3", "3 frames"});
+}
+
+TEST(CommandsTest, ScaleAutoWritesTheScaledModel) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 10 --quiet").status, 0);
+  const CliRun fit = kinefit("fit " + q(dir + "/keypoints.csv") + " --out " + q(dir + "/fit") + " --scale auto --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_NE(fit.output.find("model_scaled.xml"), std::string::npos) << fit.output;
+  ASSERT_TRUE(fs::exists(dir + "/fit/model_scaled.xml"));
+  const CliRun inspect = kinefit("inspect " + q(dir + "/fit/model_scaled.xml"));
+  EXPECT_EQ(inspect.status, 0) << inspect.output;
+  EXPECT_TRUE(readJson(dir + "/fit/fit.json")["options"].contains("scaling"));
+}
+
+TEST(CommandsTest, ExportsAndAKeyframeThatInitRoundTrips) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 12 --quiet").status, 0);
+  const std::string input = dir + "/keypoints.csv";
+  // Frame by frame (1b): a temporal mode's frame 2 also depends on frames 0 and 1, which the
+  // second fit does not see.
+  const CliRun fit =
+      kinefit("fit " + q(input) + " --out " + q(dir + "/a") + " --algorithm 1b --export all --keyframe 2 --quiet");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  for (const char* file : {"joint_angles.mot", "body_poses_global.csv", "body_poses_local.csv", "body_velocities.csv",
+                           "site_velocities.csv", "keyframe_2.xml"}) {
+    EXPECT_TRUE(fs::exists(dir + "/a/" + file)) << file;
+  }
+  const NpyArray first = readNpy(dir + "/a/qpos.npy");
+  const size_t nq = first.shape[1];
+  const CliRun again = kinefit("fit " + q(input) + " --out " + q(dir + "/b") + " --algorithm 1b --frames 2: --quiet --init " +
+                               q(dir + "/a/keyframe_2.xml"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  const auto json = readJson(dir + "/b/fit.json");
+  ASSERT_EQ(json["initial_qpos"].size(), nq);
+  for (size_t i = 0; i < nq; ++i) EXPECT_NEAR(json["initial_qpos"][i].get<double>(), first.data[2 * nq + i], 1e-12) << i;
+  // Started at the pose that was fitted to these keypoints, the fit stays there.
+  const NpyArray second = readNpy(dir + "/b/qpos.npy");
+  for (size_t i = 0; i < nq; ++i) EXPECT_NEAR(second.data[i], first.data[2 * nq + i], 2e-3) << i;
+}
+
+}  // namespace
+}  // namespace kinefit

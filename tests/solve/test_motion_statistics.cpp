@@ -1,0 +1,148 @@
+// What the keypoints say about motion, noise and bone lengths, and the weights the fit takes
+// from it: known answers on the model's own motion with known corruptions.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "eval/corruption.hpp"
+#include "model/layout.hpp"
+#include "solve/motion_statistics.hpp"
+#include "eval/synthetic.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+class MotionStatisticsTest : public test::MujocoFixture {
+ protected:
+  void SetUp() override {
+    test::MujocoFixture::SetUp();
+    model = test::loadH36m17Model("mjcf/humanoid.xml");
+  }
+  SyntheticMotion motion(double max_step_scale = 1, int frames = 120) {
+    SyntheticOptions synth;
+    synth.frames = frames;
+    synth.max_step *= max_step_scale;
+    return synthesizeMotion(*model, synth);
+  }
+  std::shared_ptr<const Model> model;
+};
+
+TEST_F(MotionStatisticsTest, BonesAreTheLinksAlongTheKeypointTree) {
+  // The humanoid's mapping has no shoulder-to-shoulder link, the paper's chain has one.
+  for (const char* mjcf : {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"}) {
+    const auto m = test::loadH36m17Model(mjcf);
+    int across = 0;
+    for (const SiteLink& link : m->local_links) {
+      const bool shoulders = m->layout.keypoints[link.keypoint_from] == "shoulder_l" &&
+                             m->layout.keypoints[link.keypoint_to] == "shoulder_r";
+      EXPECT_EQ(link.bone, !shoulders) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
+                                       << m->layout.keypoints[link.keypoint_to];
+      across += shoulders;
+    }
+    EXPECT_EQ(across, std::string(mjcf) == "mjcf/humanoid.xml" ? 0 : 1) << mjcf;
+    // A root-to-limb link is a bone only where it joins the same keypoints as one: the paper's
+    // chain's pelvis -> spine (to SpineUp; its local twin ends at SpineLow).
+    for (const SiteLink& link : m->global_links) {
+      const bool spine = m->layout.keypoints[link.keypoint_from] == "pelvis" &&
+                         m->layout.keypoints[link.keypoint_to] == "spine";
+      EXPECT_EQ(link.bone, spine) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
+                                  << m->layout.keypoints[link.keypoint_to];
+    }
+  }
+}
+
+TEST_F(MotionStatisticsTest, StepIsTheMotionEvenUnderNoise) {
+  const SyntheticMotion clean = motion();
+  const MotionStatistics c = measureMotion(*model, clean.keypoints);
+  EXPECT_GT(c.step, 0.005);
+  EXPECT_LT(c.noise, 0.1 * c.step);
+  EXPECT_EQ(c.length_wobble, 0.0);
+  // Twice the speed, about twice the step (joints with narrow ranges are capped in frequency).
+  EXPECT_NEAR(measureMotion(*model, motion(2).keypoints).step / c.step, 2.0, 0.3);
+  // 1 cm of noise moves the directions by more than the motion does; the step stays the motion's.
+  KeypointSequence noisy = clean.keypoints;
+  addKeypointNoise(noisy, 0.01, 3);
+  const MotionStatistics n = measureMotion(*model, noisy);
+  EXPECT_GT(n.noise, 1.5 * c.step);
+  EXPECT_NEAR(n.step / c.step, 1.0, 0.35);
+  // Twice the noise, twice the estimate.
+  KeypointSequence noisier = clean.keypoints;
+  addKeypointNoise(noisier, 0.02, 3);
+  EXPECT_NEAR(measureMotion(*model, noisier).noise / n.noise, 2.0, 0.2);
+}
+
+TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
+  const SyntheticMotion clean = motion();
+  KeypointSequence wobbly = clean.keypoints;
+  varyBoneLengths(*model, wobbly, 0.1, 5);  // uniform +-10%: deviation 0.1 / sqrt(3) = 0.058
+  const MotionStatistics w = measureMotion(*model, wobbly);
+  EXPECT_NEAR(w.length_wobble, 0.1 / std::sqrt(3.0), 0.015);
+  EXPECT_LT(w.noise, 0.01);  // the directions are untouched
+  for (double sigma : {0.01, 0.02}) {
+    KeypointSequence noisy = clean.keypoints;
+    addKeypointNoise(noisy, sigma, 11);
+    EXPECT_LT(measureMotion(*model, noisy).length_wobble, 0.25 * w.length_wobble) << sigma;
+  }
+}
+
+TEST_F(MotionStatisticsTest, UnsteadyLinksLoseWeightOnlyToWobble) {
+  MotionStatistics rigid;
+  EXPECT_DOUBLE_EQ(unsteadyLinkWeight(rigid), 1.0);
+  MotionStatistics wobbly;
+  wobbly.length_wobble = 0.06;
+  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 1.0 / 3601, 1e-15);
+  wobbly.length_wobble = 0.001;
+  EXPECT_DOUBLE_EQ(unsteadyLinkWeight(wobbly), 0.5);
+  // Under noise the same wobble matters less: the bones are no better than these links.
+  wobbly.length_wobble = 0.06;
+  wobbly.noise = 0.1;
+  EXPECT_NEAR(unsteadyLinkWeight(wobbly), 0.010001 / (0.010001 + 0.0036), 1e-12);
+}
+
+TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
+  const double c = 1.0 / model->local_links.size();  // 1/16 for the humanoid's h36m17 mapping
+  ASSERT_EQ(model->local_links.size(), 16u);
+  MotionStatistics s;
+  s.samples = 100;
+  // Clean and moving: no noise, so the weight is the floor; h is the step.
+  s.step = 0.03;
+  TemporalTerms t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.lambda, 3e-5);
+  EXPECT_EQ(t.huber, 0.03);
+  EXPECT_EQ(t.acceleration_huber, 0.03);
+  EXPECT_EQ(t.acceleration, 1e-3);
+  // Some noise, motion well above it: Gaussian, c sigma^2 / s^2 = (1/16) 0.01^2 / 0.03^2.
+  s.noise = 0.01;
+  EXPECT_NEAR(autoTemporalTerms(*model, s).lambda, 0.0625 / 9, 1e-15);
+  // Slow motion under the same noise: the Gaussian weight (1/16) 1e-4 / 1e-6 = 6.25 would give a
+  // slope of 0.125 at h = 0.02; held at 3 c sigma = 0.001875, lambda = 0.09375.
+  s.step = 0.001;
+  t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.huber, 0.02);
+  EXPECT_NEAR(t.lambda, 0.09375, 1e-15);
+  // Noise alone (the step is all noise): the slope bound decides.
+  s.step = 0;
+  EXPECT_NEAR(autoTemporalTerms(*model, s).lambda, 3 * c * 0.01 / 0.02, 1e-15);
+  // Neither motion nor noise: hold still.
+  s.noise = 0;
+  EXPECT_EQ(autoTemporalTerms(*model, s).lambda, 10.0);
+  // Too short to tell a jump from motion (no 5-frame stretch): weak, quadratic, first order.
+  const TemporalTerms short_terms = autoTemporalTerms(*model, measureMotion(*model, motion(1, 4).keypoints));
+  EXPECT_EQ(short_terms.lambda, 1e-3);
+  EXPECT_EQ(short_terms.huber, 0.0);
+  EXPECT_EQ(short_terms.acceleration, 0.0);
+}
+
+TEST_F(MotionStatisticsTest, NoiseRaisesTheTemporalWeightAndSpeedLowersIt) {
+  KeypointSequence slow = motion().keypoints, fast = motion(2).keypoints;
+  const double clean = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
+  addKeypointNoise(slow, 0.005, 2);
+  addKeypointNoise(fast, 0.005, 2);
+  const double slow_lambda = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;
+  EXPECT_GT(slow_lambda, 10 * clean);
+  EXPECT_LT(autoTemporalTerms(*model, measureMotion(*model, fast)).lambda, 0.5 * slow_lambda);
+}
+
+}  // namespace
+}  // namespace kinefit

@@ -1,0 +1,156 @@
+// Whole-sequence fits (algorithm 1b) on motions the model itself generated: the hidden joint
+// orientations come back, missing keypoints drop out, empty frames keep the previous pose.
+#include <cmath>
+#include <limits>
+#include <iostream>
+#include <sstream>
+
+#include "kinefit/error.hpp"
+#include "model/layout.hpp"
+#include "eval/metrics.hpp"
+#include "util/paths.hpp"
+#include "solve/sequence_fit.hpp"
+#include "eval/synthetic.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+
+std::shared_ptr<const Model> load(const std::string& mjcf) {
+  return test::loadH36m17Model(mjcf);
+}
+
+class SequenceFitTest : public test::MujocoFixture {};
+
+double recoveredError(const Model& model, uint64_t seed, double* link_error_deg) {
+  SyntheticOptions synth;
+  synth.frames = 40;
+  synth.seed = seed;
+  const SyntheticMotion motion = synthesizeMotion(model, synth);
+  SequenceFitOptions options;
+  options.quiet = true;
+  // No initial pose: the first frame starts from the rest pose, as a user's fit does.
+  std::ostringstream log;
+  const SequenceFit fit = fitSequence(model, motion.keypoints, options, log);
+  double link = 0;
+  for (const auto& r : fit.frames) link += r.fit.mean_angle;
+  *link_error_deg = link / fit.frames.size() * 180 / M_PI;
+  return mpjas(model, fit.qpos, motion.qpos, rotatingBodies(model));
+}
+
+TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheImvip22ChainBelowOneDegree) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  for (uint64_t seed : {1, 2, 3}) {
+    double link_deg = 0;
+    const double error = recoveredError(*model, seed, &link_deg);
+    RecordProperty("mpjas_deg_seed" + std::to_string(seed), std::to_string(error * 180 / M_PI));
+    EXPECT_LT(error * 180 / M_PI, 1.0) << "seed " << seed;
+    EXPECT_LT(link_deg, 0.2) << "seed " << seed;
+  }
+}
+
+TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
+  const auto model = load("mjcf/humanoid.xml");
+  // From a single rest start, seeds 4, 5 and 7 left an arm half a turn out in the first frame.
+  for (uint64_t seed : {1, 4, 5, 7}) {
+    double link_deg = 0;
+    const double error = recoveredError(*model, seed, &link_deg);
+    std::cout << "humanoid seed " << seed << ": MPJAS " << error * 180 / M_PI << " deg over "
+              << rotatingBodies(*model).size() << " bodies, link error " << link_deg << " deg\n";
+    EXPECT_LT(error * 180 / M_PI, 1.0) << "seed " << seed;
+    EXPECT_LT(link_deg, 0.2) << "seed " << seed;
+  }
+}
+
+SyntheticMotion shortMotion(const Model& model, int frames, uint64_t seed) {
+  SyntheticOptions synth;
+  synth.frames = frames;
+  synth.seed = seed;
+  return synthesizeMotion(model, synth);
+}
+
+SequenceFit quietFit(const Model& model, const KeypointSequence& keypoints) {
+  SequenceFitOptions options;
+  options.quiet = true;
+  std::ostringstream log;
+  return fitSequence(model, keypoints, options, log);
+}
+
+void setMissing(KeypointSequence& kp, int frame, int keypoint) {
+  kp.point(frame, keypoint).setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+TEST_F(SequenceFitTest, ScaleIsModelSizeOverKeypointSize) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = shortMotion(*model, 5, 4);
+  // Links that span a joint (spine to shoulder over the clavicle) change length with the pose, so
+  // the model's own motion gives about 1, and halving the keypoints exactly doubles it.
+  const double own = estimateKeypointScale(*model, motion.keypoints);
+  EXPECT_NEAR(own, 1.0, 0.01);
+  for (double& v : motion.keypoints.xyz) v *= 0.5;
+  EXPECT_NEAR(estimateKeypointScale(*model, motion.keypoints), 2.0 * own, 1e-12);
+}
+
+TEST_F(SequenceFitTest, RootSiteFollowsTheScaledRootKeypoint) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = shortMotion(*model, 8, 5);
+  for (double& v : motion.keypoints.xyz) v *= 0.8;  // a smaller subject, or other units
+  const SequenceFit fit = quietFit(*model, motion.keypoints);
+  EXPECT_NEAR(fit.scale, 1.25, 0.0125);
+  Workspace ws(*model);
+  for (int f = 0; f < 8; ++f) {
+    ws.qpos = fit.qpos.row(f).transpose();
+    updateKinematics(*model, ws);
+    const Eigen::Map<const Eigen::Vector3d> site(ws.data->site_xpos + 3 * model->root_site);
+    EXPECT_LT((site - fit.scale * motion.keypoints.point(f, model->root_keypoint)).norm(), 1e-9) << "frame " << f;
+  }
+}
+
+TEST_F(SequenceFitTest, MissingKeypointsDropOutAndTheFitCarriesOn) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = shortMotion(*model, 20, 6);
+  const int elbow = model->layout.keypointIndex("elbow_r");
+  const int knee = model->layout.keypointIndex("knee_l");
+  for (int f = 5; f < 8; ++f) setMissing(motion.keypoints, f, elbow);
+  setMissing(motion.keypoints, 12, knee);
+  const SequenceFit fit = quietFit(*model, motion.keypoints);
+  EXPECT_TRUE(fit.empty_frames.empty());
+  EXPECT_EQ(fit.frames[6].links, static_cast<int>(model->local_links.size() + model->global_links.size()) - 3);
+  for (const FrameReport& r : fit.frames) EXPECT_LT(r.fit.mean_angle * 180 / M_PI, 0.2);
+  EXPECT_LT(mpjas(*model, fit.qpos, motion.qpos, rotatingBodies(*model)) * 180 / M_PI, 2.0);
+}
+
+TEST_F(SequenceFitTest, EmptyFrameKeepsThePreviousPoseAndIsReported) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = shortMotion(*model, 10, 7);
+  for (int k = 0; k < motion.keypoints.keypoints; ++k) setMissing(motion.keypoints, 4, k);
+  const SequenceFit fit = quietFit(*model, motion.keypoints);
+  ASSERT_EQ(fit.empty_frames, std::vector<int>{4});
+  EXPECT_EQ(fit.frames[4].fit.status, "empty");
+  EXPECT_EQ((fit.qpos.row(4) - fit.qpos.row(3)).norm(), 0.0);
+}
+
+TEST_F(SequenceFitTest, NoFrameWithKeypointsIsAnError) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = shortMotion(*model, 3, 8);
+  std::fill(motion.keypoints.xyz.begin(), motion.keypoints.xyz.end(), std::numeric_limits<double>::quiet_NaN());
+  try {
+    quietFit(*model, motion.keypoints);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no frame has enough keypoints"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SequenceFitTest, KeypointCountOtherThanTheLayoutsIsAnError) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  KeypointSequence kp;
+  kp.frames = 1;
+  kp.keypoints = 5;
+  kp.xyz.assign(15, 0.0);
+  kp.source = "five.txt";
+  EXPECT_THROW(quietFit(*model, kp), Error);
+}
+
+}  // namespace
+}  // namespace kinefit

@@ -1,0 +1,73 @@
+// Writing files atomically (src/atomic_file.hpp).
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "util/atomic_file.hpp"
+#include "kinefit/error.hpp"
+#include "test_support.hpp"
+
+namespace kinefit {
+namespace {
+namespace fs = std::filesystem;
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> listDirectory(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  return names;
+}
+
+TEST(AtomicFileTest, WritesTheBytes) {
+  const std::string dir = test::makeTempDir();
+  const std::string path = dir + "/out.bin";
+  const std::string bytes = std::string("line one\nline two\n") + std::string(1, '\0') + "\xff tail";
+  writeFileAtomically(path, bytes);
+  EXPECT_EQ(readAll(path), bytes);
+  EXPECT_EQ(listDirectory(dir), std::vector<std::string>{"out.bin"}) << "no temporary file left";
+}
+
+TEST(AtomicFileTest, WritesAnEmptyFile) {
+  const std::string dir = test::makeTempDir();
+  writeFileAtomically(dir + "/empty.txt", "");
+  EXPECT_TRUE(fs::is_regular_file(dir + "/empty.txt"));
+  EXPECT_EQ(fs::file_size(dir + "/empty.txt"), 0u);
+}
+
+TEST(AtomicFileTest, OverwritesAnExistingFileWithShorterContent) {
+  const std::string dir = test::makeTempDir();
+  const std::string path = dir + "/out.txt";
+  writeFileAtomically(path, "a long first version of the file\n");
+  writeFileAtomically(path, "short\n");
+  EXPECT_EQ(readAll(path), "short\n");
+  EXPECT_EQ(listDirectory(dir), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFileTest, APathInAMissingDirectoryThrowsAndLeavesNoTemporaryFile) {
+  const std::string dir = test::makeTempDir();
+  const std::string path = dir + "/missing_dir/out.txt";
+  EXPECT_THROW(writeFileAtomically(path, "data"), Error);
+  const std::string message = errorOf([&] { writeFileAtomically(path, "data"); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_TRUE(listDirectory(dir).empty()) << "left behind: " << listDirectory(dir).front();
+  EXPECT_FALSE(fs::exists(dir + "/missing_dir"));
+}
+
+TEST(AtomicFileTest, AFailedRenameLeavesNoTemporaryFileAndKeepsTheTarget) {
+  // The target is a non-empty directory: the temporary file is written, the rename fails.
+  const std::string dir = test::makeTempDir();
+  const std::string path = dir + "/target";
+  fs::create_directories(path + "/inside");
+  EXPECT_THROW(writeFileAtomically(path, "data"), Error);
+  EXPECT_EQ(listDirectory(dir), std::vector<std::string>{"target"});
+  EXPECT_TRUE(fs::is_directory(path + "/inside"));
+}
+
+}  // namespace
+}  // namespace kinefit

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Checks that every file in src/ includes only its own layer, the layers below it and the
+# public headers (include/kinefit/), and that the public headers include no internal header.
+# Prints one line per violation and exits 1 if there is any.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Each layer and the internal layers it may include (besides itself).
+declare -A allowed=(
+  [util]=""
+  [model]="util"
+  [io]="util model"
+  [solve]="util model"
+  [physics]="util model solve"
+  [pipeline]="util model io solve physics"
+  [eval]="util model io solve physics pipeline"
+  [options]="util"
+)
+
+status=0
+for dir in src/*/; do
+  layer=$(basename "$dir")
+  if [ -z "${allowed[$layer]+set}" ]; then
+    echo "src/$layer: a folder that is not a known layer (add it to tools/check_layers.sh)"
+    status=1
+    continue
+  fi
+  while IFS=: read -r file _ include; do
+    target=$(sed -E 's/.*#include "([^"]+)".*/\1/' <<<"$include")
+    case "$target" in
+      kinefit/*) continue ;;
+      */*) ;;
+      *) continue ;;  # a sibling file of the same folder
+    esac
+    used=${target%%/*}
+    [ "$used" = "$layer" ] && continue
+    ok=0
+    for l in ${allowed[$layer]}; do [ "$l" = "$used" ] && ok=1; done
+    if [ $ok = 0 ]; then
+      echo "$file includes $target: layer $layer may include only ${allowed[$layer]:-nothing} (and itself)"
+      status=1
+    fi
+  done < <(grep -Hn '#include "' "$dir"*.[ch]pp || true)
+done
+
+while IFS=: read -r file _ include; do
+  target=$(sed -E 's/.*#include "([^"]+)".*/\1/' <<<"$include")
+  case "$target" in
+    kinefit/*) ;;
+    *) echo "$file includes $target: public headers include only other public headers"; status=1 ;;
+  esac
+done < <(grep -Hn '#include "' include/kinefit/*.hpp || true)
+exit $status
