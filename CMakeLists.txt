@@ -41,8 +41,16 @@ target_compile_options(kinefit_lib PRIVATE -Wall -Wextra)
 target_link_libraries(kinefit_lib PUBLIC mujoco::mujoco Eigen3::Eigen NLopt::nlopt
   tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Threads::Threads)
 
+# The CLI: its commands in a library of their own (tests call them), main.cpp parses the flags.
+file(GLOB KINEFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+list(REMOVE_ITEM KINEFIT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+add_library(kinefit_cli STATIC ${KINEFIT_CLI_SOURCES})
+target_include_directories(kinefit_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+target_compile_options(kinefit_cli PRIVATE -Wall -Wextra)
+target_link_libraries(kinefit_cli PUBLIC kinefit_lib)
+
 add_executable(kinefit app/main.cpp)
-target_link_libraries(kinefit PRIVATE kinefit_lib CLI11::CLI11)
+target_link_libraries(kinefit PRIVATE kinefit_cli CLI11::CLI11)
 set_target_properties(kinefit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 install(TARGETS kinefit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,26 +1,21 @@
-// kinefit command line: parses arguments and calls the library's commands (src/commands.hpp).
+// kinefit command line: parses arguments into the commands' option structs and runs them
+// (fit_command.hpp, validate_command.hpp, kinefit/evaluation.hpp).
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
 #include <iostream>
 
-#include "pipeline/commands.hpp"
-#include "eval/bench.hpp"
-#include "eval/bench_speed.hpp"
-#include "kinefit/error.hpp"
-#include "eval/evaluation_commands.hpp"
-#include "pipeline/fit_batch.hpp"
-#include "model/mujoco_errors.hpp"
-#include "util/parallel.hpp"
-#include "pipeline/validate.hpp"
+#include "fit_batch.hpp"
+#include "fit_command.hpp"
+#include "kinefit/kinefit.hpp"
+#include "validate_command.hpp"
 
 int main(int argc, char** argv) {
-  kinefit::installMujocoErrorHandlers();
   CLI::App app{"kinefit: fit 3D keypoint sequences to MJCF humanoids (KinePose-style temporal IK on MuJoCo)"};
-  app.set_version_flag("--version", KINEFIT_VERSION);
+  app.set_version_flag("--version", kinefit::version());
   app.require_subcommand(1);
 
-  kinefit::FitCommand fit;
+  kinefit::cli::FitCommand fit;
   CLI::App* fit_app = app.add_subcommand("fit", "Fit a keypoint sequence and write qpos.csv, qpos.npy, fit.json");
   std::vector<std::string> fit_inputs;
   int fit_threads = kinefit::defaultThreadCount();
@@ -75,10 +70,10 @@ int main(int argc, char** argv) {
                     "dropping them (fit.json \"spikes\" lists what was dropped)");
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
-  kinefit::InspectCommand inspect;
+  std::string inspect_model = "mjcf/humanoid.xml", inspect_layout;
   CLI::App* inspect_app = app.add_subcommand("inspect", "Show a model's bodies, joints, sites and a layout check");
-  inspect_app->add_option("model", inspect.model, "MJCF model")->capture_default_str();
-  inspect_app->add_option("--layout", inspect.layout, "Keypoint layout to check against the model");
+  inspect_app->add_option("model", inspect_model, "MJCF model")->capture_default_str();
+  inspect_app->add_option("--layout", inspect_layout, "Keypoint layout to check against the model");
 
   kinefit::SynthCommand synth;
   CLI::App* synth_app = app.add_subcommand("synth", "Generate a synthetic keypoint sequence with hidden ground truth");
@@ -107,7 +102,7 @@ int main(int argc, char** argv) {
   score_app->add_option("--frames", score.frames, "Score frames A:B only");
   score_app->add_option("--json", score.json_out, "Also write the score as JSON");
 
-  kinefit::ValidateCommand validate;
+  kinefit::cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(
       "validate", "Headless physical checks of a qpos trajectory (exit 0 all pass, 1 a check fails, 2 bad input)");
   validate_app->add_option("--model", validate.model, "MJCF model or scene")->capture_default_str();
@@ -175,8 +170,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*fit_app) return kinefit::runFitBatch(fit, fit_inputs, fit_threads, std::cout, std::cerr);
-    if (*inspect_app) return kinefit::runInspect(inspect, std::cout);
+    if (*fit_app) return kinefit::cli::runFitBatch(fit, fit_inputs, fit_threads, std::cout, std::cerr);
+    if (*inspect_app) {
+      std::cout << kinefit::describeModel(inspect_model, inspect_layout);
+      return 0;
+    }
     if (*synth_app && !protocol.empty()) {
       if (protocol != "kinepose") throw kinefit::Error("unknown --protocol '" + protocol + "'; expected kinepose");
       kinefit::ProtocolSynthCommand command;
@@ -190,12 +188,12 @@ int main(int argc, char** argv) {
     }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
     if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);
-    if (*bench_app && !speed_case.empty()) return kinefit::runSpeedCase(kinefit::parseSpeedCase(speed_case), std::cout);
+    if (*bench_app && !speed_case.empty()) return kinefit::runBenchSpeedCase(speed_case, std::cout);
     if (*bench_app) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;
       return kinefit::runBench(bench, std::cout, std::cerr);
     }
-    if (*validate_app) return kinefit::runValidate(validate, std::cout, std::cerr);
+    if (*validate_app) return kinefit::cli::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";
     return 2;

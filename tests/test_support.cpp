@@ -9,7 +9,7 @@
 #include "model/layout.hpp"
 #include "model/mujoco_errors.hpp"
 
-namespace kinefit::test {
+namespace kinefit::internal::test {
 namespace fs = std::filesystem;
 
 namespace {
@@ -101,13 +101,13 @@ void MujocoFixture::TearDown() {
       << "MuJoCo warned during the test: " << lastMujocoWarning();
 }
 
-}  // namespace kinefit::test
+}  // namespace kinefit::internal::test
 
 int main(int argc, char** argv) {
-  kinefit::installMujocoErrorHandlers();
+  kinefit::internal::installMujocoErrorHandlers();
   ::testing::InitGoogleTest(&argc, argv);
   int result = RUN_ALL_TESTS();
-  for (const std::string& dir : kinefit::test::tempDirs()) {
+  for (const std::string& dir : kinefit::internal::test::tempDirs()) {
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }

@@ -11,7 +11,7 @@
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
 
-namespace kinefit::test {
+namespace kinefit::internal::test {
 
 // Absolute path of a file inside the repository (e.g. "mjcf/humanoid.xml").
 std::string repoPath(const std::string& relative);
@@ -50,7 +50,7 @@ class MujocoFixture : public ::testing::Test {
   int warnings_at_start_ = 0;
 };
 
-}  // namespace kinefit::test
+}  // namespace kinefit::internal::test
 
 namespace kinefit {
 
@@ -72,6 +72,6 @@ inline bool contains(const std::string& text, const std::string& part) { return 
 // Skips the current test when ../shared (or the named file in it) is not there.
 #define KINEFIT_REQUIRE_SHARED(relative)                                        \
   do {                                                                          \
-    if (::kinefit::test::sharedPath(relative).empty())                          \
+    if (::kinefit::internal::test::sharedPath(relative).empty())                          \
       GTEST_SKIP() << "../shared/" << (relative) << " is absent";               \
   } while (0)

@@ -12,9 +12,9 @@ declare -A allowed=(
   [io]="util model"
   [solve]="util model"
   [physics]="util model solve"
-  [pipeline]="util model io solve physics"
-  [eval]="util model io solve physics pipeline"
-  [options]="util"
+  [api]="util model io solve physics"
+  [options]="util model io solve"
+  [eval]="util model io solve physics api options"
 )
 
 status=0

@@ -18,8 +18,10 @@
 #include "eval/score.hpp"
 #include "solve/sequence_fit.hpp"
 #include "eval/synthetic.hpp"
+#include "options/algorithm_options.hpp"
+#include "util/parallel.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 namespace {
 
@@ -250,8 +252,7 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
 
   const int nbodies = static_cast<int>(result.bodies.size());
   for (size_t a = 0; a < command.algorithms.size(); ++a) {
-    SequenceFitOptions options;
-    parseAlgorithm(command.algorithms[a], &options);
+    SequenceFitOptions options = algorithmOptions(command.algorithms[a]);
     options.quiet = true;
     const std::string name = algorithmName(options);
     const bool patches = options.algorithm == Algorithm::Patches;
@@ -542,28 +543,31 @@ std::string protocolBenchMarkdown(const BenchResult& result) {
   return md.str();
 }
 
+}  // namespace kinefit::internal
+
+namespace kinefit {
+
 int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) {
-  validateBenchCommand(command);
+  internal::validateBenchCommand(command);
   std::string markdown;
-  for (const std::string& suite : benchSuites(command)) {
+  for (const std::string& suite : internal::benchSuites(command)) {
     std::string text;
     if (suite == "protocol") {
       BenchCommand protocol = command;
       protocol.suite = "protocol";
-      const Layout layout = findLayout(command.layout, modelsDirectory());
-      const auto model = loadModel(resolveDataPath(command.model), layout);
-      text = protocolBenchMarkdown(runProtocolBench(*model, protocol, err));
+      const auto model = internal::loadModelAndLayout(command.model, command.layout);
+      text = internal::protocolBenchMarkdown(internal::runProtocolBench(*model, protocol, err));
     } else if (suite == "speed") {
       // The link, not its target's name: a rebuild during the run must not swap the binary.
-      text = speedBenchMarkdown(command, runSpeedBench(command, "/proc/self/exe", err));
+      text = internal::speedBenchMarkdown(command, internal::runSpeedBench(command, "/proc/self/exe", err));
     } else {
-      text = robustnessBenchMarkdown(command, runRobustnessBench(command, err));
+      text = internal::robustnessBenchMarkdown(command, internal::runRobustnessBench(command, err));
     }
     out << text << std::flush;
     markdown += text;
   }
   if (!command.out.empty()) {
-    writeFileAtomically(command.out, markdown);
+    internal::writeFileAtomically(command.out, markdown);
     if (!command.quiet) err << "bench: wrote " << command.out << "\n";
   }
   return 0;

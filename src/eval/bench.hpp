@@ -10,34 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "kinefit/evaluation.hpp"
 #include "model/model.hpp"
-#include "util/parallel.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
-struct BenchCommand {
-  // protocol (the paper's tables), speed (bench_speed.hpp), robustness (bench_robustness.hpp),
-  // all, or a comma list of them.
-  std::string suite = "protocol";
-  std::string protocol = "kinepose";                          // the only protocol so far
-  std::string model = "mjcf/kinepose_imvip22.xml";
-  std::string layout = "h36m17";
-  // parseAlgorithm names; the protocol suite runs the paper's algorithms beside kinefit's modes.
-  std::vector<std::string> algorithms = {"1a", "1b", "2_3", "2_5", "frame", "sequence"};
-  uint64_t seed = 1;                                          // ProtocolOptions::seed
-  int sequences_per_speed = 4;                                // bent/extbent pairs per speed (paper: 4)
-  double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)
-  std::string out;     // optional: also write the Markdown to this file (atomically)
-  bool quiet = false;  // no progress on stderr
-  // False: each suite fits its own default algorithms (speed: frame, sequence, 1b, 2_5;
-  // robustness: 1b, frame, sequence); true: every suite fits `algorithms`.
-  bool algorithms_given = false;
-  int threads = defaultThreadCount();  // speed: the batch's threads; robustness: fits at once
-  int repeats = 3;                     // speed: runs per case (medians are reported)
-  int long_frames = 100000;            // speed: sequence-mode frames of the long run (short: / 10)
-  int validate_frames = 10000;         // speed: trajectory length for `kinefit validate`
-  double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
-};
 
 // The suites a command runs, in the order protocol, speed, robustness, from its comma list
 // ("all" = every one). Throws kinefit::Error naming an unknown suite and the valid ones.
@@ -151,9 +128,5 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
 // adjacent columns. Holds nothing that depends on the date.
 std::string protocolBenchMarkdown(const BenchResult& result);
 
-// `kinefit bench`: validates the command, runs each of its suites (the protocol one on
-// command.model with its layout), prints their Markdown to out, one after the other, and writes
-// it all to command.out if given. Returns 0; throws kinefit::Error for bad input.
-int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,4 +1,5 @@
 #include "eval/bench_robustness.hpp"
+#include "options/algorithm_options.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,7 +15,7 @@
 #include "solve/sequence_fit.hpp"
 #include "model/virtual_keypoints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 const std::vector<RobustnessCondition>& robustnessConditions() {
   static const std::vector<RobustnessCondition> conditions = {
@@ -59,7 +60,7 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
   result.conditions = robustnessConditions();
   std::vector<SequenceFitOptions> options(result.algorithms.size());
   for (size_t a = 0; a < options.size(); ++a) {
-    parseAlgorithm(result.algorithms[a], &options[a]);
+    options[a] = algorithmOptions(result.algorithms[a]);
     options[a].quiet = true;
   }
 
@@ -225,4 +226,4 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
   return md.str();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -13,7 +13,7 @@
 #include "kinefit/keypoints.hpp"
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct RobustnessCondition {
   std::string name;          // row label, e.g. "noise 2 cm"
@@ -63,4 +63,4 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
 // targets checked per mode.
 std::string robustnessBenchMarkdown(const BenchCommand& command, const RobustnessResult& result);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,4 +1,5 @@
 #include "eval/bench_speed.hpp"
+#include "options/algorithm_options.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -21,7 +22,7 @@
 #include "solve/sequence_fit.hpp"
 #include "eval/synthetic.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 namespace {
@@ -34,7 +35,7 @@ const char* const kModels[] = {"mjcf/humanoid.xml", "mjcf/kinepose_imvip22.xml"}
 bool parseSpeedAlgorithm(const std::string& name, SequenceFitOptions* options) {
   const std::string suffix = "+contacts";
   const bool contacts = name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
-  parseAlgorithm(contacts ? name.substr(0, name.size() - suffix.size()) : name, options);
+  *options = algorithmOptions(contacts ? name.substr(0, name.size() - suffix.size()) : name);
   return contacts;
 }
 
@@ -533,4 +534,4 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   return md.str();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

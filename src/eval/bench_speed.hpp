@@ -13,7 +13,7 @@
 #include "eval/bench.hpp"
 #include "solve/sequence_fit.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // One measured child run: a batch of synthetic sequences (synthesizeMotion, seeds seed..seed+n-1)
 // of one model fitted with one algorithm on `threads` threads.
@@ -101,4 +101,4 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
 // length table and the validate table, each with the targets.
 std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& result);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // value with a fixed number of decimals; "n/a" for NaN.
 inline std::string fixedText(double value, int decimals) {
@@ -26,4 +26,4 @@ inline double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -4,7 +4,7 @@
 #include <limits>
 #include <random>
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // A uniform double in [0, 1) from the top 53 bits.
@@ -110,4 +110,4 @@ void varyBoneLengths(const Model& model, KeypointSequence& keypoints, double spr
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

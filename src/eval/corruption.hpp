@@ -11,7 +11,7 @@
 #include "kinefit/keypoints.hpp"
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Adds independent Gaussian noise of standard deviation sigma [keypoint units, m] to every
 // coordinate of every present keypoint (missing ones stay missing). sigma = 0 changes nothing.
@@ -43,4 +43,4 @@ KeypointTree keypointTree(const Model& model);
 void varyBoneLengths(const Model& model, KeypointSequence& keypoints, double spread, uint64_t seed,
                      std::vector<double>* factors = nullptr);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

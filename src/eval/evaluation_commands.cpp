@@ -1,21 +1,59 @@
-#include "eval/evaluation_commands.hpp"
+// The evaluation commands of kinefit/evaluation.hpp: synth, protocol synth, score.
+#include "kinefit/evaluation.hpp"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "util/atomic_file.hpp"
-#include "kinefit/error.hpp"
+#include "eval/bench_speed.hpp"
+#include "eval/protocol.hpp"
+#include "eval/score.hpp"
+#include "eval/synthetic.hpp"
 #include "io/keypoint_io.hpp"
+#include "io/qpos_file.hpp"
+#include "kinefit/error.hpp"
+#include "kinefit/outputs.hpp"
 #include "model/layout.hpp"
 #include "model/model.hpp"
+#include "model/virtual_keypoints.hpp"
+#include "util/atomic_file.hpp"
 #include "util/paths.hpp"
-#include "eval/protocol.hpp"
-#include "io/qpos_file.hpp"
-#include "eval/score.hpp"
 
 namespace kinefit {
 namespace fs = std::filesystem;
+using namespace internal;
 
+int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) {
+  if (command.out.empty()) throw Error("synth: --out DIR is required");
+  if (command.frames < 1) throw Error("synth: --frames must be at least 1");
+  if (!(command.fps > 0)) throw Error("synth: --fps must be positive");
+  if (command.format != "csv" && command.format != "npy" && command.format != "txt") {
+    throw Error("synth: unknown --format '" + command.format + "'; expected csv, npy or txt");
+  }
+  const auto model = loadModelAndLayout(command.model, command.layout);
+  SyntheticOptions options;
+  options.frames = command.frames;
+  options.fps = command.fps;
+  options.seed = command.seed;
+  options.max_step = command.max_step_deg * M_PI / 180;
+  const SyntheticMotion motion = synthesizeMotion(*model, options);
+
+  std::error_code ec;
+  fs::create_directories(command.out, ec);
+  if (!fs::is_directory(command.out, ec)) throw Error(command.out + ": cannot create the output folder");
+  const fs::path base(command.out);
+  const std::string keypoint_file = (base / ("keypoints." + command.format)).string();
+  KeypointSequence written = motion.keypoints;
+  dropVirtualKeypoints(model->layout, written);  // files hold only what an estimator emits
+  writeKeypoints(keypoint_file, written, model->layout.inputNames());
+  writeQposNpy((base / "truth_qpos.npy").string(), motion.qpos);
+  if (!command.quiet) {
+    err << "synth: " << motion.moving_joints.size() << " of " << model->scalar_joints.size()
+        << " joints move (the ones the layout's keypoints can see)\n";
+  }
+  out << "wrote " << keypoint_file << " (" << command.frames << " frames of layout " << model->layout.name
+      << " from " << model->name << ", z up, metres) and " << (base / "truth_qpos.npy").string() << "\n";
+  return 0;
+}
 
 int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std::ostream& err) {
   if (command.out.empty()) throw Error("synth: --out DIR is required");
@@ -86,6 +124,10 @@ int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err) 
     out << "wrote " << command.json_out << "\n";
   }
   return 0;
+}
+
+int runBenchSpeedCase(const std::string& speed_case, std::ostream& out) {
+  return runSpeedCase(parseSpeedCase(speed_case), out);
 }
 
 }  // namespace kinefit

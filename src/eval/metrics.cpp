@@ -5,7 +5,7 @@
 #include "kinefit/error.hpp"
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 std::vector<int> rotatingBodies(const Model& model) {
   const mjModel* m = model.mj.get();
@@ -53,4 +53,4 @@ double mpjas(const Model& model, const QposTrajectory& predicted, const QposTraj
   return errors.empty() ? 0 : sum / errors.size();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

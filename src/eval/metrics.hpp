@@ -6,7 +6,7 @@
 #include "model/model.hpp"
 #include "solve/sequence_fit.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Bodies whose orientation the model's joints change on their own: every body that carries a
 // joint (the paper's "reoriented joints"; 14 on the IMVIP22 chain, pelvis included).
@@ -22,4 +22,4 @@ std::vector<double> meanBodyAngleErrors(const Model& model, const QposTrajectory
 double mpjas(const Model& model, const QposTrajectory& predicted, const QposTrajectory& truth,
              const std::vector<int>& bodies);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

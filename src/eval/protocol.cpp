@@ -8,13 +8,13 @@
 
 #include "util/atomic_file.hpp"
 #include "kinefit/error.hpp"
-#include "io/keypoint_write.hpp"
+#include "kinefit/keypoints.hpp"
 #include "util/npy.hpp"
 #include "eval/score.hpp"
 #include "model/so3.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 namespace {
@@ -284,4 +284,4 @@ void writeProtocol(const std::string& dir, const Model& model, const std::vector
   writeFileAtomically((base / "manifest.json").string(), manifest.dump(2) + "\n");
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "model/model.hpp"
 #include "eval/synthetic.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // One sequence of the protocol with its hidden truth and what the benchmark needs to split it.
 struct ProtocolSequence {
@@ -59,4 +59,4 @@ std::vector<ProtocolSequence> kineposeProtocol(const Model& model, const Protoco
 void writeProtocol(const std::string& dir, const Model& model, const std::vector<ProtocolSequence>& sequences,
                    const std::string& format);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

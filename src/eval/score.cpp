@@ -14,7 +14,7 @@
 #include "util/text.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 namespace {
 
@@ -356,4 +356,4 @@ std::string scoreTable(const Score& score) {
   return text;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -13,7 +13,7 @@
 #include "model/model.hpp"
 #include "kinefit/trajectory.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 using RowMatrix3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
@@ -120,4 +120,4 @@ nlohmann::json scoreJson(const Score& score);
 // The score as a Markdown table (body, MPJAS rad, MPJAS deg, then overall) with an MPJPE line.
 std::string scoreTable(const Score& score);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -7,7 +7,7 @@
 #include "model/so3.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos, double* xyz) {
   ws.qpos = qpos;
@@ -95,4 +95,4 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
   return motion;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

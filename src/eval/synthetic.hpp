@@ -10,7 +10,7 @@
 #include "model/observable_joints.hpp"
 #include "solve/sequence_fit.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct SyntheticOptions {
   int frames = 60;
@@ -40,4 +40,4 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
 // Keypoints of one configuration: the world position of every mapped site, NaN for the rest.
 void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos, double* xyz);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

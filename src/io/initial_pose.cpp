@@ -12,7 +12,7 @@
 #include "io/qpos_file.hpp"
 #include "util/text.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 namespace {
@@ -145,4 +145,4 @@ Eigen::VectorXd readInitialPose(const Model& model, const std::string& spec) {
               " has no keyframe of that name; its keyframes are: " + modelKeyframes(m));
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

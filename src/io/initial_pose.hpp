@@ -7,7 +7,7 @@
 
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Reads a starting pose (nq) from spec, tried in this order:
 //  - "file.xml#name": the key called name in a MuJoCo keyframe file
@@ -24,4 +24,4 @@ Eigen::VectorXd readInitialPose(const Model& model, const std::string& spec);
 // source names the row in messages. Throws kinefit::Error as readInitialPose does.
 Eigen::VectorXd checkedPose(const Model& model, const Eigen::VectorXd& qpos, const std::string& source);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -13,7 +13,7 @@
 #include "kinefit/error.hpp"
 #include "util/npy.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -646,35 +646,18 @@ KeypointSequence readKeypoints(const std::string& path, const KeypointReadOption
   }
 }
 
-void parseUpAxis(const std::string& text, int* axis, int* sign) {
-  const std::string lower = lowercase(trim(text));
-  std::string name = lower;
-  int parsed_sign = 1;
-  if (!name.empty() && (name[0] == '+' || name[0] == '-')) {
-    parsed_sign = name[0] == '-' ? -1 : 1;
-    name.erase(0, 1);
-  }
-  if (name.size() != 1 || name[0] < 'x' || name[0] > 'z')
-    throw Error("up axis " + quoted(text) +
-                " is not supported; expected x, y or z with an optional sign (+z, -y, ...)");
-  if (axis) *axis = name[0] - 'x';
-  if (sign) *sign = parsed_sign;
-}
-
-double parseUnits(const std::string& text) {
-  const std::string lower = lowercase(trim(text));
-  if (lower == "m") return 1.0;
+double metresPerUnit(const std::string& units) {
+  const std::string lower = lowercase(units);
   if (lower == "cm") return 0.01;
   if (lower == "mm") return 0.001;
-  if (lower == "auto") return 0.0;
-  throw Error("units " + quoted(text) + " are not supported; expected m, cm, mm or auto");
+  return 1.0;
 }
 
 void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double metres_per_unit) {
   if (up_axis < 0 || up_axis > 2 || (up_sign != 1 && up_sign != -1))
     throw Error(sequence.source + ": up axis " + std::to_string(up_axis) + " with sign " +
                 std::to_string(up_sign) + " is invalid; expected axis 0..2 and sign +-1");
-  // 0 is parseUnits' "auto": the caller must settle the units before converting.
+  // 0 is "auto" units: the caller must settle them before converting.
   if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit))
     throw Error(sequence.source + ": metres per unit is " + std::to_string(metres_per_unit) +
                 "; expected a positive number (resolve 'auto' units first)");
@@ -710,31 +693,10 @@ int dropLowConfidence(KeypointSequence& sequence, double threshold) {
   return dropped;
 }
 
-namespace {
-
-// An optional sign and digits, nothing else; false for anything else or a value beyond int.
-bool parseFrameIndex(const std::string& text, long long* value) {
-  const size_t digits = text.find_first_not_of("+-") == 1 ? 1 : 0;
-  if (text.size() <= digits || text.size() - digits > 10 ||
-      text.find_first_not_of("0123456789", digits) != std::string::npos)
-    return false;
-  *value = std::stoll(text.substr(digits)) * (text[0] == '-' ? -1 : 1);
-  return true;
-}
-
-}  // namespace
-
-void selectFrames(KeypointSequence& sequence, const std::string& spec) {
-  const std::string text = trim(spec);
-  const size_t colon = text.find(':');
-  long long start = 0, stop = sequence.frames;
-  const bool well_formed = colon != std::string::npos && text.find(':', colon + 1) == std::string::npos &&
-                           (trim(text.substr(0, colon)).empty() || parseFrameIndex(trim(text.substr(0, colon)), &start)) &&
-                           (trim(text.substr(colon + 1)).empty() || parseFrameIndex(trim(text.substr(colon + 1)), &stop));
-  if (!well_formed)
-    throw Error("frames " + quoted(spec) +
-                " is not a frame range; expected A:B (0-based, B excluded), A: to the end, :B from the start, "
-                "negative numbers counting from the end");
+void selectFrames(KeypointSequence& sequence, const FrameRange& range) {
+  if (!range.begin && !range.end) return;
+  const std::string& text = range.text;
+  long long start = range.begin.value_or(0), stop = range.end.value_or(sequence.frames);
   if (start < 0) start += sequence.frames;
   if (stop < 0) stop += sequence.frames;
   if (start < 0 || start >= sequence.frames || stop < 0 || stop > sequence.frames)
@@ -753,4 +715,4 @@ void selectFrames(KeypointSequence& sequence, const std::string& spec) {
   sequence.first_frame += static_cast<int>(start);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,9 +8,8 @@
 #include "kinefit/keypoints.hpp"
 #include "model/layout.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
-enum class KeypointFormat { Auto, Text, Npy, Csv, Trc };
 
 struct KeypointReadOptions {
   KeypointFormat format = KeypointFormat::Auto;  // Auto: by extension (.txt .npy .csv .trc), else text
@@ -52,24 +51,17 @@ KeypointSequence readKeypoints(const std::string& path, const KeypointReadOption
 // kinefit::Error for a negative or non-finite threshold.
 int dropLowConfidence(KeypointSequence& sequence, double threshold);
 
-// Keeps frames [A, B) of the sequence for spec "A:B": 0-based, B excluded, as in Python; "A:"
-// runs to the end, ":B" starts at 0, a negative A or B counts from the end ("-30:" is the last
-// 30 frames). Unlike Python, a range reaching outside the sequence or selecting no frame is an
-// error ("frames 300:400 is outside the 277 frames of FILE"), as is anything but two optional
-// integers around one ':'. Adds A to sequence.first_frame.
-void selectFrames(KeypointSequence& sequence, const std::string& spec);
+// Keeps frames [begin, end) of the sequence (FrameRange: negative numbers count from the end; a
+// missing end runs to the end). A range reaching outside the sequence or selecting no frame is an
+// error ("frames 300:400 is outside the 277 frames of FILE"). Adds begin to sequence.first_frame.
+void selectFrames(KeypointSequence& sequence, const FrameRange& range);
 
-// Parses an up-axis name: "x", "+x", "-x", "y", "-y", "z", "-z" (case-insensitive).
-// Returns the axis index 0..2 and sign +-1; throws kinefit::Error for anything else.
-void parseUpAxis(const std::string& text, int* axis, int* sign);
-
-// Metres per input unit for "m", "cm", "mm" (or "auto", which returns 0 so the caller can
-// decide from the data); throws kinefit::Error for anything else. Accepts KeypointSequence::units.
-double parseUnits(const std::string& text);
+// Metres per unit of a file's declared units (KeypointSequence::units: m, cm, mm).
+double metresPerUnit(const std::string& units);
 
 // Rotates the sequence so that the given input axis becomes +z (a proper rotation, det +1: for +a
 // the cyclic permutation, e.g. +y maps (x, y, z) to (z, x, y); -x, -y, -z map it to (z, y, -x),
 // (x, z, -y), (x, -y, -z)) and multiplies by metres_per_unit (> 0). NaNs stay NaN.
 void toWorldFrame(KeypointSequence& sequence, int up_axis, int up_sign, double metres_per_unit);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

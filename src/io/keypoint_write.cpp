@@ -1,4 +1,5 @@
-#include "io/keypoint_write.hpp"
+// Writing keypoint sequences in kinefit's input formats (for `kinefit synth` and round trips).
+#include "kinefit/keypoints.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -9,7 +10,7 @@
 #include "kinefit/error.hpp"
 #include "util/npy.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 void appendNumber(std::string* text, double value) {
@@ -23,6 +24,9 @@ void appendNumber(std::string* text, double value) {
 }
 
 }  // namespace
+}  // namespace kinefit::internal
+
+namespace kinefit {
 
 void writeKeypoints(const std::string& path, const KeypointSequence& keypoints,
                     const std::vector<std::string>& names) {
@@ -35,7 +39,7 @@ void writeKeypoints(const std::string& path, const KeypointSequence& keypoints,
                 std::to_string(keypoints.frames) + " frames x " + std::to_string(keypoints.keypoints) + " keypoints x 3");
   }
   if (extension == ".npy") {
-    writeNpy(path, {static_cast<size_t>(keypoints.frames), static_cast<size_t>(keypoints.keypoints), 3},
+    internal::writeNpy(path, {static_cast<size_t>(keypoints.frames), static_cast<size_t>(keypoints.keypoints), 3},
              keypoints.xyz);
     return;
   }
@@ -51,7 +55,7 @@ void writeKeypoints(const std::string& path, const KeypointSequence& keypoints,
     for (int f = 0; f < keypoints.frames; ++f) {
       for (int c = 0; c < 3 * keypoints.keypoints; ++c) {
         if (c) text += ",";
-        appendNumber(&text, keypoints.xyz[static_cast<size_t>(f) * keypoints.keypoints * 3 + c]);
+        internal::appendNumber(&text, keypoints.xyz[static_cast<size_t>(f) * keypoints.keypoints * 3 + c]);
       }
       text += "\n";
     }
@@ -59,12 +63,12 @@ void writeKeypoints(const std::string& path, const KeypointSequence& keypoints,
     for (size_t i = 0; i < n; ++i) {
       for (int c = 0; c < 3; ++c) {
         if (c) text += " ";
-        appendNumber(&text, keypoints.xyz[3 * i + c]);
+        internal::appendNumber(&text, keypoints.xyz[3 * i + c]);
       }
       text += "\n";
     }
   }
-  writeFileAtomically(path, text);
+  internal::writeFileAtomically(path, text);
 }
 
 }  // namespace kinefit

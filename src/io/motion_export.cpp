@@ -12,7 +12,7 @@
 #include "kinefit/error.hpp"
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kDegrees = 180.0 / M_PI;
@@ -323,7 +323,7 @@ std::string keyframeXml(const Model& model, const QposTrajectory& qpos, int fram
 }
 
 void writeMotionExports(const std::string& dir, const Model& model, const QposTrajectory& qpos, double fps,
-                        const MotionExportOptions& options) {
+                        const ExportOptions& options) {
   checkTrajectory(model, qpos, dir.c_str());
   checkFps(fps, dir.c_str());
   // Validate before writing anything, so a bad frame number leaves no partial set of files.
@@ -350,4 +350,4 @@ void writeMotionExports(const std::string& dir, const Model& model, const QposTr
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

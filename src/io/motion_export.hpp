@@ -20,9 +20,10 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "kinefit/outputs.hpp"
 #include "kinefit/trajectory.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Body-fixed X-Y-Z Cardan angles (a, b, c) [rad] with r = Rx(a) Ry(b) Rz(c); b in [-pi/2, pi/2],
 // a and c in (-pi, pi]; at gimbal lock (|cos b| < 1e-12) c = 0.
@@ -108,16 +109,8 @@ std::string siteVelocitiesCsv(const Model& model, const BodyVelocities& velociti
 // model whose nq matches.
 std::string keyframeXml(const Model& model, const QposTrajectory& qpos, int frame);
 
-// Which files writeMotionExports writes; keyframe < 0 writes none.
-struct MotionExportOptions {
-  bool mot = true;         // joint_angles.mot
-  bool poses = true;       // body_poses_global.csv, body_poses_local.csv
-  bool velocities = true;  // body_velocities.csv, site_velocities.csv
-  int keyframe = -1;       // keyframe_<K>.xml for frame K
-};
-
 // Writes the chosen files into dir (created if needed), each atomically (temporary + rename).
 void writeMotionExports(const std::string& dir, const Model& model, const QposTrajectory& qpos, double fps,
-                        const MotionExportOptions& options);
+                        const ExportOptions& options);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -12,7 +13,7 @@
 #include "util/npy.hpp"
 #include "util/text.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 namespace {
@@ -242,4 +243,21 @@ QposFile readQposFile(const std::string& path, const Model& model) {
               "'; expected .csv (as kinefit writes qpos.csv) or .npy (frames x nq)");
 }
 
-}  // namespace kinefit
+std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps) {
+  std::string text = "frame,time";
+  for (const std::string& name : model.qposNames()) text += "," + name;
+  text += "\n";
+  char number[40];
+  for (Eigen::Index f = 0; f < qpos.rows(); ++f) {
+    std::snprintf(number, sizeof number, "%lld,%.6f", static_cast<long long>(f), f / fps);
+    text += number;
+    for (Eigen::Index k = 0; k < qpos.cols(); ++k) {
+      std::snprintf(number, sizeof number, ",%.17g", qpos(f, k));
+      text += number;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace kinefit::internal

@@ -1,19 +1,15 @@
-// Reading a qpos trajectory of a model from a file, the one reader behind `kinefit score`,
-// `kinefit validate` and `--init`: kinefit's own qpos.csv and qpos.npy (fit_output.hpp) and
-// another tool's files with the same numbers.
+// qpos trajectories of a model in files: the one reader behind `kinefit score`, `kinefit
+// validate` and `--init` (kinefit's own qpos.csv and qpos.npy, and another tool's files with the
+// same numbers), and qpos.csv's writer.
 #pragma once
 
 #include <string>
 
 #include "model/model.hpp"
 #include "kinefit/trajectory.hpp"
+#include "kinefit/validate.hpp"
 
-namespace kinefit {
-
-struct QposFile {
-  QposTrajectory qpos;    // frames x nq, every value finite
-  double time_step = 0;   // [s] (last time - first time) / (frames - 1) from a time column; 0 without one
-};
+namespace kinefit::internal {
 
 // Reads path by its extension:
 //  - .csv: an optional header, then one row per frame. A header that names any of the model's
@@ -27,4 +23,8 @@ struct QposFile {
 // another model's columns or nq, another dtype or shape.
 QposFile readQposFile(const std::string& path, const Model& model);
 
-}  // namespace kinefit
+// qpos.csv's text, which readQposFile reads back bit for bit: header "frame,time,<qpos names>",
+// one row per frame, time = frame / fps, values with 17 significant digits.
+std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps);
+
+}  // namespace kinefit::internal

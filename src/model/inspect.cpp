@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::string name(const mjModel* m, mjtObj type, int id) {
@@ -103,4 +103,4 @@ std::string describeModel(const mjModel* m, const std::string& path, const Layou
   return out.str();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

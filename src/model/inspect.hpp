@@ -8,10 +8,10 @@
 
 #include "model/layout.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // The model report; with layout non-null it ends with the layout check: per keypoint the site it
 // maps to (or "not mapped"), per link its sites, and any names the model lacks.
 std::string describeModel(const mjModel* m, const std::string& path, const Layout* layout);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

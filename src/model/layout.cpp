@@ -12,7 +12,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 int Layout::keypointIndex(const std::string& name) const {
@@ -273,4 +273,4 @@ Layout findLayout(const std::string& name_or_path, const std::string& models_dir
               (known.empty() ? "(none)" : known) + " (or give the path of a layout XML)");
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

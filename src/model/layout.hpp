@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // One link vector: from keypoint a to keypoint b, compared with the model's vector from site
 // site_from to site_to (world frame).
@@ -83,4 +83,4 @@ Layout readLayout(const std::string& path);
 // for in models_dir; an unknown name is an error listing the shipped ones.
 Layout findLayout(const std::string& name_or_path, const std::string& models_dir);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,6 +1,6 @@
 #include "model/link_kinematics.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 bool supportsLinkKinematics(const mjModel* m) {
   for (int b = 1; b < m->nbody; ++b) {
@@ -85,4 +85,4 @@ void linkKinematics(const mjModel* m, mjData* d, const std::vector<int>& sites) 
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

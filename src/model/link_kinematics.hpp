@@ -10,7 +10,7 @@
 
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // The model has nothing linkKinematics cannot follow (mocap bodies); otherwise callers use
 // mj_kinematics.
@@ -20,4 +20,4 @@ bool supportsLinkKinematics(const mjModel* m);
 // supportsLinkKinematics(m).
 void linkKinematics(const mjModel* m, mjData* d, const std::vector<int>& sites);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -16,7 +16,7 @@
 #include "util/atomic_file.hpp"
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 namespace {
 
@@ -266,21 +266,6 @@ class MjcfScaler {
   std::vector<std::string> body_names_;
 };
 
-double parseFactor(const std::string& text, const std::string& context) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size()) {
-    throw Error("--scale: '" + text + "' is not a number (expected auto, none, FACTOR or BODY=FACTOR,...)" + context);
-  }
-  checkScaleFactor(value, "--scale" + context);
-  return value;
-}
-
-std::string trim(const std::string& text) {
-  const size_t a = text.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  return text.substr(a, text.find_last_not_of(" \t") - a + 1);
-}
 
 
 }  // namespace
@@ -295,35 +280,6 @@ void checkScaleFactor(double factor, const std::string& what) {
   if (!std::isfinite(factor) || factor <= 0) {
     throw Error(what + ": a scale factor must be a positive number, got " + formatScaleFactor(factor));
   }
-}
-
-ScaleSpec parseScaleSpec(const std::string& text_in) {
-  const std::string text = trim(text_in);
-  std::string lower = text;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  ScaleSpec spec;
-  if (lower == "none") return spec;
-  if (lower == "auto") {
-    spec.mode = ScaleSpec::Mode::Auto;
-    return spec;
-  }
-  if (text.find('=') == std::string::npos) {
-    spec.mode = ScaleSpec::Mode::Uniform;
-    spec.factor = parseFactor(text, "");
-    return spec;
-  }
-  spec.mode = ScaleSpec::Mode::PerBody;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    const size_t eq = item.find('=');
-    const std::string body = trim(item.substr(0, eq));
-    if (eq == std::string::npos || body.empty()) {
-      throw Error("--scale: '" + trim(item) + "' is not BODY=FACTOR");
-    }
-    if (spec.bodies.count(body)) throw Error("--scale: body '" + body + "' is given twice");
-    spec.bodies[body] = parseFactor(trim(item.substr(eq + 1)), " for body '" + body + "'");
-  }
-  return spec;
 }
 
 std::map<std::string, double> uniformBodyScale(const Model& model, double factor) {
@@ -366,4 +322,4 @@ std::shared_ptr<const Model> loadScaledModel(const Model& model, const std::map<
   return scaled;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -15,19 +15,7 @@
 
 #include "model/model.hpp"
 
-namespace kinefit {
-
-// What `--scale` asks for: "none", "auto", a positive FACTOR, or BODY=FACTOR[,BODY=FACTOR...].
-struct ScaleSpec {
-  enum class Mode { None, Auto, Uniform, PerBody };
-  Mode mode = Mode::None;
-  double factor = 1;                     // Uniform
-  std::map<std::string, double> bodies;  // PerBody
-};
-
-// Parses a --scale value; throws kinefit::Error naming the bad part (a factor that is zero,
-// negative or not a number, a malformed BODY=FACTOR).
-ScaleSpec parseScaleSpec(const std::string& text);
+namespace kinefit::internal {
 
 // Every named body of the model scaled by factor (> 0, else kinefit::Error).
 std::map<std::string, double> uniformBodyScale(const Model& model, double factor);
@@ -57,4 +45,4 @@ void checkScaleFactor(double factor, const std::string& what);
 // A factor as messages print it (%g).
 std::string formatScaleFactor(double factor);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,6 +1,7 @@
 #include "model/model.hpp"
 
 #include "model/link_kinematics.hpp"
+#include "model/mujoco_errors.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -13,9 +14,10 @@
 #include "util/paths.hpp"
 #include "model/observable_joints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path) {
+  ensureMujocoErrorHandlers();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(mjcf_path, ec)) {
     throw Error(mjcf_path + ": MJCF file not found");
@@ -196,6 +198,14 @@ std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, c
   return loadModel(resolveDataPath(model_path), layout);
 }
 
+std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path) {
+  auto model = std::make_shared<Model>();
+  model->mjcf_path = mjcf_path;
+  model->name = mj->names ? std::string(mj->names) : std::string();
+  model->mj = std::move(mj);
+  return model;
+}
+
 std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layout& layout) {
   auto model = std::make_shared<Model>();
   model->mjcf_path = mjcf_path;
@@ -243,4 +253,4 @@ std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layou
   return model;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

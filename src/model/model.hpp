@@ -11,7 +11,7 @@
 
 #include "model/layout.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // A link vector with every name resolved: model site ids and keypoint indices.
 struct SiteLink {
@@ -97,4 +97,8 @@ std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, c
 // Loads just the MJCF (no layout), e.g. for `kinefit inspect`. Throws kinefit::Error.
 std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path);
 
-}  // namespace kinefit
+// A Model with just the MJCF (no layout, links or root data), for checking a trajectory of a
+// model without keypoints.
+std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path);
+
+}  // namespace kinefit::internal

@@ -1,6 +1,6 @@
 #include "model/motion_axes.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 bool dofTurns(const mjModel* m, int dof) {
   const int joint = m->dof_jntid[dof];
@@ -39,4 +39,4 @@ void dofMotionAxes(const mjModel* m, const mjData* d, const std::vector<int>& do
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

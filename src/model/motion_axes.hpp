@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // The dof turns (a hinge, a ball's or a free joint's rotational dofs) rather than slides.
 bool dofTurns(const mjModel* m, int dof);
@@ -24,4 +24,4 @@ bool dofTurns(const mjModel* m, int dof);
 void dofMotionAxes(const mjModel* m, const mjData* d, const std::vector<int>& dofs, Eigen::Matrix3Xd* axis,
                    Eigen::Matrix3Xd* anchor);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

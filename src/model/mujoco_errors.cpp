@@ -7,7 +7,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::atomic<int> g_warning_count{0};
@@ -33,6 +33,11 @@ void installMujocoErrorHandlers() {
   mju_user_warning = recordingWarningHandler;
 }
 
+void ensureMujocoErrorHandlers() {
+  if (!mju_user_error) mju_user_error = throwingErrorHandler;
+  if (!mju_user_warning) mju_user_warning = recordingWarningHandler;
+}
+
 int mujocoWarningCount() { return g_warning_count.load(); }
 
 std::string lastMujocoWarning() {
@@ -46,4 +51,4 @@ void resetMujocoWarnings() {
   g_last_warning.clear();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -4,11 +4,15 @@
 
 #include <string>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Installs mju_user_error (throws kinefit::Error) and mju_user_warning (records the message).
 // Call once at start-up of every executable and test binary; calling again is harmless.
 void installMujocoErrorHandlers();
+
+// The same, but only where the process has no handler of its own: every model load calls it,
+// so that a library user never meets the blocking default.
+void ensureMujocoErrorHandlers();
 
 // Number of MuJoCo warnings seen since start-up (or since the last reset).
 int mujocoWarningCount();
@@ -18,4 +22,4 @@ std::string lastMujocoWarning();
 
 void resetMujocoWarnings();
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

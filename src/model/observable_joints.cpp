@@ -4,7 +4,7 @@
 
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 namespace {
 
@@ -58,4 +58,4 @@ std::vector<int> observableJoints(const Model& model) {
   return observable;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

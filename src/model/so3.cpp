@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
@@ -55,4 +55,4 @@ void quaternionToWxyz(const Eigen::Quaterniond& q, double* wxyz) {
   wxyz[3] = q.z();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

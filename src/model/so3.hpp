@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Skew-symmetric matrix [v]x, so that skew(v) * u = v x u.
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
@@ -28,4 +28,4 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 Eigen::Quaterniond quaternionFromWxyz(const double* wxyz);
 void quaternionToWxyz(const Eigen::Quaterniond& q, double* wxyz);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -6,7 +6,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 void requireKeypointCount(const Layout& layout, const KeypointSequence& sequence, int expected) {
@@ -75,4 +75,4 @@ void dropVirtualKeypoints(const Layout& layout, KeypointSequence& sequence) {
   resizeKeypoints(sequence, layout.input_keypoints, layout.input_keypoints);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include "kinefit/keypoints.hpp"
 #include "model/layout.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Expands a sequence of frames x layout.input_keypoints (as read from a file) to frames x
 // layout.keypoints.size() by appending each virtual keypoint: sum(w_i p_i) of its sources,
@@ -20,4 +20,4 @@ void addVirtualKeypoints(const Layout& layout, KeypointSequence& sequence);
 // Throws kinefit::Error when the sequence has another keypoint count.
 void dropVirtualKeypoints(const Layout& layout, KeypointSequence& sequence);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -2,7 +2,7 @@
 
 #include "model/link_kinematics.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 Workspace::Workspace(const Model& model)
     : data(mj_makeData(model.mj.get()), mj_deleteData) {
@@ -44,4 +44,4 @@ void updateLinkJacobians(const Model& model, Workspace& ws) {
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -10,7 +10,7 @@
 
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 using RowJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -45,4 +45,4 @@ void updateComPositions(const Model& model, Workspace& ws);
 // Fills ws.site_jac for every link site; requires updateKinematics first.
 void updateLinkJacobians(const Model& model, Workspace& ws);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

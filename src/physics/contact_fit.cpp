@@ -10,7 +10,7 @@
 #include "solve/link_loss.hpp"
 #include "util/progress.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -408,4 +408,4 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
   return report;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -38,7 +38,7 @@
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct ContactFitOptions {
   bool floor = true;               // floor terms
@@ -121,4 +121,4 @@ struct ContactFitReport {
 ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws, const KeypointSequence& keypoints,
                                 QposTrajectory* qpos, bool quiet, std::ostream& log);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -9,7 +9,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -95,23 +95,6 @@ std::string formatMetres(double value) {
 }
 
 }  // namespace
-
-GroundSpec parseGround(const std::string& text) {
-  GroundSpec spec;
-  if (text == "auto") return spec;
-  if (text == "none") {
-    spec.mode = GroundSpec::Mode::None;
-    return spec;
-  }
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) {
-    throw Error("--ground '" + text + "': expected auto, none or a height in metres (e.g. 0 or -0.02)");
-  }
-  spec.mode = GroundSpec::Mode::Height;
-  spec.height = value;
-  return spec;
-}
 
 bool findFloorPlane(const mjModel* m, FloorPlane* plane) {
   int chosen = -1;
@@ -248,4 +231,4 @@ GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoi
   return estimate;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

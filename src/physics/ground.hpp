@@ -9,20 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
 #include "model/model.hpp"
 
-namespace kinefit {
-
-// What `--ground` asked for: estimate it, no floor at all, or a given height [model metres].
-struct GroundSpec {
-  enum class Mode { Auto, None, Height };
-  Mode mode = Mode::Auto;
-  double height = 0;  // only for Mode::Height
-};
-
-// Parses "auto", "none" or a number (metres, model frame, z up); throws kinefit::Error otherwise.
-GroundSpec parseGround(const std::string& text);
+namespace kinefit::internal {
 
 // A floor: the points x with normal . x = offset; normal is a unit vector pointing out of the floor.
 struct FloorPlane {
@@ -69,16 +60,6 @@ struct GroundOptions {
   double max_spread = 0.05;         // ... and at most this spread [m]
 };
 
-struct GroundEstimate {
-  double height = 0;       // floor height in the model's frame [m] (z up)
-  double confidence = 0;   // share of frames with feet whose lowest sole is in contact (0..1)
-  int contact_frames = 0;  // frames whose lowest sole is within contact_tolerance of height
-  int foot_frames = 0;     // frames with at least one foot keypoint present
-  double spread = 0;       // median height of the per-frame lowest sole above height [m]
-  bool reliable = false;   // confidence and spread both within the options' limits
-  std::string reason;      // one line: why it is (not) reliable, with the numbers
-};
-
 // Estimates the floor under a sequence (z up, keypoint metres) for a model placed with root
 // scale `scale` (model metres per keypoint metre, > 0; SequenceFit::scale). Per frame, the
 // lowest sole is min over present foot keypoints of scale * z - sole_offset; the height starts at
@@ -89,4 +70,4 @@ struct GroundEstimate {
 GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoints, double scale,
                               const GroundOptions& options = {});
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -6,7 +6,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -93,14 +93,6 @@ Eigen::Map<const Eigen::Vector3d> geomCentre(const mjData* d, int geom) {
 }
 
 }  // namespace
-
-std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path) {
-  auto model = std::make_shared<Model>();
-  model->mjcf_path = mjcf_path;
-  model->name = mj->names ? std::string(mj->names) : std::string();
-  model->mj = std::move(mj);
-  return model;
-}
 
 PhysicsModel makePhysicsModel(std::shared_ptr<const Model> model, const PhysicsCheckOptions& options,
                               PhysicsWorkspace* scratch) {
@@ -392,4 +384,4 @@ std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const Check
   return summaries;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

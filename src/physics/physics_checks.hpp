@@ -24,12 +24,13 @@
 
 #include "physics/ground.hpp"
 #include "kinefit/keypoints.hpp"
+#include "kinefit/validate.hpp"
 #include "solve/link_loss.hpp"
 #include "model/model.hpp"
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // What the checks measure against.
 struct PhysicsCheckOptions {
@@ -53,10 +54,6 @@ struct PhysicsModel {
   std::vector<int> jitter_sites;     // sites of moving bodies (jitter is measured on them)
   double foot_contact_tolerance = 0.005;
 };
-
-// A Model with just the MJCF (no layout, links or root data), for checking a trajectory of a
-// model without keypoints.
-std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path);
 
 struct PhysicsWorkspace;
 
@@ -120,37 +117,8 @@ void checkFrame(const PhysicsModel& model, PhysicsWorkspace& ws, FrameChecks* ch
 CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, const QposTrajectory& qpos,
                             double fps, const KeypointSequence* keypoints = nullptr);
 
-// Pass/fail limits. Worst-frame limits for what must never happen, means for what accumulates.
-struct CheckThresholds {
-  double max_floor_penetration = 0.01;  // worst frame [m] (issue 5: 10 mm)
-  double max_self_penetration = 0.01;   // worst frame [m] (issue 5: 10 mm)
-  double max_mean_float = 0.02;         // mean over frames of the lowest geom's height [m]
-  // A foot skates in a frame when it travels faster than this while touching the floor [m/s];
-  // 0.5 m/s is GMD's 2.5 cm between adjacent frames at 20 fps.
-  double skating_speed = 0.5;
-  double max_skating_ratio = 0.1;       // share of frame pairs with a skating foot
-  double max_mean_jitter = 10;          // mean over frames [m/s^2]
-  double joint_range_tolerance = 1e-6;  // worst margin must be >= -this [rad, m for slides]
-  double max_mean_link_angle = 10 * M_PI / 180;  // mean over frames [rad]
-};
-
-// One check over the whole trajectory.
-struct CheckSummary {
-  std::string name;        // floor_penetration, float, self_penetration, skating, jitter, joint_range, link_angle
-  std::string unit;        // of worst, mean, value and threshold: m, m/frame, m/s^2, rad
-  double worst = kNotMeasured;  // largest per-frame value (smallest for joint_range)
-  int worst_frame = -1;         // -1 when no frame has a value
-  double mean = kNotMeasured;   // over the frames that have a value
-  std::string tested;      // which statistic meets the threshold: worst, mean, or ratio (a share 0..1)
-  double value = kNotMeasured;
-  double threshold = 0;
-  bool at_most = true;     // pass when value <= threshold; false: when value >= threshold
-  bool pass = true;        // also true when nothing was measured
-  std::string detail;      // the geom, body pair or joint of the worst frame
-};
-
 // One summary per measured check (floor rows only with a floor, link_angle only with keypoints).
 std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const CheckSeries& series,
                                           const CheckThresholds& thresholds);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 BlockPentadiagonal::BlockPentadiagonal(int max_frames, int n)
     : diagonal(max_frames, Eigen::MatrixXd::Zero(n, n)),
@@ -73,4 +73,4 @@ int BlockPentadiagonal::solve(int frames, int max_iterations, double tolerance) 
   return iterations;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

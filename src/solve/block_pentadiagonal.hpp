@@ -20,7 +20,7 @@
 
 #include "solve/block_tridiagonal.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct BlockPentadiagonal {
   BlockPentadiagonal(int max_frames, int n);
@@ -41,4 +41,4 @@ struct BlockPentadiagonal {
   std::vector<Eigen::VectorXd> residual_, preconditioned_, direction_, product_;
 };
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

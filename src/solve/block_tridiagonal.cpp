@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 bool choleskyInPlace(Eigen::MatrixXd* a) {
   Eigen::MatrixXd& m = *a;
@@ -126,4 +126,4 @@ bool BlockTridiagonal::solve(int frames) {
   return true;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Cholesky factorisation A = L L^T in place for the small dense systems of one frame (tens of
 // variables): reads the lower triangle of *a and overwrites it with L (the upper one is left
@@ -53,4 +53,4 @@ struct BlockTridiagonal {
   Eigen::VectorXd temp_;
 };
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -6,7 +6,7 @@
 
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 FastScratch::FastScratch(const Model& model, const FitColumns& columns, int window)
     : residuals(model, columns),
@@ -448,4 +448,4 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
   return with_acceleration;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

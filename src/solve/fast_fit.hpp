@@ -20,7 +20,7 @@
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct FastFitOptions {
   ResidualOptions residual;
@@ -144,4 +144,4 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
                         const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
                        FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

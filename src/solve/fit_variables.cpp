@@ -5,7 +5,7 @@
 
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 void variablesToQpos(const Model& model, const Eigen::VectorXd& qpos_start, const double* x,
                      Eigen::VectorXd* qpos) {
@@ -60,4 +60,4 @@ void variableBounds(const Model& model, double* lower, double* upper) {
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -7,7 +7,7 @@
 
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // qpos = start with the root quaternion replaced by start_quat * Exp(x[0..2]) and scalar joint j
 // set to x[3 + j].
@@ -33,4 +33,4 @@ void tangentToVariableGradient(const Model& model, const double* x, const Eigen:
 // reachable from the start within that ball), the joint ranges elsewhere.
 void variableBounds(const Model& model, double* lower, double* upper);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

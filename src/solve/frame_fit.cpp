@@ -6,7 +6,7 @@
 
 #include "solve/fit_variables.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 double frameObjective(const Model& model, Workspace& ws, const FrameTargets& targets,
                       const FrameFitOptions& options, const double* x, double* grad) {
@@ -106,4 +106,4 @@ FrameFitResult fitFrame(const Model& model, Workspace& ws, const FrameTargets& t
   return result;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -9,7 +9,7 @@
 #include "model/model.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct FrameFitOptions {
   int max_evaluations = 400;
@@ -42,4 +42,4 @@ FrameFitResult fitFrame(const Model& model, Workspace& ws, const FrameTargets& t
                         const Eigen::VectorXd& qpos_start, const FrameFitOptions& options,
                         Eigen::VectorXd* qpos_out);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

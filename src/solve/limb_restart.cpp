@@ -6,7 +6,7 @@
 
 #include "model/observable_joints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 std::vector<Limb> findLimbs(const Model& model) {
   const mjModel* m = model.mj.get();
@@ -150,4 +150,4 @@ int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence&
   return restarted;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

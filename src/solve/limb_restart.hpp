@@ -19,7 +19,7 @@
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // A limb: the body above a bend joint (ScalarJoint::bend: the thigh above a knee, the upper arm above
 // an elbow) and everything below it.
@@ -81,4 +81,4 @@ void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence&
                       const FastFitOptions& options, FastScratch& scratch, const LimbWatch& watch, int f, int first,
                       bool stop_when_agreeing, QposTrajectory* qpos);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& keypoints, int frame,
@@ -94,4 +94,4 @@ double meanLinkAngle(const Model& model, const Workspace& ws, const FrameTargets
   return sum / count;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "model/model.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Observed unit link vectors of one frame; a link whose keypoints are missing (or coincide) is
 // absent and drops out of the means.
@@ -45,4 +45,4 @@ double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& 
 // Mean angle over every present link (local and global together) [rad].
 double meanLinkAngle(const Model& model, const Workspace& ws, const FrameTargets& targets);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

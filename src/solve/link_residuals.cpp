@@ -9,7 +9,7 @@
 #include "model/so3.hpp"
 #include "model/observable_joints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 FitColumns fitColumns(const Model& model) {
   FitColumns columns;
@@ -357,4 +357,4 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
   return cost;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -12,7 +12,7 @@
 #include "model/model.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // The variables a Gauss-Newton solver moves: first the root's rotation (3 body-frame tangent
 // columns), then scalar qpos entries: the joints that some link can see for the fit (the others
@@ -100,4 +100,4 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
                            const FitColumns& columns, const ResidualOptions& options, ResidualBuffers* buffers,
                            Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

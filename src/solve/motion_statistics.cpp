@@ -8,7 +8,7 @@
 
 #include "util/median.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // Median norms of Gaussian noise of deviation 1: |x| in 1-D, |(x, y)| in 2-D.
@@ -107,4 +107,4 @@ double unsteadyLinkWeight(const MotionStatistics& stats) {
   return seen / (seen + stats.length_wobble * stats.length_wobble);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

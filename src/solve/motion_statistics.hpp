@@ -11,7 +11,7 @@
 #include "model/model.hpp"
 #include "solve/temporal_terms.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct MotionStatistics {
   // Median change of an observed local link direction per frame [rad], from its change over
@@ -50,4 +50,4 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // keeps weight 1.
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

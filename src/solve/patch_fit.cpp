@@ -9,7 +9,7 @@
 #include "solve/fit_variables.hpp"
 #include "solve/temporal_term.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 double patchObjective(const Model& model, Workspace& ws, const std::vector<FrameTargets>& targets,
                       const Eigen::VectorXd& reference, const PatchFitOptions& options, const double* x,
@@ -246,4 +246,4 @@ PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<Fra
   return result;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -12,7 +12,7 @@
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct PatchFitOptions {
   FrameFitOptions frame;           // per-frame terms (neutral pull, angle smoothing)
@@ -68,4 +68,4 @@ PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<Fra
                         const QposTrajectory& start, const Eigen::VectorXd* previous, const PatchFitOptions& options,
                         QposTrajectory* solved);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

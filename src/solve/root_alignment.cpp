@@ -4,7 +4,7 @@
 
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 int jointsBetweenRootAndBody(const mjModel* m, int root_body, int body) {
@@ -46,4 +46,4 @@ void alignRootOrientation(const Model& model, Workspace& ws, const KeypointSeque
   quaternionToWxyz((Eigen::Quaterniond(rotation) * current).normalized(), qpos->data() + model.root_qpos + 3);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,7 +8,7 @@
 #include "model/model.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Replaces the root quaternion of qpos by the rotation that best maps the model's directions
 // from the root site to each mapped site (joints as in qpos) onto the keypoints' directions from
@@ -18,4 +18,4 @@ namespace kinefit {
 void alignRootOrientation(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
                           Eigen::VectorXd* qpos);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

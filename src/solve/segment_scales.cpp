@@ -12,7 +12,7 @@
 #include "model/mjcf_scaling.hpp"
 #include "solve/sequence_fit.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -457,4 +457,4 @@ std::vector<double> restLinkLengths(const Model& model) {
   return lengths;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

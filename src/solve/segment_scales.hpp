@@ -10,7 +10,7 @@
 #include "kinefit/trajectory.hpp"
 #include "model/model.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // One local link of the layout mapping whose model sites are its keypoints' own sites.
 struct SegmentScale {
@@ -82,4 +82,4 @@ ScaleEstimate estimateSegmentScales(const Model& model, const KeypointSequence& 
 // Rest-pose (qpos0) lengths [m] of the model's local links, in mapping order.
 std::vector<double> restLinkLengths(const Model& model);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

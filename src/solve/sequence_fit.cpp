@@ -18,7 +18,7 @@
 #include "model/observable_joints.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 double estimateKeypointScale(const Model& model, const KeypointSequence& keypoints) {
   Workspace ws(model);
@@ -271,45 +271,8 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
 
 }  // namespace
 
-void parseAlgorithm(const std::string& text, SequenceFitOptions* options) {
-  if (text == "frame") {
-    options->algorithm = Algorithm::FastFrames;
-    return;
-  }
-  if (text == "sequence") {
-    options->algorithm = Algorithm::FastSequence;
-    return;
-  }
-  if (text == "1a") {
-    options->algorithm = Algorithm::FromInitialPose;
-    return;
-  }
-  if (text == "1b") {
-    options->algorithm = Algorithm::FromPreviousFrame;
-    return;
-  }
-  if (text.size() > 2 && text.compare(0, 2, "2_") == 0 &&
-      text.find_first_not_of("0123456789", 2) == std::string::npos && text.size() < 8) {
-    const int m = std::stoi(text.substr(2));
-    if (m >= 2) {
-      options->algorithm = Algorithm::Patches;
-      options->patch_frames = m;
-      return;
-    }
-  }
-  throw Error("unknown algorithm '" + text +
-              "'; expected sequence, frame, 1a, 1b or 2_M with a patch of M >= 2 frames (2_3, 2_5)");
-}
-
 std::string algorithmName(const SequenceFitOptions& options) {
-  switch (options.algorithm) {
-    case Algorithm::FromInitialPose: return "1a";
-    case Algorithm::FromPreviousFrame: return "1b";
-    case Algorithm::Patches: return "2_" + std::to_string(options.patch_frames);
-    case Algorithm::FastFrames: return "frame";
-    case Algorithm::FastSequence: return "sequence";
-  }
-  return "?";
+  return kinefit::algorithmName(options.algorithm, options.patch_frames);
 }
 
 SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const SequenceFitOptions& options,
@@ -384,6 +347,21 @@ void remeasureFrames(const Model& model, const KeypointSequence& keypoints, Sequ
     fit->frames[f].fit.loss = linkDirectionLoss(model, ws, targets, 0, nullptr);
     fit->frames[f].fit.mean_angle = meanLinkAngle(model, ws, targets);
   }
+}
+
+}  // namespace kinefit::internal
+
+namespace kinefit {
+
+std::string algorithmName(Algorithm algorithm, int patch_frames) {
+  switch (algorithm) {
+    case Algorithm::FromInitialPose: return "1a";
+    case Algorithm::FromPreviousFrame: return "1b";
+    case Algorithm::Patches: return "2_" + std::to_string(patch_frames);
+    case Algorithm::FastFrames: return "frame";
+    case Algorithm::FastSequence: return "sequence";
+  }
+  return "?";
 }
 
 }  // namespace kinefit

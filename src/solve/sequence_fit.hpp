@@ -10,22 +10,13 @@
 #include "solve/frame_fit.hpp"
 #include "solve/fast_fit.hpp"
 #include "solve/patch_fit.hpp"
+#include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
 #include "solve/spike_filter.hpp"
 #include "model/model.hpp"
 #include "kinefit/trajectory.hpp"
 
-namespace kinefit {
-
-// The paper's algorithms (SPEC.md, "Algorithms").
-enum class Algorithm {
-  FromInitialPose,    // 1a: every frame started from the initial pose
-  FromPreviousFrame,  // 1b: frame f started from the result of frame f-1
-  Patches,            // 2_M: patches of M frames solved jointly with the temporal term, from 1b
-  FastFrames,         // "frame": kinefit's Levenberg-Marquardt frame by frame (like 1b)
-  FastSequence,       // "sequence": FastFrames, then overlapping windows of frames
-                      // solved jointly with the temporal term, looking ahead and back
-};
+namespace kinefit::internal {
 
 struct SequenceFitOptions {
   Algorithm algorithm = Algorithm::FromPreviousFrame;
@@ -76,10 +67,6 @@ double estimateKeypointScale(const Model& model, const KeypointSequence& keypoin
 // The same with the kinematics run in ws (one mjData less to clear).
 double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints);
 
-// Parses "frame", "sequence", "1a", "1b" or "2_M" into options->algorithm and patch_frames;
-// throws kinefit::Error.
-void parseAlgorithm(const std::string& text, SequenceFitOptions* options);
-
 // "frame", "sequence", "1a", "1b" or "2_M".
 std::string algorithmName(const SequenceFitOptions& options);
 
@@ -102,4 +89,4 @@ void remeasureFrames(const Model& model, const KeypointSequence& keypoints, Sequ
 // (runs kinematics in ws).
 void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

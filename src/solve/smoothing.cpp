@@ -9,7 +9,7 @@
 #include "kinefit/error.hpp"
 #include "model/so3.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 void checkWindow(int window, int order) {
@@ -103,4 +103,4 @@ QposTrajectory savitzkyGolay(const Model& model, const QposTrajectory& qpos, int
   return out;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "model/model.hpp"
 #include "solve/sequence_fit.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // The window x window "hat" matrix of a least-squares polynomial of degree order fitted to window
 // equally spaced samples: row i gives the fitted value at sample i as weights of the samples.
@@ -36,4 +36,4 @@ Eigen::VectorXd savitzkyGolaySeries(const Eigen::VectorXd& series, int window, i
 // kinefit::Error for a bad window/order or a trajectory whose width is not nq.
 QposTrajectory savitzkyGolay(const Model& model, const QposTrajectory& qpos, int window, int order);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -7,7 +7,7 @@
 #include "util/median.hpp"
 #include "model/virtual_keypoints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 namespace {
 
@@ -89,4 +89,4 @@ KeypointSequence withoutSpikes(const Layout& layout, const KeypointSequence& key
   return cleaned;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

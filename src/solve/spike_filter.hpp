@@ -19,21 +19,16 @@
 
 #include <Eigen/Core>
 
+#include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
 #include "model/layout.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct SpikeOptions {
   double scale_multiple = 8;
   double min_body_fraction = 0.04;  // about 7 cm on a 1.7 m body
   double echo_tolerance = 0.25;
-};
-
-struct Spike {
-  int frame = 0;
-  int keypoint = 0;
-  double distance = 0;  // |e_f|, in the keypoints' units
 };
 
 // The spikes of the tracks of the first `tracks` keypoints (all when negative), by frame then
@@ -52,4 +47,4 @@ void dropSpikes(const std::vector<Spike>& spikes, KeypointSequence* keypoints);
 KeypointSequence withoutSpikes(const Layout& layout, const KeypointSequence& keypoints,
                                const std::vector<Spike>& spikes);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 double smoothAbs(double x, double smoothing) {
   // x^2 / (sqrt(x^2 + e^2) + e) equals sqrt(x^2 + e^2) - e without its cancellation near 0.
@@ -43,4 +43,4 @@ double temporalTerm(const double* params, int frames, int count, const double* p
   return scale * total;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

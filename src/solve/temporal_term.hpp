@@ -4,7 +4,7 @@
 // smoothed, sqrt(d^2 + e^2) - e, so that SLSQP sees a differentiable objective.
 #pragma once
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // T = (1/M) sum_f sum_p sabs(D_fp) [rad], params row-major M x P. With previous non-null (P
 // values of the frame before the patch, held fixed) adds the stitch (1/M) sum_p sabs(x_0p -
@@ -17,4 +17,4 @@ double temporalTerm(const double* params, int frames, int count, const double* p
 double smoothAbs(double x, double smoothing);
 double smoothAbsDerivative(double x, double smoothing);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -2,7 +2,7 @@
 // (motion_statistics.hpp) and the solver that uses them (fast_fit.hpp).
 #pragma once
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Per variable and pair of neighbouring frames, lambda/2 rho_h(change), and per variable and
 // three consecutive frames, acceleration/2 rho_h(second difference), rho_h Huber's function
@@ -16,4 +16,4 @@ struct TemporalTerms {
   double acceleration_huber = 0;  // [rad]
 };
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

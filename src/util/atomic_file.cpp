@@ -9,7 +9,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // Numbers temporary files within this process; atomic because fits run in several threads.
@@ -43,4 +43,4 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

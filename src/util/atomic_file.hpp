@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Writes bytes to path.tmp-<pid>-<n> (n unique per call, so threads never share one) and renames it onto path; throws kinefit::Error on failure and
 // removes the temporary file.
@@ -13,4 +13,4 @@ void writeFileAtomically(const std::string& path, const std::string& bytes);
 // thread, and no other process gets: <temp>/<prefix><pid>_<n><suffix>.
 std::string uniqueTemporaryPath(const std::string& prefix, const std::string& suffix);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

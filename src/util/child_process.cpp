@@ -12,7 +12,7 @@
 
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 
 namespace {
 
@@ -126,4 +126,4 @@ ChildRun runChild(const std::string& program, const std::vector<std::string>& ar
   return runChildrenAtOnce(program, {args}).front();
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

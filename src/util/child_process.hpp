@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct ChildRun {
   int status = -1;        // exit status; 128 + signal number when killed by a signal
@@ -26,4 +26,4 @@ ChildRun runChild(const std::string& program, const std::vector<std::string>& ar
 std::vector<ChildRun> runChildrenAtOnce(const std::string& program,
                                         const std::vector<std::vector<std::string>>& args_per_child);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

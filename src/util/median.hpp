@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 inline double upperMedian(std::vector<double> values) {
   if (values.empty()) return 0;
@@ -15,4 +15,4 @@ inline double upperMedian(std::vector<double> values) {
   return *middle;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "util/atomic_file.hpp"
 #include "kinefit/error.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -335,4 +335,4 @@ void writeNpy(const std::string& path, const std::vector<size_t>& shape, const s
   writeFileAtomically(path, bytes);
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

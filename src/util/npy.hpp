@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 struct NpyArray {
   std::vector<size_t> shape;
@@ -24,4 +24,4 @@ std::string shapeText(const std::vector<size_t>& shape);
 // the product of shape. Writes to a temporary name and renames, so no partial file is left.
 void writeNpy(const std::string& path, const std::vector<size_t>& shape, const std::vector<double>& data);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kinefit/error.hpp"
+#include "kinefit/fit.hpp"
 
 namespace kinefit {
 
@@ -15,6 +16,10 @@ int defaultThreadCount() {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores > 0 ? static_cast<int>(cores) : 1;
 }
+
+}  // namespace kinefit
+
+namespace kinefit::internal {
 
 void validateThreadCount(const char* command, int threads) {
   if (threads < 1) {
@@ -48,4 +53,4 @@ void parallelFor(int count, int threads, const std::function<void(int)>& job) {
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

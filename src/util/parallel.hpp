@@ -6,10 +6,7 @@
 
 #include <functional>
 
-namespace kinefit {
-
-// The default of --threads: std::thread::hardware_concurrency(), or 1 when it is unknown (0).
-int defaultThreadCount();
+namespace kinefit::internal {
 
 // Checks a --threads value (at least 1); throws kinefit::Error naming the command, e.g.
 // "fit: --threads must be at least 1, got 0".
@@ -21,4 +18,4 @@ void validateThreadCount(const char* command, int threads);
 // lowest index is rethrown, so that which error is reported does not depend on timing either.
 void parallelFor(int count, int threads, const std::function<void(int)>& job);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

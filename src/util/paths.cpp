@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace fs = std::filesystem;
 
 std::string resolveDataPath(const std::string& path) {
@@ -17,4 +17,4 @@ std::string resolveDataPath(const std::string& path) {
 
 std::string modelsDirectory() { return resolveDataPath("models"); }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // Returns path itself when it names an existing file or folder; otherwise the same relative path
 // under the source tree or the installed share/kinefit folder if it exists there; otherwise path
@@ -14,4 +14,4 @@ std::string resolveDataPath(const std::string& path);
 // The folder holding the shipped layouts (models/).
 std::string modelsDirectory();
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 Progress::Progress(std::string label, int total, bool quiet, std::ostream& out)
     // Only the real stderr can be a terminal; any other stream (a log, a test's buffer) gets
@@ -52,4 +52,4 @@ void Progress::print(int done, bool final) {
   }
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include <ostream>
 #include <string>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 class Progress {
  public:
@@ -27,4 +27,4 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_print_;
 };
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 std::string trim(const std::string& text) {
   const size_t begin = text.find_first_not_of(" \t\r");
@@ -54,4 +54,4 @@ std::string printableCell(const std::string& cell) {
   return out;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace kinefit {
+namespace kinefit::internal {
 
 // text without leading and trailing spaces, tabs and carriage returns (files written on Windows).
 std::string trim(const std::string& text);
@@ -26,4 +26,4 @@ std::string nameList(const std::vector<std::string>& names, size_t limit = 12);
 // The cell as it may appear in a one-line message: control characters as '?', at most 40 characters.
 std::string printableCell(const std::string& cell);
 
-}  // namespace kinefit
+}  // namespace kinefit::internal

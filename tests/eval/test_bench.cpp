@@ -13,9 +13,10 @@
 #include "eval/metrics.hpp"
 #include "eval/protocol.hpp"
 #include "solve/sequence_fit.hpp"
+#include "options/algorithm_options.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -123,8 +124,7 @@ TEST_F(BenchTest, SequenceScoreMatchesMetricsMpjasOfARefit) {
   const std::vector<ProtocolSequence> sequences = kineposeProtocol(*model_, options);
   const ProtocolSequence& sequence = sequences[1];  // a_extbent_1
   ASSERT_EQ(sequence.name, "a_extbent_1");
-  SequenceFitOptions fit_options;
-  parseAlgorithm("1b", &fit_options);
+  SequenceFitOptions fit_options = algorithmOptions("1b");
   fit_options.quiet = true;
   std::ostringstream log;
   const SequenceFit fit = fitSequence(*model_, sequence.motion.keypoints, fit_options, log);
@@ -305,4 +305,4 @@ TEST_F(BenchTest, AModelTheLayoutDoesNotMapIsAnError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

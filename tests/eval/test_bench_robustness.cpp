@@ -8,7 +8,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class BenchRobustnessTest : public test::MujocoFixture {};
@@ -70,4 +70,4 @@ TEST_F(BenchRobustnessTest, ScoresDoNotDependOnThreadsAndNoiseHurts) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

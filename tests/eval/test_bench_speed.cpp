@@ -8,7 +8,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -146,4 +146,4 @@ TEST(BenchSpeed, BracketedRatiosCancelADrift) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -10,7 +10,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class CorruptionTest : public test::MujocoFixture {
@@ -178,4 +178,4 @@ TEST(Corruption, SingleFrameOutliersMoveTheDrawnShareByTheDrawnDistance) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -6,14 +6,14 @@
 #include <sstream>
 
 #include "kinefit/error.hpp"
-#include "eval/evaluation_commands.hpp"
-#include "pipeline/fit_output.hpp"
+#include "kinefit/evaluation.hpp"
+#include "io/qpos_file.hpp"
 #include "model/layout.hpp"
 #include "model/model.hpp"
 #include "util/npy.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -193,4 +193,4 @@ TEST_F(EvaluationCommandsTest, MissingOrDoubleTruthAndBadFramesAreClearErrors) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

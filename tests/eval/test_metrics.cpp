@@ -12,7 +12,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class MetricsTest : public test::MujocoFixture {
@@ -133,4 +133,4 @@ TEST_F(MetricsTest, AShapeMismatchIsAnError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -13,7 +13,7 @@
 #include "test_support.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -304,4 +304,4 @@ TEST_F(ProtocolTest, UnknownFormatIsAnErrorNamingTheChoices) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

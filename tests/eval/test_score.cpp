@@ -13,7 +13,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 Eigen::Matrix3Xd randomPoints(int n, unsigned seed) {
@@ -264,4 +264,4 @@ TEST_F(ScoreTest, JsonAndTableReportEveryBodyAndTheOverallScore) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

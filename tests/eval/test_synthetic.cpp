@@ -3,7 +3,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class SyntheticTest : public test::MujocoFixture {
@@ -96,4 +96,4 @@ TEST_F(SyntheticTest, BendJointsAreKneesAndElbows) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -3,13 +3,13 @@
 #include <fstream>
 
 #include "kinefit/error.hpp"
-#include "pipeline/fit_output.hpp"
+#include "io/qpos_file.hpp"
 #include "io/initial_pose.hpp"
 #include "model/layout.hpp"
 #include "util/npy.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
@@ -137,4 +137,4 @@ TEST_F(InitialPoseTest, ZeroQuaternionAndUnknownFileTypesAreErrors) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -13,12 +13,13 @@
 
 #include "kinefit/error.hpp"
 #include "io/keypoint_io.hpp"
+#include "kinefit/option_text.hpp"
 #include "model/layout.hpp"
 #include "util/npy.hpp"
 #include "test_support.hpp"
 #include "model/virtual_keypoints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 const std::vector<std::string> kH36mNames = {
@@ -257,9 +258,8 @@ TEST(KeypointNpy, RealMotionBertFileIsYDownAndBecomesZUp) {
   const Eigen::Vector3d raw = meanHeadMinusPelvis(sequence);
   EXPECT_LT(raw.y(), 0) << "MotionBERT output is y-down: " << raw.transpose();
 
-  int axis = 0, sign = 0;
-  parseUpAxis("-y", &axis, &sign);
-  toWorldFrame(sequence, axis, sign, parseUnits("m"));
+  const UpAxis up = parseUpAxis("-y");
+  toWorldFrame(sequence, up.axis, up.sign, parseUnits("m"));
   const Eigen::Vector3d world = meanHeadMinusPelvis(sequence);
   EXPECT_GT(world.z(), 0) << world.transpose();
   EXPECT_DOUBLE_EQ(world.z(), -raw.y());
@@ -425,47 +425,6 @@ TEST(KeypointFormatSelection, ReadsWhatWriteNpyWrote) {
 
 // ---- axes and units ----------------------------------------------------------------------------
 
-TEST(UpAxis, ParsesAllSignedAxes) {
-  const std::vector<std::tuple<std::string, int, int>> cases = {
-      {"x", 0, 1},   {"+x", 0, 1}, {"-x", 0, -1}, {"y", 1, 1},   {"+Y", 1, 1},
-      {"-y", 1, -1}, {"z", 2, 1},  {"+z", 2, 1},  {"-Z", 2, -1}, {" -y ", 1, -1}};
-  for (const auto& [text, axis, sign] : cases) {
-    int parsed_axis = -1, parsed_sign = 0;
-    parseUpAxis(text, &parsed_axis, &parsed_sign);
-    EXPECT_EQ(parsed_axis, axis) << text;
-    EXPECT_EQ(parsed_sign, sign) << text;
-  }
-  for (const std::string bad : {"", "w", "xy", "+-x", "--y", "up", "2"}) {
-    int axis = 0, sign = 0;
-    EXPECT_THROW(parseUpAxis(bad, &axis, &sign), Error) << bad;
-  }
-  try {
-    int axis = 0, sign = 0;
-    parseUpAxis("w", &axis, &sign);
-  } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("up axis 'w' is not supported; expected x, y or z"),
-              std::string::npos)
-        << error.what();
-  }
-}
-
-TEST(Units, ParsesMetresCentimetresMillimetresAndAuto) {
-  EXPECT_EQ(parseUnits("m"), 1.0);
-  EXPECT_EQ(parseUnits("cm"), 0.01);
-  EXPECT_EQ(parseUnits("mm"), 0.001);
-  EXPECT_EQ(parseUnits("MM"), 0.001);
-  EXPECT_EQ(parseUnits("auto"), 0.0);
-  for (const std::string bad : {"", "in", "km", "metres", "0.01"})
-    EXPECT_THROW(parseUnits(bad), Error) << bad;
-  try {
-    parseUnits("in");
-    ADD_FAILURE() << "no exception";
-  } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("units 'in' are not supported; expected m, cm, mm or auto"),
-              std::string::npos);
-  }
-}
-
 KeypointSequence oneFrame(const std::vector<Eigen::Vector3d>& points) {
   KeypointSequence sequence;
   sequence.frames = 1;
@@ -500,10 +459,9 @@ TEST(WorldFrame, EveryUpAxisIsAProperRotationTakingUpToPlusZ) {
 TEST(WorldFrame, DocumentedAxisMappings) {
   const Eigen::Vector3d p(1, 2, 3);
   auto mapped = [&](const std::string& up) {
-    int axis = 0, sign = 0;
-    parseUpAxis(up, &axis, &sign);
+    const UpAxis axis = parseUpAxis(up);
     KeypointSequence sequence = oneFrame({p});
-    toWorldFrame(sequence, axis, sign, 1.0);
+    toWorldFrame(sequence, axis.axis, axis.sign, 1.0);
     return Eigen::Vector3d(sequence.point(0, 0));
   };
   EXPECT_EQ(mapped("z"), Eigen::Vector3d(1, 2, 3));
@@ -531,7 +489,7 @@ TEST(WorldFrame, RejectsUnresolvedUnitsAndBadAxes) {
   KeypointSequence sequence = oneFrame({Eigen::Vector3d(1, 2, 3)});
   sequence.source = "k.txt";
   try {
-    toWorldFrame(sequence, 2, 1, parseUnits("auto"));
+    toWorldFrame(sequence, 2, 1, 0.0);
     ADD_FAILURE() << "no exception";
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("resolve 'auto' units first"), std::string::npos)
@@ -600,7 +558,7 @@ TEST(KeypointTrc, ReadsAFileLaidOutAsOpenSimDocumentsIt) {
   EXPECT_EQ(sequence.point(0, 1), Eigen::Vector3d(120, 1, 2));
   EXPECT_EQ(sequence.point(2, 2), Eigen::Vector3d(330, 1, 2));
   EXPECT_FALSE(sequence.present(0, 3)) << "the optional nose has no marker";
-  EXPECT_EQ(parseUnits(sequence.units), 0.001);
+  EXPECT_EQ(metresPerUnit(sequence.units), 0.001);
 }
 
 TEST(KeypointTrc, ReadsPose2SimOutput) {
@@ -818,7 +776,7 @@ KeypointSequence numberedFrames(int frames) {
 // The original frame numbers a spec keeps of a sequence of `frames`.
 std::vector<int> kept(int frames, const std::string& spec) {
   KeypointSequence sequence = numberedFrames(frames);
-  selectFrames(sequence, spec);
+  selectFrames(sequence, parseFrameRange(spec));
   std::vector<int> result;
   for (int f = 0; f < sequence.frames; ++f) {
     result.push_back(static_cast<int>(sequence.point(f, 0).x()));
@@ -845,8 +803,8 @@ TEST(SelectFrames, KeepsAHalfOpenZeroBasedRangeAsPythonSlicesDo) {
 
 TEST(SelectFrames, SuccessiveSelectionsCountFromTheFileStart) {
   KeypointSequence sequence = numberedFrames(10);
-  selectFrames(sequence, "4:");
-  selectFrames(sequence, "1:3");
+  selectFrames(sequence, parseFrameRange("4:"));
+  selectFrames(sequence, parseFrameRange("1:3"));
   EXPECT_EQ(sequence.frames, 2);
   EXPECT_EQ(sequence.first_frame, 5);
   EXPECT_EQ(sequence.point(0, 0).x(), 5);
@@ -855,7 +813,7 @@ TEST(SelectFrames, SuccessiveSelectionsCountFromTheFileStart) {
 std::string selectError(int frames, const std::string& spec) {
   KeypointSequence sequence = numberedFrames(frames);
   try {
-    selectFrames(sequence, spec);
+    selectFrames(sequence, parseFrameRange(spec));
   } catch (const Error& error) {
     EXPECT_EQ(sequence.frames, frames) << "a rejected spec leaves the sequence alone";
     return error.what();
@@ -879,7 +837,7 @@ TEST(SelectFrames, ARangeSelectingNoFrameIsAnError) {
 }
 
 TEST(SelectFrames, MalformedSpecsAreErrorsSayingWhatIsExpected) {
-  for (const std::string spec : {"", "3", "a:b", "1:2:3", "1.5:3", "--1:", "1-:", "3 4:5", "1e2:"}) {
+  for (const std::string spec : {"3", "a:b", "1:2:3", "1.5:3", "--1:", "1-:", "3 4:5", "1e2:"}) {
     const std::string message = selectError(10, spec);
     EXPECT_NE(message.find("is not a frame range; expected A:B (0-based, B excluded)"), std::string::npos)
         << "'" << spec << "': " << message;
@@ -887,4 +845,4 @@ TEST(SelectFrames, MalformedSpecsAreErrorsSayingWhatIsExpected) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,10 +11,10 @@
 
 #include "kinefit/error.hpp"
 #include "io/keypoint_io.hpp"
-#include "io/keypoint_write.hpp"
+#include "kinefit/keypoints.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -134,4 +134,4 @@ TEST(KeypointWriteTest, CsvWithoutOneNamePerKeypointIsAnError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -15,7 +15,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kExact = 1e-9;  // velocities of constant-rate motions are exact up to rounding
@@ -324,7 +324,8 @@ TEST_F(MotionExportTest, BadFrameOrShapeIsAClearError) {
 TEST_F(MotionExportTest, WriteMotionExportsWritesEveryFileOrNoneOnABadKeyframe) {
   const QposTrajectory qpos = restTrajectory(4);
   const std::string dir = test::makeTempDir() + "/out";
-  MotionExportOptions options;
+  ExportOptions options;
+  options.mot = options.poses = options.velocities = true;
   options.keyframe = 9;
   EXPECT_THROW(writeMotionExports(dir, *model, qpos, 30, options), Error);
   EXPECT_FALSE(std::filesystem::exists(dir + "/joint_angles.mot"));
@@ -339,4 +340,4 @@ TEST_F(MotionExportTest, WriteMotionExportsWritesEveryFileOrNoneOnABadKeyframe) 
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

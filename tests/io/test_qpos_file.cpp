@@ -6,13 +6,14 @@
 #include <vector>
 
 #include "kinefit/error.hpp"
-#include "pipeline/fit_output.hpp"
+#include "kinefit/outputs.hpp"
+#include "util/atomic_file.hpp"
 #include "util/npy.hpp"
 #include "physics/physics_checks.hpp"
 #include "io/qpos_file.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class QposFileTest : public test::MujocoFixture {
@@ -70,11 +71,9 @@ class QposFileTest : public test::MujocoFixture {
 };
 
 TEST_F(QposFileTest, QposCsvAndNpyAsFitOutputWritesThemReadBackExactlyWithTheTimeStep) {
-  SequenceFit fit;
-  fit.qpos = qpos_;
-  KeypointSequence keypoints;
-  keypoints.fps = 25;
-  writeFitOutputs(dir_ + "/out", *model_, keypoints, fit, nlohmann::json::object());
+  std::filesystem::create_directories(dir_ + "/out");
+  writeFileAtomically(dir_ + "/out/qpos.csv", qposCsv(*model_, qpos_, 25));
+  kinefit::writeQposNpy(dir_ + "/out/qpos.npy", qpos_);
 
   const QposFile csv = readQposFile(dir_ + "/out/qpos.csv", *model_);
   EXPECT_EQ(csv.qpos.rows(), qpos_.rows());
@@ -257,4 +256,4 @@ TEST_F(QposFileTest, MissingFilesFoldersAndOtherTypesAreErrors) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -33,7 +33,7 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
 ModelPtr loadModel(const std::string& relative) {
   char error[1000] = "";
-  const std::string path = kinefit::test::repoPath(relative);
+  const std::string path = kinefit::internal::test::repoPath(relative);
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
   EXPECT_NE(m, nullptr) << "cannot load " << path << ": " << error;
   return ModelPtr(m);
@@ -74,7 +74,7 @@ std::string mirrorName(const std::string& name) {
   return "";
 }
 
-class HumanoidModel : public kinefit::test::MujocoFixture {
+class HumanoidModel : public kinefit::internal::test::MujocoFixture {
  protected:
   void SetUp() override {
     MujocoFixture::SetUp();
@@ -553,7 +553,7 @@ TEST_F(HumanoidModel, RandomPosesInsideTheRangesSelfCollideAtAMeasuredRate) {
   }
 }
 
-class HumanoidScene : public kinefit::test::MujocoFixture {};
+class HumanoidScene : public kinefit::internal::test::MujocoFixture {};
 
 TEST_F(HumanoidScene, LoadsTheHumanoidOnceWithAFloorAndOffscreenBuffer) {
   ModelPtr scene = loadModel("mjcf/scene.xml");

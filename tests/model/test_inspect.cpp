@@ -7,7 +7,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // The report line that contains part, or "" if none does.
@@ -111,4 +111,4 @@ TEST_F(InspectTest, ReportForAModelNoMappingNamesListsEveryMapping) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -109,13 +109,13 @@ Matrix3d cardanZyx(double psi, double phi, double theta) {
       .toRotationMatrix();
 }
 
-class KineposeImvip22Model : public kinefit::test::MujocoFixture {
+class KineposeImvip22Model : public kinefit::internal::test::MujocoFixture {
  protected:
   void SetUp() override {
     MujocoFixture::SetUp();
-    chain_ = readChain(kinefit::test::repoPath("mjcf/kinepose_imvip22_chain.csv"));
+    chain_ = readChain(kinefit::internal::test::repoPath("mjcf/kinepose_imvip22_chain.csv"));
     ASSERT_EQ(chain_.size(), 19u);
-    const std::string xml = kinefit::test::repoPath("mjcf/kinepose_imvip22.xml");
+    const std::string xml = kinefit::internal::test::repoPath("mjcf/kinepose_imvip22.xml");
     char error[1000] = "";
     model_ = mj_loadXML(xml.c_str(), nullptr, error, sizeof error);
     ASSERT_NE(model_, nullptr) << "loading " << xml << ": " << error;

@@ -13,7 +13,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
@@ -581,4 +581,4 @@ TEST_F(ShippedLayoutOnModelTest, AMappingNamingASiteTheModelLacksIsAnErrorListin
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -5,7 +5,7 @@
 #include "model/link_kinematics.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 
@@ -76,4 +76,4 @@ TEST_F(LinkKinematicsTest, MocapBodiesAreLeftToMujoco) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -9,7 +9,7 @@
 #include "model/mjcf_scaling.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 using BodyScale = std::map<std::string, double>;
@@ -190,25 +190,5 @@ TEST_F(MjcfScalingTest, ZeroNegativeOrUnknownScalesAreClearErrors) {
   }
 }
 
-TEST(ParseScaleSpec, ReadsEveryFormAndRejectsBadFactors) {
-  EXPECT_EQ(parseScaleSpec("none").mode, ScaleSpec::Mode::None);
-  EXPECT_EQ(parseScaleSpec("AUTO").mode, ScaleSpec::Mode::Auto);
-  const ScaleSpec uniform = parseScaleSpec("1.05");
-  EXPECT_EQ(uniform.mode, ScaleSpec::Mode::Uniform);
-  EXPECT_EQ(uniform.factor, 1.05);
-  const ScaleSpec per_body = parseScaleSpec("thigh_r=1.1, upperarm_r = 0.9");
-  EXPECT_EQ(per_body.mode, ScaleSpec::Mode::PerBody);
-  EXPECT_EQ(per_body.bodies, (BodyScale{{"thigh_r", 1.1}, {"upperarm_r", 0.9}}));
-  for (const char* bad : {"0", "-1", "-0.5", "abc", "1.1x", "", "thigh_r=0", "thigh_r=-2", "=1.1", "thigh_r",
-                          "thigh_r=1,thigh_r=2", "thigh_r=nan"}) {
-    EXPECT_THROW(parseScaleSpec(bad), Error) << "'" << bad << "'";
-  }
-  try {
-    parseScaleSpec("0");
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -12,7 +12,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
@@ -261,4 +261,4 @@ TEST_F(ModelTest, AModelNoMappingFitsIsAnErrorListingTheMappings) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -7,7 +7,7 @@
 #include "model/motion_axes.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 
@@ -54,4 +54,4 @@ TEST_F(MotionAxesTest, AxesGiveMujocosSiteJacobiansForEveryJointType) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

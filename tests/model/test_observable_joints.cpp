@@ -5,7 +5,7 @@
 #include "model/observable_joints.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::set<std::string> observableNames(const Model& model) {
@@ -36,4 +36,4 @@ TEST_F(ObservableJointsTest, JointsBeyondTheLastKeypointOfAChainAreNotSeen) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

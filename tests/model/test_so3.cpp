@@ -8,7 +8,7 @@
 #include "model/so3.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 using Eigen::Matrix3d;
@@ -183,4 +183,4 @@ TEST(So3Test, WxyzConversionsKeepMujocosOrder) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -17,7 +17,7 @@
 #include "test_support.hpp"
 #include "model/virtual_keypoints.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -171,4 +171,4 @@ INSTANTIATE_TEST_SUITE_P(Layouts, VirtualKeypointsFitTest,
                                             ::testing::Values("coco17", "body25")));
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -18,7 +18,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class ContactFitTest : public test::MujocoFixture {
@@ -248,4 +248,4 @@ TEST_F(ContactFitTest, MismatchedFramesAreRefused) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -12,7 +12,7 @@
 #include "model/model.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kFloorTolerance = 0.005;  // m, the brief's acceptance for a recovered floor
@@ -55,17 +55,6 @@ class GroundTest : public test::MujocoFixture {
 
   std::shared_ptr<const Model> model_;
 };
-
-TEST_F(GroundTest, ParsesAutoNoneAndHeights) {
-  EXPECT_EQ(parseGround("auto").mode, GroundSpec::Mode::Auto);
-  EXPECT_EQ(parseGround("none").mode, GroundSpec::Mode::None);
-  const GroundSpec low = parseGround("-0.02");
-  EXPECT_EQ(low.mode, GroundSpec::Mode::Height);
-  EXPECT_EQ(low.height, -0.02);
-  EXPECT_NE(errorOf([] { parseGround("floor"); }).find("auto, none or a height"), std::string::npos);
-  EXPECT_NE(errorOf([] { parseGround(""); }), "");
-  EXPECT_NE(errorOf([] { parseGround("0.1m"); }), "");
-}
 
 TEST_F(GroundTest, FindsTheScenesFloorAndNoneInTheBareHumanoid) {
   FloorPlane plane;
@@ -232,4 +221,4 @@ TEST_F(GroundTest, NonPositiveScaleIsAnError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

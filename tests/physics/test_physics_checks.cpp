@@ -14,7 +14,7 @@
 #include "physics/physics_checks.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kDepthTolerance = 0.5e-3;  // m, issue 5's acceptance for the lowering test
@@ -332,4 +332,4 @@ TEST_F(PhysicsChecksTest, TenThousandFramesRunWellWithinSeconds) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -7,7 +7,7 @@
 #include "solve/block_pentadiagonal.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 struct Built {
@@ -101,4 +101,4 @@ TEST(BlockPentadiagonalTest, ReportsAPreconditionerThatIsNotPositiveDefinite) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

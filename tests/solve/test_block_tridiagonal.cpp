@@ -7,7 +7,7 @@
 #include "solve/block_tridiagonal.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // Solves a random system of frames blocks of size n both ways; every zero_every-th coupling
@@ -100,4 +100,4 @@ TEST(BlockTridiagonalTest, ReportsABlockThatIsNotPositiveDefinite) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

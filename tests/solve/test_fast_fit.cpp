@@ -15,9 +15,10 @@
 #include "eval/score.hpp"
 #include "solve/sequence_fit.hpp"
 #include "eval/synthetic.hpp"
+#include "options/algorithm_options.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class FastFitTest : public test::MujocoFixture {
@@ -31,8 +32,7 @@ class FastFitTest : public test::MujocoFixture {
   }
   SequenceFit fitWith(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm,
                       const std::function<void(SequenceFitOptions*)>& adjust) {
-    SequenceFitOptions options;
-    parseAlgorithm(algorithm, &options);
+    SequenceFitOptions options = algorithmOptions(algorithm);
     options.quiet = true;
     adjust(&options);
     std::ostringstream log;
@@ -288,4 +288,4 @@ TEST_F(FastFitTest, SequenceModeSmoothsTwoCentimetresOfNoise) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -6,7 +6,7 @@
 #include "model/so3.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class FitVariablesTest : public test::MujocoFixture {
@@ -101,4 +101,4 @@ TEST_F(FitVariablesTest, ChainRuleMatchesFiniteDifferencesOfAFunctionOfQpos) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class FrameFitTest : public test::MujocoFixture {
@@ -112,4 +112,4 @@ TEST_F(FrameFitTest, EmptyFrameKeepsTheStartPose) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

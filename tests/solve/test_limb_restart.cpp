@@ -8,9 +8,10 @@
 #include "eval/protocol.hpp"
 #include "eval/score.hpp"
 #include "solve/sequence_fit.hpp"
+#include "options/algorithm_options.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class LimbRestartTest : public test::MujocoFixture {
@@ -19,8 +20,7 @@ class LimbRestartTest : public test::MujocoFixture {
     return test::loadH36m17Model(mjcf);
   }
   SequenceFit fit(const Model& model, const KeypointSequence& keypoints, const std::string& algorithm, bool restarts) {
-    SequenceFitOptions options;
-    parseAlgorithm(algorithm, &options);
+    SequenceFitOptions options = algorithmOptions(algorithm);
     options.quiet = true;
     options.restart_stuck_limbs = restarts;
     std::ostringstream log;
@@ -121,4 +121,4 @@ TEST_F(LimbRestartTest, AFrameThatFitsIsLeftAlone) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

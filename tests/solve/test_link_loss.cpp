@@ -7,7 +7,7 @@
 #include "test_support.hpp"
 #include "model/workspace.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kGradientTolerance = 1e-6;  // relative to the gradient's norm
@@ -170,4 +170,4 @@ TEST_F(LinkLossTest, SmoothedGradientMatchesFiniteDifferencesNearTheSolution) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -11,7 +11,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class LinkResidualsTest : public test::MujocoFixture {
@@ -191,4 +191,4 @@ TEST_F(LinkResidualsTest, SplitKinematicsGiveTheSameJacobiansAsTheWholeUpdate) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -10,7 +10,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class MotionStatisticsTest : public test::MujocoFixture {
@@ -145,4 +145,4 @@ TEST_F(MotionStatisticsTest, NoiseRaisesTheTemporalWeightAndSpeedLowersIt) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

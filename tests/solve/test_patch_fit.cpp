@@ -10,7 +10,7 @@
 #include "solve/temporal_term.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 class PatchFitTest : public test::MujocoFixture {
@@ -138,4 +138,4 @@ TEST_F(PatchFitTest, BlockSweepsReachTheObjectiveOfTheJointSolveAlone) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

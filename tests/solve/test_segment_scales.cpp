@@ -12,7 +12,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kSegmentTolerance = 0.01;  // the acceptance: every segment within 1%
@@ -167,4 +167,4 @@ TEST_F(SegmentScalesTest, KeypointsInTheWrongUnitsAreAClearError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

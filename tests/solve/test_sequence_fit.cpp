@@ -13,7 +13,7 @@
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 std::shared_ptr<const Model> load(const std::string& mjcf) {
@@ -153,4 +153,4 @@ TEST_F(SequenceFitTest, KeypointCountOtherThanTheLayoutsIsAnError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

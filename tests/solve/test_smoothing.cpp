@@ -8,7 +8,7 @@
 #include "model/so3.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 constexpr double kPolynomialTolerance = 1e-9;
@@ -183,4 +183,4 @@ TEST_F(SmoothTrajectoryTest, WrongWidthOrTooShortASequenceIsAClearError) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,9 +8,10 @@
 #include "solve/sequence_fit.hpp"
 #include "solve/spike_filter.hpp"
 #include "eval/synthetic.hpp"
+#include "options/algorithm_options.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // Two keypoints 1.7 m apart (the body's size), the second moving along smooth, fast curves.
@@ -131,8 +132,7 @@ TEST_F(SpikeFitTest, TheDefaultFitDoesNotReachForAGlitchedWrist) {
   glitched.point(60, wrist) += Eigen::Vector3d(0.3, 0, 0);
 
   auto fit = [&](const KeypointSequence& keypoints, bool drop) {
-    SequenceFitOptions options;
-    parseAlgorithm("sequence", &options);
+    SequenceFitOptions options = algorithmOptions("sequence");
     options.quiet = true;
     options.drop_spikes = drop;
     std::ostringstream log;
@@ -155,4 +155,4 @@ TEST_F(SpikeFitTest, TheDefaultFitDoesNotReachForAGlitchedWrist) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -4,7 +4,7 @@
 #include "solve/temporal_term.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 TEST(TemporalTermTest, ConstantParametersCostNothing) {
@@ -59,4 +59,4 @@ TEST(TemporalTermTest, GradientMatchesFiniteDifferences) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

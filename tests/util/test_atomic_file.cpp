@@ -9,7 +9,7 @@
 #include "kinefit/error.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -70,4 +70,4 @@ TEST(AtomicFileTest, AFailedRenameLeavesNoTemporaryFileAndKeepsTheTarget) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

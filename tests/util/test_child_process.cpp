@@ -10,7 +10,7 @@
 
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 TEST(ChildProcess, CapturesStdoutAndExitStatus) {
@@ -66,4 +66,4 @@ TEST(ChildProcess, ChildrenAtOnceThatCannotStartEachReport127) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -14,7 +14,7 @@
 #include "util/npy.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 namespace fs = std::filesystem;
@@ -339,4 +339,4 @@ TEST(Npy, ReadsTheRealMotionBertFile) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

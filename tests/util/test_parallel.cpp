@@ -7,9 +7,10 @@
 #include <thread>
 
 #include "util/parallel.hpp"
+#include "kinefit/fit.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 TEST(Parallel, RunsEveryIndexOnceOnSeveralThreads) {
@@ -57,4 +58,4 @@ TEST(Parallel, ThreadCountChecks) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -8,7 +8,7 @@
 #include "util/paths.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -73,4 +73,4 @@ TEST(PathsTest, AnUnknownPathIsReturnedUnchanged) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

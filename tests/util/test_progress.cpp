@@ -10,7 +10,7 @@
 #include "util/progress.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 
 // Points stderr at a pseudo-terminal while alive, so that isatty(STDERR_FILENO) is true.
@@ -117,4 +117,4 @@ TEST(ProgressTest, OutputToAStringStreamIsPlainLinesEvenWhenStderrIsATerminal) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,6 +1,6 @@
 // `kinefit fit` with several keypoint files: each file is an independent fit (runFit) into
 // OUT/<file stem>/, and the fits run on several threads. Each fit loads its own Model and makes
-// its own Workspace, so the results are bit-identical for any thread count. The largest files
+// its own workspaces, so the results are bit-identical for any thread count. The largest files
 // (by bytes, a proxy for frames) start first.
 #pragma once
 
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/commands.hpp"
+#include "fit_command.hpp"
 
-namespace kinefit {
+namespace kinefit::cli {
 
 // Indices of sizes, largest first (ties in input order). The batch starts its fits in that
 // order: a long file started last would leave the other threads idle while it runs alone.
@@ -28,4 +28,4 @@ std::vector<int> largestFirst(const std::vector<std::uintmax_t>& sizes);
 int runFitBatch(const FitCommand& command, const std::vector<std::string>& inputs, int threads, std::ostream& out,
                 std::ostream& err);
 
-}  // namespace kinefit
+}  // namespace kinefit::cli

@@ -11,7 +11,7 @@
 #include "util/npy.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
 namespace fs = std::filesystem;
 
@@ -394,4 +394,4 @@ TEST(CommandsTest, ExportsAndAKeyframeThatInitRoundTrips) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

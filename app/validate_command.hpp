@@ -1,13 +1,13 @@
-// `kinefit validate`: the physical checks of physics_checks.hpp on any qpos trajectory of a model
+// `kinefit validate`: the physical checks of kinefit::validate on any qpos trajectory of a model
 // (qpos.csv or qpos.npy, from kinefit or another tool), as a table on stdout and validation.json.
 #pragma once
 
 #include <ostream>
 #include <string>
 
-#include "physics/physics_checks.hpp"
+#include "kinefit/validate.hpp"
 
-namespace kinefit {
+namespace kinefit::cli {
 
 struct ValidateCommand {
   std::string model = "mjcf/scene.xml";
@@ -33,4 +33,4 @@ struct ValidateCommand {
 // count or names do not fit the model, keypoints of another length).
 int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream& err);
 
-}  // namespace kinefit
+}  // namespace kinefit::cli

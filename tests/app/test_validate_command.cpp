@@ -9,17 +9,19 @@
 #include <vector>
 
 #include "kinefit/error.hpp"
-#include "pipeline/fit_output.hpp"
-#include "io/keypoint_write.hpp"
+#include "io/qpos_file.hpp"
+#include "kinefit/keypoints.hpp"
 #include "model/layout.hpp"
 #include "model/model.hpp"
 #include "util/npy.hpp"
 #include "physics/physics_checks.hpp"
 #include "test_support.hpp"
-#include "pipeline/validate.hpp"
+#include "validate_command.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
+using cli::runValidate;
+using cli::ValidateCommand;
 
 nlohmann::json readJson(const std::string& path) {
   std::ifstream file(path);
@@ -240,4 +242,4 @@ TEST_F(ValidateTest, NonNumericCellNamesItsLine) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

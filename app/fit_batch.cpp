@@ -1,15 +1,18 @@
-#include "pipeline/fit_batch.hpp"
+#include "fit_batch.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
 
-#include "kinefit/error.hpp"
-#include "util/parallel.hpp"
+#include <atomic>
+#include <thread>
 
-namespace kinefit {
+#include "kinefit/error.hpp"
+
+namespace kinefit::cli {
 namespace fs = std::filesystem;
 
 std::vector<int> largestFirst(const std::vector<std::uintmax_t>& sizes) {
@@ -19,9 +22,26 @@ std::vector<int> largestFirst(const std::vector<std::uintmax_t>& sizes) {
   return order;
 }
 
+namespace {
+
+// Runs job(k) for k = 0, 1, ... on min(threads, count) threads, handing out k in increasing
+// order as threads become free. Jobs must not throw.
+void runJobs(int count, int threads, const std::function<void(int)>& job) {
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next++; k < count; k = next++) job(k);
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < std::min(threads, count); ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& helper : helpers) helper.join();
+}
+
+}  // namespace
+
 int runFitBatch(const FitCommand& command, const std::vector<std::string>& inputs, int threads, std::ostream& out,
                 std::ostream& err) {
-  validateThreadCount("fit", threads);
+  if (threads < 1) throw Error("fit: --threads must be at least 1, got " + std::to_string(threads));
   if (inputs.empty()) throw Error("fit: no keypoint file given");
   if (inputs.size() == 1) {
     FitCommand single = command;
@@ -68,7 +88,7 @@ int runFitBatch(const FitCommand& command, const std::vector<std::string>& input
     if (!ec) sizes[i] = size;
   }
   const std::vector<int> order = largestFirst(sizes);
-  parallelFor(count, threads, [&](int k) {
+  runJobs(count, threads, [&](int k) {
     const int i = order[k];
     Job& job = jobs[i];
     FitCommand one = command;
@@ -102,4 +122,4 @@ int runFitBatch(const FitCommand& command, const std::vector<std::string>& input
   return status;
 }
 
-}  // namespace kinefit
+}  // namespace kinefit::cli

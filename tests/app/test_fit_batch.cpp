@@ -4,14 +4,17 @@
 #include <fstream>
 #include <sstream>
 
-#include "pipeline/fit_batch.hpp"
-#include "io/keypoint_write.hpp"
+#include "fit_batch.hpp"
+#include "kinefit/keypoints.hpp"
 #include "model/layout.hpp"
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
-namespace kinefit {
+namespace kinefit::internal {
 namespace {
+using cli::FitCommand;
+using cli::largestFirst;
+using cli::runFitBatch;
 namespace fs = std::filesystem;
 
 std::string readBytes(const std::string& path) {
@@ -126,4 +129,4 @@ TEST_F(FitBatchTest, CommandLineThreadsZeroIsOneErrorLineAndExitTwo) {
 }
 
 }  // namespace
-}  // namespace kinefit
+}  // namespace kinefit::internal

@@ -1,13 +1,12 @@
-// The kinefit subcommands as library functions: the executable only parses arguments into these
-// structs and calls them. Each returns the process exit status and throws kinefit::Error for bad
-// input (the caller prints it as one line and exits non-zero).
+// `kinefit fit` with one input: the flags as typed, turned into the library's options and run.
+// Throws kinefit::Error for bad input (main prints it as one line and exits non-zero).
 #pragma once
 
 #include <cstdint>
 #include <ostream>
 #include <string>
 
-namespace kinefit {
+namespace kinefit::cli {
 
 struct FitCommand {
   std::string keypoints;                  // input file
@@ -41,25 +40,9 @@ struct FitCommand {
   bool quiet = false;
 };
 
-struct InspectCommand {
-  std::string model = "mjcf/humanoid.xml";
-  std::string layout;  // optional
-};
-
-struct SynthCommand {
-  std::string out;                        // output folder
-  std::string model = "mjcf/humanoid.xml";
-  std::string layout = "h36m17";
-  std::string format = "csv";             // keypoint file format: csv | npy | txt
-  int frames = 60;
-  double fps = 30;
-  uint64_t seed = 1;
-  double max_step_deg = 1.8;              // largest per-frame joint change [deg]
-  bool quiet = false;
-};
-
+// Turns the flags into the library's options (kinefit/option_text.hpp), reads the keypoints, fits,
+// prints the messages, the summary line and the check table, and writes the outputs. Returns 0
+// when the fit succeeded, whether or not the checks pass.
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err);
-int runInspect(const InspectCommand& command, std::ostream& out);
-int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err);
 
-}  // namespace kinefit
+}  // namespace kinefit::cli

@@ -1,0 +1,93 @@
+// The evaluation commands: synthetic motion with a hidden truth (`kinefit synth`), scoring a
+// fitted trajectory against a truth (`kinefit score`) and the benchmarks (`kinefit bench`).
+// Each takes its command's options, prints its report (Markdown for score and bench) to out and
+// progress to err, returns the exit status and throws kinefit::Error for bad input.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "kinefit/fit.hpp"
+
+namespace kinefit {
+
+struct SynthCommand {
+  std::string out;                        // output folder
+  std::string model = "mjcf/humanoid.xml";
+  std::string layout = "h36m17";
+  std::string format = "csv";             // keypoint file format: csv | npy | txt
+  int frames = 60;
+  double fps = 30;
+  uint64_t seed = 1;
+  double max_step_deg = 1.8;              // largest per-frame joint change [deg]
+  bool quiet = false;
+};
+
+struct ProtocolSynthCommand {
+  std::string out;                                 // output folder
+  std::string model = "mjcf/kinepose_imvip22.xml";
+  std::string layout = "h36m17";
+  std::string format = "csv";                      // keypoint file format: csv | npy | txt
+  uint64_t seed = 1;
+  bool quiet = false;
+};
+
+struct ScoreCommand {
+  std::string model = "mjcf/kinepose_imvip22.xml";
+  std::string layout = "h36m17";
+  std::string qpos;             // the fitted trajectory: qpos.csv or .npy (frames x nq)
+  std::string truth;            // ground truth qpos of the same model (.csv or .npy), or
+  std::string truth_rotations;  // ground truth rotations .npy (frames x (nbody-1) x 3 x 3)
+  std::string keypoints;        // optional: keypoint file, adds PA-MPJPE of the mapped sites
+  std::string joints = "rotating";  // rotating | all | comma list of body names
+  std::string frames;           // "A:B" (0-based, B exclusive) or empty for every frame
+  std::string json_out;         // optional: write the score as JSON here
+};
+
+struct BenchCommand {
+  // protocol (the paper's tables), speed (frames/s, threads, memory), robustness (noise, gaps,
+  // bone lengths, outliers), all, or a comma list of them.
+  std::string suite = "protocol";
+  std::string protocol = "kinepose";                          // the only protocol so far
+  std::string model = "mjcf/kinepose_imvip22.xml";
+  std::string layout = "h36m17";
+  // parseAlgorithm names; the protocol suite runs the paper's algorithms beside kinefit's modes.
+  std::vector<std::string> algorithms = {"1a", "1b", "2_3", "2_5", "frame", "sequence"};
+  uint64_t seed = 1;                                          // ProtocolOptions::seed
+  int sequences_per_speed = 4;                                // bent/extbent pairs per speed (paper: 4)
+  double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)
+  std::string out;     // optional: also write the Markdown to this file (atomically)
+  bool quiet = false;  // no progress on stderr
+  // False: each suite fits its own default algorithms (speed: frame, sequence, 1b, 2_5;
+  // robustness: 1b, frame, sequence); true: every suite fits `algorithms`.
+  bool algorithms_given = false;
+  int threads = defaultThreadCount();  // speed: the batch's threads; robustness: fits at once
+  int repeats = 3;                     // speed: runs per case (medians are reported)
+  int long_frames = 100000;            // speed: sequence-mode frames of the long run (short: / 10)
+  int validate_frames = 10000;         // speed: trajectory length for `kinefit validate`
+  double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
+};
+
+// A smooth random motion of the joints the layout sees, written as OUT/keypoints.<format> (z up,
+// metres) and its truth OUT/truth_qpos.npy.
+int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err);
+
+// The paper's synthetic protocol (24 sequences and 6 boundary cases) written into command.out.
+int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std::ostream& err);
+
+// MPJAS (and with keypoints PA-MPJPE) of command.qpos against the truth, as a Markdown table;
+// JSON too with json_out. Exactly one of truth and truth_rotations must be given.
+int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err);
+
+// Runs the command's suites (protocol, speed, robustness) and prints their Markdown, writing it
+// to command.out too when given. The speed suite re-executes this process's executable (kinefit
+// itself) with `bench --speed-case` for every case it measures.
+int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err);
+
+// The child side of the speed suite: one case ("key=value;..." as the suite formats it) measured
+// in this process, one line of results on out.
+int runBenchSpeedCase(const std::string& speed_case, std::ostream& out);
+
+}  // namespace kinefit
