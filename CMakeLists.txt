@@ -9,16 +9,7 @@ endif()
 include(GNUInstallDirs)
 
 find_package(mujoco REQUIRED)
-# Debian's mujoco 2.2.2 config lists /usr/include/libqhull_r/, which only exists with
-# libqhull-dev; CMake refuses non-existent interface include directories, so drop them.
-get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-set(_mj_inc_existing "")
-foreach(_dir IN LISTS _mj_inc)
-  if(EXISTS "${_dir}")
-    list(APPEND _mj_inc_existing "${_dir}")
-  endif()
-endforeach()
-set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_existing}")
+include(cmake/MujocoIncludeFix.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
@@ -30,16 +21,23 @@ find_package(Threads REQUIRED)
 # Where the installed executable looks for the shipped models when none are next to it.
 set(KINEFIT_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/kinefit")
 
+# The library: the public headers in include/kinefit/, everything else in src/ by layer.
+# Position-independent so that the Python module (a shared object) can link it.
 file(GLOB_RECURSE KINEFIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(kinefit_lib STATIC ${KINEFIT_SOURCES})
-target_include_directories(kinefit_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(kinefit_lib PUBLIC
+set_target_properties(kinefit_lib PROPERTIES OUTPUT_NAME kinefit EXPORT_NAME kinefit POSITION_INDEPENDENT_CODE ON)
+target_include_directories(kinefit_lib
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(kinefit_lib PRIVATE
   KINEFIT_VERSION="${PROJECT_VERSION}"
   KINEFIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   KINEFIT_DATA_DIR="${KINEFIT_DATA_DIR}")
 target_compile_options(kinefit_lib PRIVATE -Wall -Wextra)
-target_link_libraries(kinefit_lib PUBLIC mujoco::mujoco Eigen3::Eigen NLopt::nlopt
-  tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(kinefit_lib PUBLIC mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE NLopt::nlopt tinyxml2::tinyxml2)
+target_compile_features(kinefit_lib PUBLIC cxx_std_17)
+add_library(kinefit::kinefit ALIAS kinefit_lib)
 
 # The CLI: its commands in a library of their own (tests call them), main.cpp parses the flags.
 file(GLOB KINEFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
@@ -53,8 +51,20 @@ add_executable(kinefit app/main.cpp)
 target_link_libraries(kinefit PRIVATE kinefit_cli CLI11::CLI11)
 set_target_properties(kinefit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# cmake --install: the executable, the shipped models, and the library with its headers and
+# a package config, so that another project's find_package(kinefit) gives kinefit::kinefit.
+include(CMakePackageConfigHelpers)
+set(KINEFIT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/kinefit)
 install(TARGETS kinefit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY mjcf models DESTINATION ${CMAKE_INSTALL_DATADIR}/kinefit)
+install(TARGETS kinefit_lib EXPORT kinefitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/kinefit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT kinefitTargets NAMESPACE kinefit:: DESTINATION ${KINEFIT_CMAKE_DIR})
+configure_package_config_file(cmake/kinefitConfig.cmake.in ${CMAKE_BINARY_DIR}/kinefitConfig.cmake
+  INSTALL_DESTINATION ${KINEFIT_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/kinefitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/kinefitConfig.cmake ${CMAKE_BINARY_DIR}/kinefitConfigVersion.cmake
+  cmake/MujocoIncludeFix.cmake DESTINATION ${KINEFIT_CMAKE_DIR})
 
 option(KINEFIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 if(KINEFIT_BUILD_TESTS)

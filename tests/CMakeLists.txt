@@ -3,9 +3,11 @@ include(GoogleTest)
 
 # One test executable per source module; each links the library and the shared fixture.
 add_library(kinefit_test_support STATIC test_support.cpp)
-target_include_directories(kinefit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests reach the internal headers too (src/), and know where the sources are.
+target_include_directories(kinefit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(kinefit_test_support PUBLIC kinefit_cli GTest::gtest)
 target_compile_definitions(kinefit_test_support PUBLIC
+  KINEFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KINEFIT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   KINEFIT_CLI="$<TARGET_FILE:kinefit>")
 
@@ -76,3 +78,7 @@ kinefit_test(util/test_npy)
 kinefit_test(util/test_parallel)
 kinefit_test(util/test_paths)
 kinefit_test(util/test_progress)
+
+# An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
+add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR})

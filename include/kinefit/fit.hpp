@@ -8,6 +8,7 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinefit/keypoints.hpp"
@@ -110,6 +111,8 @@ struct GroundPlacement {
 };
 
 struct FitResult {
+  explicit FitResult(Model fitted) : model(std::move(fitted)) {}
+
   Model model;               // the model fitted: the one given, or its scaled copy
   std::string scaled_mjcf;   // the scaled copy's MJCF text (model_scaled.xml); empty without scaling
   QposTrajectory qpos;       // frames x nq, after smoothing, the floor and the contact stage

@@ -141,7 +141,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   std::ostream& log = progress ? *progress : silent;
   const bool quiet = progress == nullptr;
 
-  FitResult result{given};
+  FitResult result(given);
   nlohmann::json scale_report;
   std::shared_ptr<const internal::Model> model = given.shared();
   if (auto scaled = scaledModel(*model, keypoints, options.scale, &result, &scale_report)) model = scaled;

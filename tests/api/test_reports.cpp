@@ -3,6 +3,7 @@
 
 #include "kinefit/error.hpp"
 #include "api/reports.hpp"
+#include "kinefit/kinefit.hpp"
 #include "model/layout.hpp"
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
@@ -33,7 +34,7 @@ TEST_F(FitReportTest, TheReportHasEveryFrameTheOptionsAndTheTotals) {
   const nlohmann::json json = fitReport(*model, motion.keypoints, fit, {{"given", "value"}});
   EXPECT_EQ(json["frames"].size(), 6u);
   EXPECT_EQ(json["options"]["given"], "value");
-  EXPECT_EQ(json["kinefit_version"], KINEFIT_VERSION);
+  EXPECT_EQ(json["kinefit_version"], kinefit::version());
   EXPECT_EQ(json["fps"], 50);
   EXPECT_EQ(json["totals"]["fitted_frames"], 6);
   EXPECT_LT(json["totals"]["mean_link_angle_deg"].get<double>(), 0.2);
