@@ -66,8 +66,30 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/kinefitConfigVersion.cmake 
 install(FILES ${CMAKE_BINARY_DIR}/kinefitConfig.cmake ${CMAKE_BINARY_DIR}/kinefitConfigVersion.cmake
   cmake/MujocoIncludeFix.cmake DESTINATION ${KINEFIT_CMAKE_DIR})
 
-option(KINEFIT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(KINEFIT_BUILD_TESTS "Build the test suite (GoogleTest, pytest, the install test)" ON)
 if(KINEFIT_BUILD_TESTS)
   enable_testing()
+endif()
+
+# The Python module (import kinefit), built when Python's headers and pybind11 are there
+# (tools/setup.sh installs python3-dev and pybind11-dev); into build/python/kinefit/.
+option(KINEFIT_BUILD_PYTHON "Build the Python module when Python and pybind11 are found" ON)
+if(KINEFIT_BUILD_PYTHON)
+  # Debian's interpreter, whose numpy, pytest and pybind11 the packages provide, before any
+  # other python3 on the PATH (a pyenv one, say).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "kinefit: no Python headers or pybind11; the Python module is not built")
+  endif()
+endif()
+
+if(KINEFIT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -47,6 +47,8 @@ class Model {
   std::vector<JointInfo> joints() const;  // every joint, in qpos order
   // The layout's keypoints as a file holds them (input order; not its virtual keypoints).
   std::vector<std::string> keypointNames() const;
+  // The keypoints the layout computes from those (<virtual>), which a prepared sequence adds after them.
+  std::vector<std::string> virtualKeypointNames() const;
   const mjModel* mujoco() const;          // MuJoCo's model, owned by this one
 
   // For the library's own implementation.

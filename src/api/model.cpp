@@ -31,6 +31,10 @@ const std::string& Model::layoutName() const { return impl_->layout.name; }
 int Model::nq() const { return impl_->mj->nq; }
 std::vector<std::string> Model::qposNames() const { return impl_->qposNames(); }
 std::vector<std::string> Model::keypointNames() const { return impl_->layout.inputNames(); }
+std::vector<std::string> Model::virtualKeypointNames() const {
+  const std::vector<std::string>& all = impl_->layout.keypoints;
+  return std::vector<std::string>(all.begin() + impl_->layout.input_keypoints, all.end());
+}
 const mjModel* Model::mujoco() const { return impl_->mj.get(); }
 
 std::vector<JointInfo> Model::joints() const {
