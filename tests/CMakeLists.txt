@@ -82,3 +82,6 @@ kinefit_test(util/test_progress)
 # An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
 add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR})
+
+# The layers of src/ (README "Architecture"): no include reaches a higher layer.
+add_test(NAME Architecture.NoIncludeReachesAHigherLayer COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_layers.sh)

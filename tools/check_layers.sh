@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Checks that every file in src/ includes only its own layer, the layers below it and the
-# public headers (include/kinefit/), and that the public headers include no internal header.
-# Prints one line per violation and exits 1 if there is any.
+# public headers (include/kinefit/), that the public headers include no internal header, and
+# that the CLI (app/) and the Python module (python/src/) use only the public headers.
+# Prints one line per violation and exits 1 if there is any. The test suite runs it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -50,4 +51,12 @@ while IFS=: read -r file _ include; do
     *) echo "$file includes $target: public headers include only other public headers"; status=1 ;;
   esac
 done < <(grep -Hn '#include "' include/kinefit/*.hpp || true)
+while IFS=: read -r file _ include; do
+  target=$(sed -E 's/.*#include "([^"]+)".*/\1/' <<<"$include")
+  case "$target" in
+    kinefit/*) ;;
+    */*) echo "$file includes $target: the CLI and the Python module use only the public headers"; status=1 ;;
+    *) [ -e "$(dirname "$file")/$target" ] || { echo "$file includes $target, which is not beside it"; status=1; } ;;
+  esac
+done < <(grep -Hn '#include "' app/*.[ch]pp python/src/*.cpp || true)
 exit $status
