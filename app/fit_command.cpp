@@ -37,6 +37,21 @@ void printSpikes(const FitResult& result, std::ostream& err) {
 
 }  // namespace
 
+std::string layoutFor(const std::string& keypoints, const std::string& model, const std::string& layout,
+                      KeypointFormat format, bool quiet, std::ostream& err) {
+  if (layout != "auto") return layout;
+  const LayoutChoice choice = chooseLayout(keypoints, model, format);
+  if (!quiet) err << "layout auto: " << choice.reason << "\n";
+  return choice.layout;
+}
+
+void printDerived(const KeypointSequence& keypoints, std::ostream& err) {
+  for (const std::string& derived : keypoints.derived) {
+    const std::string name = derived.substr(0, derived.find(' '));
+    err << "keypoints: " << keypoints.source << " has no " << name << "; derived it as " << derived << "\n";
+  }
+}
+
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   // Every option is checked before any work, so that a typo costs no fitting time.
   if (command.out.empty()) throw Error("fit: --out DIR is required");
@@ -60,10 +75,13 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   input_options.fps = command.fps;
   input_options.min_confidence = command.min_confidence;
   input_options.frames = parseFrameRange(command.frames);
-  const Model model = Model::load(command.model, command.layout);
+  const std::string layout = layoutFor(command.keypoints, command.model, command.layout, input_options.format,
+                                       command.quiet, err);
+  const Model model = Model::load(command.model, layout);
 
   const KeypointInput input = readKeypoints(model, command.keypoints, input_options);
   const KeypointSequence& keypoints = input.keypoints;
+  if (!command.quiet) printDerived(keypoints, err);
   if (command.smooth_window > keypoints.frames) {
     throw Error("fit: --smooth-window " + std::to_string(command.smooth_window) + " is longer than the " +
                 std::to_string(keypoints.frames) + " frames fitted of " + command.keypoints);
@@ -84,7 +102,8 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.keep_spikes = command.keep_spikes;
   // fit.json records the flags as they were typed.
   options.record = {{"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},
-                    {"layout", command.layout},       {"format", command.format}, {"up", command.up},
+                    {"layout", command.layout},       {"layout_used", layout},
+                    {"format", command.format},       {"up", command.up},
                     {"units", command.units},         {"units_used", input.units},
                     {"min_confidence", command.min_confidence}, {"frames", command.frames},
                     {"init", command.init},           {"scale", command.scale},   {"exports", command.exports},

@@ -6,6 +6,8 @@
 #include <ostream>
 #include <string>
 
+#include "kinefit/keypoints.hpp"
+
 namespace kinefit::cli {
 
 struct FitCommand {
@@ -44,5 +46,13 @@ struct FitCommand {
 // prints the messages, the summary line and the check table, and writes the outputs. Returns 0
 // when the fit succeeded, whether or not the checks pass.
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err);
+
+// The layout to load: layout itself, or for "auto" the one chooseLayout picks for the file
+// (saying which on err unless quiet).
+std::string layoutFor(const std::string& keypoints, const std::string& model, const std::string& layout,
+                      KeypointFormat format, bool quiet, std::ostream& err);
+
+// One line per keypoint the file lacks and the layout derived ("keypoints: F has no pelvis; ...").
+void printDerived(const KeypointSequence& keypoints, std::ostream& err);
 
 }  // namespace kinefit::cli

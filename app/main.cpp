@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
                       "depend on it)")->capture_default_str();
   fit_app->add_option("--out", fit.out, "Output folder")->required();
   fit_app->add_option("--model", fit.model, "MJCF model")->capture_default_str();
-  fit_app->add_option("--layout", fit.layout, "Keypoint layout name (models/NAME.xml) or XML path")->capture_default_str();
+  fit_app->add_option("--layout", fit.layout,
+                      "Keypoint layout name (models/NAME.xml), XML path, or auto (chosen from a TRC's or CSV's names)")
+      ->capture_default_str();
   fit_app->add_option("--format", fit.format, "Input format: auto, txt, npy, csv, trc")->capture_default_str();
   fit_app->add_option("--up", fit.up, "The input's up axis: x, y, z, -x, -y, -z (MotionBERT camera output: -y)")
       ->capture_default_str();
@@ -108,7 +110,7 @@ int main(int argc, char** argv) {
   validate_app->add_option("--model", validate.model, "MJCF model or scene")->capture_default_str();
   validate_app->add_option("--qpos", validate.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
   validate_app->add_option("--keypoints", validate.keypoints, "Keypoints to add the link-direction check");
-  validate_app->add_option("--layout", validate.layout, "Keypoint layout")->capture_default_str();
+  validate_app->add_option("--layout", validate.layout, "Keypoint layout (or auto, as for fit)")->capture_default_str();
   validate_app->add_option("--format", validate.format, "Keypoint format")->capture_default_str();
   validate_app->add_option("--up", validate.up, "The keypoints' up axis")->capture_default_str();
   validate_app->add_option("--out", validate.out, "Folder (or .json file) for validation.json");

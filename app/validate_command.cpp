@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "check_table.hpp"
+#include "fit_command.hpp"
 #include "kinefit/kinefit.hpp"
 
 namespace kinefit::cli {
@@ -33,7 +34,9 @@ int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream&
   options.ground = parseGround(command.ground);
   // A layout is needed only for keypoints; the scene includes the humanoid, so its mapping is
   // found by site names.
-  const Model model = Model::load(command.model, command.keypoints.empty() ? "" : command.layout);
+  const Model model = Model::load(command.model, command.keypoints.empty() ? ""
+                                                 : layoutFor(command.keypoints, command.model, command.layout,
+                                                             parseKeypointFormat(command.format), command.quiet, err));
   if (command.qpos.empty()) throw Error("validate: --qpos FILE is required");
   const QposFile qpos_file = readQpos(model, command.qpos);
   const QposTrajectory& qpos = qpos_file.qpos;
@@ -51,6 +54,7 @@ int runValidate(const ValidateCommand& command, std::ostream& out, std::ostream&
     input.metres_per_unit = parseUnits(command.units);
     input.fps = command.fps;
     keypoints = readKeypoints(model, command.keypoints, input);
+    if (!command.quiet) printDerived(keypoints.keypoints, err);
   }
 
   Validation validation = validate(model, qpos, command.keypoints.empty() ? nullptr : &keypoints.keypoints, options);

@@ -14,7 +14,7 @@
   <keypoint name="shoulder_l" alias="LShoulder left_shoulder"/>
   <keypoint name="elbow_l" alias="LElbow left_elbow"/>
   <keypoint name="wrist_l" alias="LWrist left_wrist"/>
-  <keypoint name="pelvis" alias="MidHip Hip mid_hip"/>
+  <keypoint name="pelvis" alias="MidHip Hip mid_hip" fallback="hip_l hip_r"/>
   <keypoint name="hip_r" alias="RHip right_hip"/>
   <keypoint name="knee_r" alias="RKnee right_knee"/>
   <keypoint name="ankle_r" alias="RAnkle right_ankle"/>

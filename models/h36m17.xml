@@ -9,7 +9,7 @@
      VideoPose3D's RFoot/LFoot for the ankles. The thorax has none: OpenPose's "Neck" lies
      between the shoulders, but Human3.6M's own "Neck/Nose" is keypoint 9. -->
 <layout name="h36m17">
-  <keypoint name="pelvis" alias="Hip MidHip"/>
+  <keypoint name="pelvis" alias="Hip MidHip" fallback="hip_l hip_r"/>
   <keypoint name="hip_r" alias="RHip"/>
   <keypoint name="knee_r" alias="RKnee"/>
   <keypoint name="ankle_r" alias="RAnkle RFoot"/>

@@ -23,6 +23,9 @@ struct KeypointSequence {
   std::string units;           // "m", "cm" or "mm" as the file declares them (TRC); empty: unknown
   int first_frame = 0;         // index in the file of frame 0 (after selectFrames)
   std::string source;  // file the sequence was read from, for messages
+  // Keypoints the file lacks that were derived from others as the layout's fallback says, each
+  // as "pelvis = mean(hip_l, hip_r)": a caller says so once.
+  std::vector<std::string> derived;
   // frames x keypoints x 3, row-major; a keypoint with any NaN coordinate is missing.
   std::vector<double> xyz;
   // frames x keypoints; 1 where a confidence column was absent. Empty means all 1.
@@ -73,6 +76,18 @@ struct KeypointInput {
   std::string units;            // "m", "cm", "mm" or the factor, for reports
   int dropped_low_confidence = 0;
 };
+
+// The shipped layout a named keypoint file calls for (`--layout auto`): of the layouts with a
+// mapping onto mjcf whose every required keypoint is a marker or column of the file (by name or
+// alias) or derived through its fallback, the one that takes the most of them. reason says which
+// and how the others fared. Throws kinefit::Error for a file that holds keypoints by position
+// (text, npy) and when no layout fits, naming what each lacks.
+struct LayoutChoice {
+  std::string layout;
+  std::string reason;
+};
+LayoutChoice chooseLayout(const std::string& path, const std::string& mjcf,
+                          KeypointFormat format = KeypointFormat::Auto);
 
 // Reads a keypoint file (.txt, .npy, .csv, .trc; README "Input formats") with the names of
 // model's layout, then prepares it as prepareKeypoints does. Throws kinefit::Error naming the

@@ -103,6 +103,16 @@ KeypointSequence sequenceFromArray(const DoubleArray& array) {
   return raw;
 }
 
+// layout, or for "auto" the shipped layout chooseLayout picks for a named keypoint file.
+std::string layoutFor(const py::object& keypoints, const std::string& model_path, const std::string& layout,
+                      KeypointFormat format) {
+  if (layout != "auto") return layout;
+  if (!py::isinstance<py::str>(keypoints) && !py::hasattr(keypoints, "__fspath__")) {
+    throw Error("layout='auto' needs a TRC or CSV file with keypoint names; an array holds them by position");
+  }
+  return chooseLayout(py::str(py::module_::import("os").attr("fspath")(keypoints)), model_path, format).layout;
+}
+
 // The reading options as the CLI takes them.
 KeypointOptions keypointOptions(const std::string& format, const std::string& up, const std::string& units,
                                 std::optional<double> fps, double min_confidence, const std::string& frames) {
@@ -179,7 +189,7 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
   options.contact_terms = parseContactTerms(contact_terms);
   const KeypointOptions read = keypointOptions(format, up, units, fps, min_confidence, frames);
   const bool read_given = format != "auto" || up != "z" || units != "auto" || fps || min_confidence != 0 || !frames.empty();
-  const Model model = Model::load(model_path, layout);
+  const Model model = Model::load(model_path, layoutFor(keypoints, model_path, layout, read.format));
   const KeypointInput input = keypointInput(model, keypoints, read, read_given);
   std::string init_text;
   if (py::isinstance<py::str>(init)) {
@@ -278,14 +288,16 @@ PYBIND11_MODULE(_kinefit, m) {
       .def_property_readonly("first_frame", [](const Keypoints& k) { return k.input.keypoints.first_frame; })
       .def_property_readonly("units", [](const Keypoints& k) { return k.input.units; }, "the input's units")
       .def_property_readonly("layout", [](const Keypoints& k) { return k.layout; })
-      .def_property_readonly("source", [](const Keypoints& k) { return k.input.keypoints.source; });
+      .def_property_readonly("source", [](const Keypoints& k) { return k.input.keypoints.source; })
+      .def_property_readonly("derived", [](const Keypoints& k) { return k.input.keypoints.derived; },
+                             "keypoints the file lacks, derived from others as the layout says");
 
   m.def(
       "read_keypoints",
       [](const py::object& keypoints, const std::string& model_path, const std::string& layout,
          const std::string& format, const std::string& up, const std::string& units, std::optional<double> fps,
          double min_confidence, const std::string& frames) {
-        const Model model = Model::load(model_path, layout);
+        const Model model = Model::load(model_path, layoutFor(keypoints, model_path, layout, parseKeypointFormat(format)));
         Keypoints result;
         result.input = keypointInput(model, keypoints, keypointOptions(format, up, units, fps, min_confidence, frames), false);
         result.layout = model.layoutName();

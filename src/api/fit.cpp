@@ -211,6 +211,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   nlohmann::json sections = {{"ground", internal::groundJson(result.ground)},
                              {"physics", checks ? internal::physicsJson(*checks) : nlohmann::json(nullptr)},
                              {"contacts", contacts_json}};
+  sections["derived_keypoints"] = keypoints.derived;
   sections["initial_qpos"] = sequence.initial_qpos.size() ? vectorJson(sequence.initial_qpos) : nlohmann::json(nullptr);
   result.report = internal::fitReport(*model, keypoints, fit, options_json, sections);
 

@@ -155,6 +155,31 @@ void setConfidence(KeypointSequence& sequence, int frame, int keypoint, double v
   sequence.confidence[index] = value;
 }
 
+// A keypoint a named file may lack because its fallback's keypoints stand in for it.
+bool canDerive(const KeypointReadOptions& options, int keypoint, const std::vector<bool>& found) {
+  if (options.fallback.empty() || options.fallback[keypoint].empty()) return false;
+  for (int source : options.fallback[keypoint]) {
+    if (!found[source]) return false;
+  }
+  return true;
+}
+
+// Fills each keypoint of derive (absent from the file) with the mean of its fallback's keypoints,
+// NaN in a frame where one of them is missing, and notes it in sequence.derived.
+void deriveFallbacks(KeypointSequence& sequence, const KeypointReadOptions& options, const std::vector<int>& derive) {
+  for (int k : derive) {
+    const std::vector<int>& sources = options.fallback[k];
+    std::string text = options.names[k] + " = mean(";
+    for (size_t i = 0; i < sources.size(); ++i) text += (i ? ", " : "") + options.names[sources[i]];
+    sequence.derived.push_back(text + ")");
+    for (int f = 0; f < sequence.frames; ++f) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int source : sources) sum += sequence.point(f, source);  // NaN propagates
+      sequence.point(f, k) = sum / static_cast<double>(sources.size());
+    }
+  }
+}
+
 bool isOptional(const KeypointReadOptions& options, int keypoint) {
   return !options.optional.empty() && options.optional[keypoint];
 }
@@ -283,7 +308,7 @@ const char* roleSuffix(CsvRole role) {
 // Maps header cells to roles by name; returns false when no cell names a layout keypoint, so the
 // caller falls back to positional columns.
 bool mapNamedHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
-                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns, std::vector<int>* derive) {
   const std::map<std::string, int> names = nameLookup(options);
   std::vector<std::string> unmatched;
   bool any = false;
@@ -311,8 +336,16 @@ bool mapNamedHeader(const std::string& path, const Line& header, const std::vect
                   std::to_string(c + 1) + ")");
   }
   std::string missing;
+  std::vector<bool> complete(options.keypoints);
+  for (int k = 0; k < options.keypoints; ++k) {
+    complete[k] = seen.count({k, CsvRole::X}) && seen.count({k, CsvRole::Y}) && seen.count({k, CsvRole::Z});
+  }
   for (int k = 0; k < options.keypoints; ++k) {
     const bool any_column = seen.count({k, CsvRole::X}) || seen.count({k, CsvRole::Y}) || seen.count({k, CsvRole::Z});
+    if (!any_column && canDerive(options, k, complete)) {
+      derive->push_back(k);
+      continue;
+    }
     if (isOptional(options, k) && !any_column) continue;
     for (CsvRole role : {CsvRole::X, CsvRole::Y, CsvRole::Z}) {
       if (!seen.count({k, role}))
@@ -361,7 +394,8 @@ KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& opt
   if (lines.empty()) throw Error(path + ": no CSV header found, only blank lines and comments");
   const std::vector<std::string> header = splitCsvRow(lines[0].text);
   std::vector<CsvColumn> columns;
-  if (!mapNamedHeader(path, lines[0], header, options, &columns))
+  std::vector<int> derive;
+  if (!mapNamedHeader(path, lines[0], header, options, &columns, &derive))
     mapPositionalHeader(path, lines[0], header, options, &columns);
   if (lines.size() == 1) throw Error(path + ": CSV has a header but no data rows");
   if (lines.size() - 1 > static_cast<size_t>(std::numeric_limits<int>::max()))
@@ -395,6 +429,7 @@ KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& opt
     // After the coordinates, so a NaN confidence can still mark its keypoint missing.
     for (const auto& [keypoint, value] : confidences) setConfidence(sequence, f, keypoint, value, location);
   }
+  deriveFallbacks(sequence, options, derive);
   return sequence;
 }
 
@@ -544,9 +579,17 @@ KeypointSequence readTrc(const std::string& path, const KeypointReadOptions& opt
     keypoint_marker[it->second] = static_cast<int>(m);
     marker_keypoint[m] = it->second;
   }
+  std::vector<bool> found(options.keypoints);
+  for (int k = 0; k < options.keypoints; ++k) found[k] = keypoint_marker[k] >= 0;
   std::vector<std::string> absent;
+  std::vector<int> derive;
   for (int k = 0; k < options.keypoints; ++k) {
-    if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
+    if (found[k]) continue;
+    if (canDerive(options, k, found)) {
+      derive.push_back(k);
+    } else if (!isOptional(options, k)) {
+      absent.push_back(nameWithAliases(options, k));
+    }
   }
   if (!absent.empty())
     throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
@@ -578,6 +621,7 @@ KeypointSequence readTrc(const std::string& path, const KeypointReadOptions& opt
       for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
     }
   }
+  deriveFallbacks(sequence, options, derive);
   sequence.units = units;
   if (data_rate > 0) {
     sequence.fps = data_rate;
@@ -612,12 +656,60 @@ AxisMap worldAxisMap(int up_axis, int up_sign) {
 
 }  // namespace
 
+std::vector<std::string> keypointNamesInFile(const std::string& path, KeypointFormat format) {
+  if (format == KeypointFormat::Auto) format = formatFromExtension(path);
+  std::vector<std::string> names;
+  if (format == KeypointFormat::Trc) {
+    const std::vector<Line> lines = trcLines(path);
+    if (lines.size() < 4) throw Error(path + ": the TRC header is incomplete; expected its marker-name row");
+    const std::vector<std::string> cells = splitTrcRow(lines[3].text);
+    for (size_t i = 2; i < cells.size(); ++i) {
+      if (!cells[i].empty()) names.push_back(cells[i]);
+    }
+  } else if (format == KeypointFormat::Csv) {
+    const std::vector<Line> lines = contentLines(path);
+    if (lines.empty()) throw Error(path + ": no CSV header found, only blank lines and comments");
+    for (const std::string& cell : splitCsvRow(lines[0].text)) {
+      const std::string lower = lowercase(cell);
+      if (lower.size() > 2 && lower.compare(lower.size() - 2, 2, "_x") == 0) names.push_back(cell.substr(0, cell.size() - 2));
+    }
+  }
+  if (names.empty()) {
+    throw Error(path + ": the file names no keypoints (a TRC's markers or a CSV's <name>_x columns); it holds them "
+                       "by position, so give the layout (--layout h36m17, coco17, body25 or a layout file)");
+  }
+  return names;
+}
+
+LayoutMatch matchLayout(const Layout& layout, const std::vector<std::string>& names) {
+  const KeypointReadOptions options = keypointReadOptions(layout);
+  const std::map<std::string, int> lookup = nameLookup(options);
+  std::vector<bool> found(options.keypoints);
+  for (const std::string& name : names) {
+    const auto it = lookup.find(lowercase(name));
+    if (it != lookup.end()) found[it->second] = true;
+  }
+  LayoutMatch match;
+  for (int k = 0; k < options.keypoints; ++k) {
+    if (found[k]) {
+      ++match.present;
+    } else if (canDerive(options, k, found)) {
+      ++match.derived;
+    } else if (!isOptional(options, k)) {
+      match.missing.push_back(options.names[k]);
+    }
+  }
+  return match;
+}
+
+
 KeypointReadOptions keypointReadOptions(const Layout& layout) {
   KeypointReadOptions options;
   options.keypoints = layout.input_keypoints;
   options.names = layout.inputNames();
   options.aliases = layout.aliases;
   options.optional = layout.optional;
+  options.fallback = layout.fallback;
   return options;
 }
 

@@ -17,6 +17,7 @@ struct KeypointReadOptions {
   std::vector<std::string> names;                 // their names, for CSV headers and TRC markers
   std::vector<std::vector<std::string>> aliases;  // per keypoint, other names accepted; may be empty
   std::vector<bool> optional;  // per keypoint: a CSV or TRC file may lack it; empty = none optional
+  std::vector<std::vector<int>> fallback;  // per keypoint: Layout::fallback; empty = none
   double fps = 30.0;           // the sequence's fps unless the file gives its own (TRC DataRate)
 };
 
@@ -40,11 +41,24 @@ KeypointReadOptions keypointReadOptions(const Layout& layout);
 //    "Frame# Time marker1 <tab><tab> marker2 ...", "X1 Y1 Z1 X2 ..." (optional), blank rows
 //    ignored, then per frame: frame number, time, x y z per marker. Marker names are matched
 //    case-insensitively to names and aliases; other markers are ignored, and every keypoint that
-//    is not optional needs one. The sequence gets units (m, cm, mm; others are an error) and fps
+//    is not optional needs one, or its fallback's. The sequence gets units (m, cm, mm; others are an error) and fps
 //    from the header; the marker count must equal NumMarkers and the row count NumFrames.
 // Empty cells and "nan" are missing keypoints; a NaN confidence also makes its keypoint missing,
 // a negative one is an error. Throws kinefit::Error naming file and line.
 KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options);
+
+// The keypoint names a named file holds: a TRC's markers, a CSV's <name>_x columns. Throws
+// kinefit::Error for a file that holds keypoints by position (text, npy, a CSV without names).
+std::vector<std::string> keypointNamesInFile(const std::string& path, KeypointFormat format);
+
+// How much of a layout's input keypoints a file's names give: matched by name or alias,
+// derived through a fallback, and the names of required ones neither gives.
+struct LayoutMatch {
+  int present = 0;
+  int derived = 0;
+  std::vector<std::string> missing;
+};
+LayoutMatch matchLayout(const Layout& layout, const std::vector<std::string>& names);
 
 // Makes every present keypoint whose confidence is below threshold missing (NaN); returns how
 // many it dropped. A sequence without confidences is left as it is (returns 0). Throws

@@ -154,6 +154,35 @@ void readInputKeypoint(Layout& layout, const tinyxml2::XMLElement* element,
   layout.optional.push_back(optional);
 }
 
+// fallback="a b" of each <keypoint>, once every input keypoint is known: distinct input
+// keypoints other than itself, without a fallback of their own (no chains to resolve).
+void readFallbacks(Layout& layout, const tinyxml2::XMLElement* root) {
+  layout.fallback.assign(layout.input_keypoints, {});
+  int k = 0;
+  for (auto* e = root->FirstChildElement("keypoint"); e; e = e->NextSiblingElement("keypoint"), ++k) {
+    for (const std::string& source : splitWords(e->Attribute("fallback"))) {
+      const int index = layout.keypointIndex(source);
+      if (index < 0 || index == k) {
+        throw Error(where(layout.path, e) + ": fallback '" + source + "' of keypoint '" + layout.keypoints[k] +
+                    "' must name another <keypoint> of the layout");
+      }
+      if (std::find(layout.fallback[k].begin(), layout.fallback[k].end(), index) != layout.fallback[k].end()) {
+        throw Error(where(layout.path, e) + ": fallback of keypoint '" + layout.keypoints[k] + "' lists '" + source +
+                    "' twice");
+      }
+      layout.fallback[k].push_back(index);
+    }
+  }
+  for (int i = 0; i < layout.input_keypoints; ++i) {
+    for (int source : layout.fallback[i]) {
+      if (!layout.fallback[source].empty()) {
+        throw Error(layout.path + ": fallback of keypoint '" + layout.keypoints[i] + "' uses '" +
+                    layout.keypoints[source] + "', which has a fallback itself");
+      }
+    }
+  }
+}
+
 VirtualKeypoint readVirtualKeypoint(Layout& layout, const tinyxml2::XMLElement* element) {
   const std::string& path = layout.path;
   const std::string name = requiredAttribute(path, element, "name");
@@ -241,6 +270,7 @@ Layout readLayout(const std::string& path) {
   }
   if (layout.keypoints.empty()) throw Error(path + ": the layout declares no <keypoint>");
   layout.input_keypoints = static_cast<int>(layout.keypoints.size());
+  readFallbacks(layout, root);
   for (auto* v = root->FirstChildElement("virtual"); v; v = v->NextSiblingElement("virtual")) {
     layout.virtual_keypoints.push_back(readVirtualKeypoint(layout, v));
   }
@@ -249,6 +279,16 @@ Layout readLayout(const std::string& path) {
   }
   if (layout.mappings.empty()) throw Error(path + ": the layout has no <mapping> onto any model");
   return layout;
+}
+
+std::vector<std::string> shippedLayoutNames(const std::string& models_dir) {
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(models_dir, ec)) {
+    if (entry.path().extension() == ".xml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 Layout findLayout(const std::string& name_or_path, const std::string& models_dir) {
@@ -262,13 +302,8 @@ Layout findLayout(const std::string& name_or_path, const std::string& models_dir
   }
   const fs::path shipped = fs::path(models_dir) / (name_or_path + ".xml");
   if (fs::is_regular_file(shipped, ec)) return readLayout(shipped.string());
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(models_dir, ec)) {
-    if (entry.path().extension() == ".xml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
   std::string known;
-  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& n : shippedLayoutNames(models_dir)) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown layout '" + name_or_path + "'; shipped layouts in " + models_dir + ": " +
               (known.empty() ? "(none)" : known) + " (or give the path of a layout XML)");
 }

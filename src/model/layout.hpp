@@ -9,6 +9,8 @@
 //                                                        keypoint in CSV headers and TRC markers
 //     <keypoint name="ear_l" optional="true"/>           a CSV or TRC file may lack it altogether;
 //                                                        it is then missing in every frame
+//     <keypoint name="pelvis" fallback="hip_l hip_r"/>   a CSV or TRC file may lack it too: it is
+//                                                        then the mean of those (input) keypoints
 //     <virtual name="pelvis" mean="hip_l hip_r"/>        computed, not read: the mean of earlier
 //     <virtual name="x" mean="a b" weights="2 1"/>       keypoints, or sum(w_i p_i) / sum(w_i)
 //     <mapping model="kinefit_humanoid" root="pelvis">   model = the MJCF <mujoco model=...>
@@ -64,6 +66,9 @@ struct Layout {
   int input_keypoints = 0;                        // how many keypoints a file holds per frame
   std::vector<std::vector<std::string>> aliases;  // per input keypoint: other accepted names
   std::vector<bool> optional;                     // per input keypoint: files may lack it
+  // Per input keypoint: the input keypoints whose mean stands in for it when a named file (CSV,
+  // TRC) lacks it (<keypoint fallback="hip_l hip_r">); empty when it has none.
+  std::vector<std::vector<int>> fallback;
   std::vector<VirtualKeypoint> virtual_keypoints; // in keypoint order
   std::vector<LayoutMapping> mappings;
 
@@ -78,6 +83,9 @@ struct Layout {
 // (unknown keypoint names in a mapping or a virtual keypoint, duplicates, clashing aliases,
 // missing attributes, bad weights).
 Layout readLayout(const std::string& path);
+
+// The names of the shipped layouts in models_dir (its .xml files), sorted.
+std::vector<std::string> shippedLayoutNames(const std::string& models_dir);
 
 // Resolves "h36m17" (a shipped layout name) or a path to an XML file. Shipped layouts are looked
 // for in models_dir; an unknown name is an error listing the shipped ones.
