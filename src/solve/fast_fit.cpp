@@ -432,7 +432,8 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
     // Second differences only where a limb is straight (in the window's start: the frame pass,
     // or the previous window's result for the frames it looked ahead at): only there does a
     // twist go unseen for frames on end. Elsewhere the first differences smooth as well, and
-    // the conjugate gradients would cost a third more time.
+    // the conjugate gradients would only add time
+    // (docs/decisions/2026-12-15-second-differences-near-straight-limbs.md).
     TemporalTerms window_terms = temporal;
     if (!anyLimbStraight(model, block, frames, options.straight_bend)) window_terms.acceleration = 0;
     with_acceleration += window_terms.acceleration > 0;

@@ -38,18 +38,10 @@ struct FastFitOptions {
   // (a window's: window_cost_tolerance per frame), or no variable moves by step_tolerance [rad].
   // On exact data the cost falls towards rounding level (1e-31) and a relative test alone never
   // fires; 1e-14 is a mean link angle of about 1e-7 rad, 1e-12 one of 1.4e-6 rad, both far below
-  // anything the keypoints resolve.
-  // Windows: the last iterations creep along what the keypoints barely see (with h36m17 on the
-  // humanoid: the head's roll against the neck's bend and turn, the lumbar twist) by 1e-4 rad
-  // and less. On the paper's protocol (seeds 1-3) and the robustness suite, 1e-14 to 1e-11 gave
-  // the same MPJAS to 3e-4 rad; from 1e-10 on the bent frames of the boundary cases began to
-  // move (case 1's ratio 37.7 -> 48.3, seed 1). On the humanoid's own motion the limbs do not
-  // move; the barely seen joints, whose error is of the order of their whole range of motion,
-  // settle elsewhere (MPJAS of all bodies 0.0043 -> 0.0047 on 200 frames of seed 1, unchanged
-  // on 100 and 500 frames and on 300 frames of seeds 1-5). 1e-12 stops those windows one to
-  // three iterations earlier than 1e-14: 13% fewer instructions for the whole sequence fit. The
-  // frame solver keeps 1e-14: it starts the windows, and 1e-12 there gained 3% and left
-  // bone-length wobble 0.0003 rad worse.
+  // anything the keypoints resolve. The windows stop at 1e-12: their last iterations only creep
+  // along what the keypoints barely see (the head's roll against the neck, the lumbar twist),
+  // and a looser test would move the bent frames of the limbs. The frame solver keeps 1e-14,
+  // since its frames start the windows (docs/decisions/2026-12-15-window-cost-tolerance.md).
   double tolerance = 1e-10;
   double cost_tolerance = 1e-14;
   double window_cost_tolerance = 1e-12;
@@ -59,19 +51,18 @@ struct FastFitOptions {
   // where the last frame left it instead of leaving it to the Levenberg-Marquardt damping, whose
   // effect depends on how many iterations ran, and it gives every direction some curvature, so
   // that Gauss-Newton converges in a few iterations instead of creeping along weakly seen
-  // directions. 3e-6 is about 1/20000 of one link's weight. On the paper's protocol (seeds 1-3)
-  // it lowered E of both modes, and the link errors on real data did not change; the price is a
-  // lag in weakly seen joints of smooth motion (the humanoid's lumbar/thorax split: about 1 deg
-  // on its own synthetic motion, 1e-5 doubled that).
+  // directions. 3e-6 is about 1/20000 of one link's weight; the price is a small lag in weakly
+  // seen joints of smooth motion, which grows with the weight
+  // (docs/decisions/2026-12-15-frame-start-pull.md).
   double start_pull = 3e-6;
   // Frame by frame: the largest change of any variable in one Levenberg-Marquardt step [rad]
   // (a trust region; a longer step is damped until it fits). Between neighbouring frames a
   // joint rarely turns by half a radian; a longer Gauss-Newton step comes from a direction the
   // keypoints barely see, such as a shoulder near gimbal lock, a limb's twist as it straightens,
   // where the linearisation does not hold, and it can carry a limb into another basin of the
-  // same fit (on the paper's protocol a straightening arm turned 2 rad about itself and stayed
-  // at its joint limits). From rest, the first frame takes a few more iterations under it, and
-  // on the protocol its fit came out better (E 0.0037 -> 0.0034, seed 1).
+  // same fit (a straightening arm turned about itself into its joint limits). From rest, the
+  // first frame takes a few more iterations under it
+  // (docs/decisions/2026-12-15-frame-trust-region.md).
   double max_step = 0.5;
   // Weight (per squared radian) of the second difference of every variable over three frames
   // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
@@ -81,8 +72,8 @@ struct FastFitOptions {
   // The window's linear solve (block_pentadiagonal.hpp): conjugate-gradient iterations at most,
   // and the residual reduction that ends them. Where no keypoint sees a joint the iterations
   // converge slowly and stop at the cap: the step is still a descent direction (it starts from
-  // the majorant's solution and only improves on it), and on the protocol 3, 6, 10 and 20
-  // iterations gave the same E to 1e-4 rad, while fewer than 6 cost more Gauss-Newton iterations.
+  // the majorant's solution and only improves on it), so a low cap costs no accuracy; a much
+  // lower one costs Gauss-Newton iterations (docs/decisions/2026-12-15-window-cg-iterations.md).
   int linear_iterations = 10;
   double linear_tolerance = 1e-8;
 };

@@ -52,9 +52,9 @@ double limbLinkAngle(const Workspace& ws, const Model& model, const FrameTargets
 bool restartLimb(const Model& model, Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                  const FastFitOptions& options, FastScratch& scratch, const Limb& limb, uint64_t seed,
                  Eigen::VectorXd* qpos) {
-  // Eight draws: enough on the paper's protocol to reach the right side of every limit of the
-  // shoulder and hip (three Cardan hinges each); more only cost time, as this runs on every
-  // frame where a limb looks stuck.
+  // Eight draws: enough to reach the right side of every limit of a shoulder or hip (three
+  // Cardan hinges each); more only cost time, as this runs on every frame where a limb looks
+  // stuck.
   constexpr int kStarts = 8;
   const double current = frameDataCost(model, ws, targets, columns, options, scratch, qpos->data());
   std::mt19937_64 rng(seed);
@@ -107,8 +107,8 @@ void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence&
     for (int address : watch.bend_qpos) solved[address] = old[address];
     const double old_cost = frameDataCost(model, ws, targets, columns, options, scratch, old.data());
     const double new_cost = solveFrameFast(model, ws, targets, columns, options, scratch, &solved).data_cost;
-    // An extended limb's twist costs nothing either way; "as well" allows for where the two
-    // solves stopped (0.4% apart on the paper's protocol), not for a worse basin.
+    // An extended limb's twist costs nothing either way; "as well" allows for where two solves
+    // of the same minimum stop, not for a worse basin.
     if (!(new_cost <= old_cost * 1.05 + 1e-10)) {
       if (stop_when_agreeing) break;
       continue;

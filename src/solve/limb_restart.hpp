@@ -2,9 +2,9 @@
 // previous one, so a limb's twist is carried over; while the limb is extended its twist is
 // invisible and may drift, and when the limb bends again the twist it needs can lie beyond a
 // joint limit from where it is. The fit then stops in a local minimum that cannot match the
-// keypoints (on the paper's protocol a shoulder ended 100 degrees off, its links 4 degrees off in
-// every bent frame that followed). A limb is recognised as stuck from its own link errors, and
-// re-solved from several starts drawn inside its joint ranges.
+// keypoints, and the limb's links stay off in every bent frame that follows. A limb is
+// recognised as stuck from its own link errors, and re-solved from several starts drawn inside
+// its joint ranges (docs/decisions/2026-12-15-limb-restarts.md).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,8 +1,9 @@
 // What a sequence's keypoints say about how to weigh the fit's terms, measured before fitting:
 // how far the link directions move per frame, how noisy they are, and whether the bones keep
 // their lengths; and the rules that turn these into the temporal terms' weights and the weight
-// of the links that depend on bone lengths. The README's "Automatic weights" section gives the
-// reasoning and the measurements behind the constants.
+// of the links that depend on bone lengths. The README's "Automatic weights" section and
+// docs/decisions/2026-12-15-automatic-temporal-weights.md give the reasoning and the
+// measurements behind the constants.
 #pragma once
 
 #include <cstddef>
@@ -47,7 +48,7 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // alone split the trunk's twist from the clavicles'. There an error in them is taken whole, not
 // averaged against the bones, so without noise (sigma) they go almost as soon as the lengths
 // wobble at all (lengths within +-1%, w = 0.6%, leave them 1/34; w = 6%, 1/3600). Rigid input
-// keeps weight 1.
+// keeps weight 1 (docs/decisions/2026-12-15-unsteady-link-weight.md).
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
 }  // namespace kinefit::internal

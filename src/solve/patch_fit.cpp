@@ -26,9 +26,9 @@ double patchObjective(const Model& model, Workspace& ws, const std::vector<Frame
       for (int i = 0; i < n; ++i) g[i] *= scale;
     }
   }
-  // The paper gives lambda (0.3-0.7) without units; measured on its protocol, lambda per radian
-  // makes 2_M far worse than 1b (E 0.20-0.32 rad), while the reference tool's convention,
-  // changes in turns (radians / 2 pi), reproduces the paper's figures and ordering.
+  // The paper gives lambda (0.3-0.7) without units. Per radian it makes 2_M far worse than 1b
+  // on the paper's protocol; the reference tool's convention, changes in turns (radians / 2 pi),
+  // reproduces the paper's figures and ordering (docs/decisions/2026-12-14-2m-lambda-per-turn.md).
   const double weight = options.lambda / (2 * M_PI);
   f += weight * temporalTerm(x, frames, n, previous_x, options.temporal_smoothing, weight, grad);
   return f;

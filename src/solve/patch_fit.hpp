@@ -22,17 +22,16 @@ struct PatchFitOptions {
   double temporal_smoothing = 1e-3;  // smoothing of the absolute changes [rad]
   int max_evaluations = 3000;
   // How a patch is solved (all SLSQP, all on the patch objective; see fitPatch). NLopt's SLSQP
-  // spends ~95% of a patch in its dense QP subproblem, O((M n)^3) per iteration (about 3.5 ms
-  // at M n = 155), and needs ~100 iterations for a 2_5 patch from the 1b start. So first
-  // block_sweeps passes of SLSQP over one variable block at a time (blocks of patchVariableBlocks
-  // across all M frames, 10-45 variables, so each iteration is ~100x cheaper), then SLSQP over
-  // the whole patch. Measured on the protocol (6+6 sequences): 2.3x fewer joint iterations for
-  // 2_5, 2.7x for 2_3, patch objectives as low as without the blocks (2_5) or within 0.3% (2_3).
+  // spends most of a patch in its dense QP subproblem, O((M n)^3) per iteration, and needs many
+  // iterations from the 1b start. So first block_sweeps passes of SLSQP over one variable block
+  // at a time (blocks of patchVariableBlocks across all M frames, 10-45 variables, so each
+  // iteration is far cheaper), then SLSQP over the whole patch, which then reaches about the
+  // same objective in far fewer iterations (docs/decisions/2026-12-15-patch-fit-block-sweeps.md).
   int block_sweeps = 3;
   double block_ftol_abs = 1e-7;  // stop of each block solve and of the sweeps [rad]
   // Stop of the joint solve when the patch objective changes less than this [rad]. After the
-  // block sweeps 1e-6 loses nothing measurable (continuing to 1e-9 gains ~1e-5 per patch);
-  // without them it stopped some patches early.
+  // block sweeps the patch is near its minimum and 1e-6 loses nothing measurable; without the
+  // sweeps it stops some patches early.
   double ftol_abs = 1e-6;
   // The joint solve starts its BFGS matrix at the identity, so its first step is minus the
   // gradient, which near the block solution is tiny and ends the solve at once by ftol_abs.

@@ -1,9 +1,10 @@
 // Savitzky-Golay smoothing of fitted trajectories: local least-squares polynomial fits over a
 // sliding window of frames.
 //
-// kinefit does not smooth unless asked: SPEC.md reports that the reference tool's window-20
-// smoothing blurred the flexion jumps at phase changes and raised one sequence's error from 0.083
-// to 0.22 rad. Use short windows (5-11 frames) and an order of 2-3 when smoothing at all.
+// kinefit does not smooth unless asked: a long window blurs the flexion jumps at phase changes,
+// as the reference tool's window-20 smoothing does (SPEC.md;
+// docs/decisions/2026-12-14-no-smoothing-by-default.md). Use short windows (5-11 frames) and an
+// order of 2-3 when smoothing at all.
 #pragma once
 
 #include <Eigen/Core>
