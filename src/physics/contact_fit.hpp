@@ -53,8 +53,10 @@ struct ContactFitOptions {
   double position_weight = 1e-2;   // pull to the fitted root position, per m^2
   double smooth_ratio = 4;         // pull to the previous frame / pull to the fitted pose
   int max_iterations = 30;
-  double tolerance = 1e-3;         // relative cost decrease that ends a frame's iterations (1e-6 gave the
-                                   // same depths and link errors on both real sequences at twice the time)
+  // Relative cost decrease that ends a frame's iterations: a tighter one changes neither the
+  // depths nor the link errors, only the time
+  // (docs/decisions/2026-12-15-contact-stage-tolerance.md).
+  double tolerance = 1e-3;
   // A frame is refined when a term is active at its start or the previous frame was moved by
   // more than this (tangent-space norm [rad, m]); others keep the fitted pose exactly.
   double changed = 1e-3;

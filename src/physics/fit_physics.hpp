@@ -17,7 +17,7 @@
 namespace kinefit::internal {
 
 // The physics of one fitted model, made once: the resolved checks model and its workspace (an
-// mjData of the humanoid takes ~0.1 s to make, so placement and checks share it).
+// mjData is slow to make for a model with a large njmax, so placement and checks share it).
 struct FitPhysics {
   explicit FitPhysics(std::shared_ptr<const Model> model);
   std::shared_ptr<const Model> fitted;
@@ -36,7 +36,8 @@ std::vector<double> lowestFootPoints(FitPhysics& physics, const QposTrajectory& 
 //    frames in contact, spread) over the lowest foot geom point of each fitted frame, applied
 //    only when reliable. The fitted body, not the keypoints, is measured: its legs have the
 //    model's lengths, not the scaled keypoints', and a pointed foot lowers the toes below the
-//    rest-pose sole offset that the keypoint estimate assumes (on synthetic motion 13 cm).
+//    rest-pose sole offset that the keypoint estimate assumes
+//    (docs/decisions/2026-12-14-floor-from-the-fitted-body.md).
 //  - Height: spec.height is the floor's z in the keypoints' frame (after --up and --units, input
 //    metres), so in the fitted body's frame it is fit->scale * height;
 //  - None: nothing.

@@ -60,7 +60,7 @@ struct PhysicsWorkspace;
 // Resolves floor, geoms, joints and sites once; throws kinefit::Error for an unknown foot geom
 // name, listing the model's geoms. The rest-pose kinematics that finds the feet runs in
 // scratch's mjData when given (overwriting it), else in a temporary one: an mjData of a model
-// with a large njmax takes ~0.1 s to make (the humanoid's 2500 zero-fills 50 MB).
+// with a large njmax is slow to make (njmax 2500 zero-fills 50 MB, about 0.1 s).
 PhysicsModel makePhysicsModel(std::shared_ptr<const Model> model, const PhysicsCheckOptions& options = {},
                               PhysicsWorkspace* scratch = nullptr);
 
