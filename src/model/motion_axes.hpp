@@ -3,8 +3,8 @@
 // moves by axis x (p - anchor) or by axis per unit of the dof's velocity, which is the column
 // of p's Jacobian that mj_jac would give after mj_comPos; the difference of two points on the
 // same side of a rotation moves by axis x (p - q), with no anchor at all. The fast solver
-// assembles its link terms from these instead of per-site Jacobians: on the humanoid that
-// leaves out mj_comPos and mj_jacSite, 7% of a sequence fit's instructions.
+// assembles its link terms from these instead of per-site Jacobians, which leaves out
+// mj_comPos and mj_jacSite (docs/decisions/2026-12-15-motion-axes.md).
 #pragma once
 
 #include <mujoco/mujoco.h>
