@@ -50,11 +50,9 @@ void batchSize(const std::string& algorithm, double scale, int* sequences, int* 
   *sequences = 4;
   // The fast modes get sixteen sequences each long enough (a second or two per run) that a
   // sequence's fixed costs (the first frame's several starts, the set-up) and the uneven ends of
-  // the threads' shares do not decide the threads' speed-up: with 4 x 500 frames (0.2 s) frame
-  // mode gained only 1.07x on two threads, with 8 x 2000 it gains 1.8x. The sequences of one
-  // length still differ in cost (0.14 to 0.27 s for 500 humanoid frames, seeds 1-8): with eight
-  // of them the last one ran alone for 13% of the time on two threads (1.70-1.75x in three
-  // alternated runs), with sixteen the tail halves (1.79-1.90x).
+  // the threads' shares do not decide the threads' speed-up. Sequences of one length still
+  // differ in cost, and the last one runs alone at the end of a batch: sixteen make that tail
+  // half as long as eight (docs/decisions/2026-12-15-bench-speed-batch-sizes.md).
   switch (options.algorithm) {
     case Algorithm::FastFrames: base = 1000, *sequences = 16; break;
     case Algorithm::FastSequence: base = 500, *sequences = 16; break;
@@ -381,8 +379,8 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
     c.seed = command.seed;
     // Short and long runs alternate, --repeats long ones with a short one on either side of each:
     // this shared machine's speed can change by a third for minutes at a time, and a long run
-    // alone in a slow spell against short runs in a fast one (or the other way round) measured
-    // noise, not length (ratios of 7.6 to 15.1 in runs of the same code).
+    // alone in a slow spell against short runs in a fast one (or the other way round) measures
+    // noise, not length (docs/decisions/2026-12-15-bench-speed-alternating-runs.md).
     SpeedCase short_case = c, long_case = c;
     short_case.frames = command.long_frames / 10;
     long_case.frames = command.long_frames;
