@@ -1,3 +1,6 @@
+// app/: the kinefit command line, a shell over the library. Includes only the public headers
+// include/kinefit/ and its own files, never src/.
+//
 // kinefit command line: parses arguments into the commands' option structs and runs them
 // (fit_command.hpp, validate_command.hpp, kinefit/evaluation.hpp).
 #include <CLI/CLI.hpp>

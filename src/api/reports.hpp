@@ -1,3 +1,6 @@
+// Layer api/: the public functions of include/kinefit/, composed from the layers below, and the
+// JSON reports they write. May include util/, model/, io/, solve/, physics/ and include/kinefit/.
+//
 // The JSON documents kinefit writes: fit.json (fitReport, with its ground, physics and contacts
 // sections) and validation.json (the same check fields). A fit's physics section and a
 // validation.json have the same fields, so that one script reads both.

@@ -1,3 +1,7 @@
+// Layer eval/: synthetic motion, the paper's protocol, keypoint corruptions, scoring and the
+// benchmarks. May include every layer of src/ (util/, model/, io/, solve/, physics/, api/,
+// options/) and include/kinefit/, never app/.
+//
 // `kinefit bench --protocol kinepose`: runs the paper's algorithms on its synthetic protocol
 // (protocol.hpp), scores MPJAS against the hidden truth and prints the paper's Table 1, Table 2,
 // the per-joint errors of its Figure 6 (and supplementary Fig. 4) and the two boundary cases of

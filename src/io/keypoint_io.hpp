@@ -1,3 +1,6 @@
+// Layer io/: files in and out: keypoint files, qpos trajectories, initial poses and motion
+// exports. May include util/, model/ and include/kinefit/.
+//
 // Reading keypoint files (reference text layout, NPY, CSV, TRC) and bringing them into kinefit's
 // world frame (metres, z up); choosing frames and dropping low-confidence keypoints.
 #pragma once

@@ -1,3 +1,7 @@
+// Layer model/: the immutable Model (the loaded MJCF, its keypoint layout, the fit's variables)
+// and the per-thread Workspace, kinematics and rotation maths, MJCF scaling, MuJoCo's error
+// handlers. May include util/ and include/kinefit/.
+//
 // The immutable description a fit works with: a loaded MJCF model, the keypoint layout resolved
 // onto its sites, the optimisation variables and their bounds. Built once, shared by threads;
 // everything mutable lives in a Workspace.

@@ -1,3 +1,7 @@
+// Layer options/: option text parsed into typed options (kinefit/option_text.hpp) and
+// algorithm names turned into the solver's options, for the edges and the benchmarks. May
+// include util/, model/, io/, solve/ and include/kinefit/.
+//
 // An algorithm name ("sequence", "frame", "1a", "1b", "2_M") as the solver's options, for the
 // benchmarks, whose suites are lists of names, and for tests.
 #pragma once

@@ -1,3 +1,7 @@
+// Layer physics/: what depends on the floor and on contacts: the ground estimate and
+// placement, the contact stage and the physical checks. May include util/, model/, solve/ and
+// include/kinefit/.
+//
 // Per-frame physical plausibility of a qpos trajectory: floor penetration and floating, self-
 // penetration, foot contacts and skating, jitter, joint-range margins and (with keypoints) the
 // link-direction error, plus a summary per check with a threshold. Only mj_kinematics and

@@ -1,3 +1,7 @@
+// Layer solve/: the fit itself: link losses and residuals, the paper's algorithms and kinefit's
+// solver, the temporal terms and their weights, the spike filter, segment scales, smoothing.
+// May include util/, model/ and include/kinefit/.
+//
 // Fitting a whole keypoint sequence with one of KinePose's algorithms (1a, 1b, 2_M), and placing
 // the root where the keypoints are.
 #pragma once

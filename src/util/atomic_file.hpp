@@ -1,3 +1,7 @@
+// Layer util/: helpers that know nothing of models or fits: atomic file writes, .npy files,
+// text parsing, shipped paths, threads, progress lines, child processes, the median. May include
+// no other layer of src/, only include/kinefit/.
+//
 // Writing output files so that a failure never leaves a half-written file behind.
 #pragma once
 
