@@ -1,3 +1,7 @@
+// Layer physics/: what depends on the floor and on contacts: the ground estimate and
+// placement, the contact stage and the physical checks. May include util/, model/, solve/ and
+// include/kinefit/.
+//
 // Per-frame physical plausibility of a qpos trajectory: floor penetration and floating, self-
 // penetration, foot contacts and skating, jitter, joint-range margins and (with keypoints) the
 // link-direction error, plus a summary per check with a threshold. Only mj_kinematics and
@@ -60,7 +64,7 @@ struct PhysicsWorkspace;
 // Resolves floor, geoms, joints and sites once; throws kinefit::Error for an unknown foot geom
 // name, listing the model's geoms. The rest-pose kinematics that finds the feet runs in
 // scratch's mjData when given (overwriting it), else in a temporary one: an mjData of a model
-// with a large njmax takes ~0.1 s to make (the humanoid's 2500 zero-fills 50 MB).
+// with a large njmax is slow to make (njmax 2500 zero-fills 50 MB, about 0.1 s).
 PhysicsModel makePhysicsModel(std::shared_ptr<const Model> model, const PhysicsCheckOptions& options = {},
                               PhysicsWorkspace* scratch = nullptr);
 
