@@ -18,7 +18,7 @@
 
 namespace kinefit {
 
-// How frames are fitted. README "Method" has each one's design and measured accuracy.
+// How frames are fitted. docs/method.md has each one's design and measured accuracy.
 enum class Algorithm {
   FromInitialPose,    // the paper's 1a: every frame from the initial pose (NLopt SLSQP)
   FromPreviousFrame,  // the paper's 1b: frame f from the result of frame f-1 (SLSQP)

@@ -1,7 +1,7 @@
 // What a sequence's keypoints say about how to weigh the fit's terms, measured before fitting:
 // how far the link directions move per frame, how noisy they are, and whether the bones keep
 // their lengths; and the rules that turn these into the temporal terms' weights and the weight
-// of the links that depend on bone lengths. The README's "Automatic weights" section and
+// of the links that depend on bone lengths. docs/method.md ("Automatic weights") and
 // docs/decisions/2026-12-15-automatic-temporal-weights.md give the reasoning and the
 // measurements behind the constants.
 #pragma once
