@@ -67,6 +67,18 @@ def test_a_real_recording_in_camera_axes_fits_like_the_cli(tmp_path):
     assert {c["name"] for c in result.physics["checks"]} >= {"floor_penetration", "self_penetration", "jitter"}
 
 
+def test_layout_auto_reads_a_pose2sim_trc():
+    trc = os.path.join(SHARED, "data", "pose2sim_demo_participant1_static_12f_body25b.trc")
+    if not os.path.exists(trc):
+        pytest.skip("../shared is absent")
+    keypoints = kinefit.read_keypoints(trc, layout="auto", up="y")
+    assert keypoints.layout.startswith("body25") and keypoints.frames == 12
+    result = kinefit.fit(trc, layout="auto", up="y", ground="0")
+    assert result.report["layout"] == keypoints.layout
+    with pytest.raises(ValueError, match="holds them by position"):
+        kinefit.fit(np.zeros((3, 17, 3)), layout="auto")
+
+
 def test_read_keypoints_gives_the_prepared_sequence_that_fit_takes(synthetic):
     keypoints = kinefit.read_keypoints(synthetic, frames="10:-10")
     assert keypoints.xyz.shape == (40, 17, 3) and keypoints.first_frame == 10 and keypoints.units == "m"

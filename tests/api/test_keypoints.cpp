@@ -1,5 +1,8 @@
 // kinefit::readKeypoints and prepareKeypoints: an array prepared in memory is the same sequence as
 // the file read from disk, and a sequence already in kinefit's frame passes through unchanged.
+#include <algorithm>
+#include <fstream>
+
 #include "io/keypoint_io.hpp"
 #include "kinefit/error.hpp"
 #include "kinefit/keypoints.hpp"
@@ -57,6 +60,47 @@ TEST_F(PublicKeypointsTest, AnArrayOfAnotherLayoutIsAClearError) {
   EXPECT_TRUE(contains(error, "<array>: 25 keypoints per frame; layout h36m17 has 17")) << error;
   raw.keypoints = 17;
   EXPECT_TRUE(contains(errorOf([&] { prepareKeypoints(model, raw); }), "expected frames x keypoints x 3"));
+}
+
+TEST_F(PublicKeypointsTest, LayoutAutoPicksBody25ForPose2SimsMarkersAndDerivesThePelvis) {
+  KINEFIT_REQUIRE_SHARED("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const std::string trc = internal::test::sharedPath("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const LayoutChoice choice = chooseLayout(trc, "mjcf/humanoid.xml");
+  EXPECT_EQ(choice.layout, "body25") << choice.reason;
+  EXPECT_TRUE(contains(choice.reason, "1 derived")) << choice.reason;
+  EXPECT_TRUE(contains(choice.reason, "h36m17 lacks spine, thorax")) << choice.reason;
+  const Model model = Model::load("mjcf/humanoid.xml", choice.layout);
+  KeypointOptions options;
+  options.up = parseUpAxis("y");
+  const KeypointInput input = readKeypoints(model, trc, options);
+  EXPECT_EQ(input.keypoints.derived, std::vector<std::string>{"pelvis = mean(hip_l, hip_r)"});
+  const auto names = model.keypointNames();
+  const int pelvis = static_cast<int>(std::find(names.begin(), names.end(), "pelvis") - names.begin());
+  const int hip_l = static_cast<int>(std::find(names.begin(), names.end(), "hip_l") - names.begin());
+  const int hip_r = static_cast<int>(std::find(names.begin(), names.end(), "hip_r") - names.begin());
+  const Eigen::Vector3d mid = 0.5 * (input.keypoints.point(3, hip_l) + input.keypoints.point(3, hip_r));
+  EXPECT_LT((input.keypoints.point(3, pelvis) - mid).norm(), 1e-15);
+}
+
+TEST_F(PublicKeypointsTest, LayoutAutoPicksByNamesAndRefusesFilesWithout) {
+  const std::string dir = internal::test::makeTempDir();
+  std::string header = "frame";
+  for (const char* k : {"nose", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow", "left_wrist",
+                        "right_wrist", "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle",
+                        "right_ankle"}) {
+    header += std::string(",") + k + "_x," + k + "_y," + k + "_z";
+  }
+  const std::string csv = dir + "/coco.csv";
+  std::ofstream(csv) << header << "\n";
+  EXPECT_EQ(chooseLayout(csv, "mjcf/humanoid.xml").layout, "coco17");
+  const std::string npy = dir + "/k.npy";
+  std::ofstream(npy) << "x";
+  EXPECT_TRUE(contains(errorOf([&] { chooseLayout(npy, "mjcf/humanoid.xml"); }), "holds them by position"));
+  const std::string few = dir + "/few.csv";
+  std::ofstream(few) << "nose_x,nose_y,nose_z\n";
+  const std::string error = errorOf([&] { chooseLayout(few, "mjcf/humanoid.xml"); });
+  EXPECT_TRUE(contains(error, "no shipped layout fits")) << error;
+  EXPECT_TRUE(contains(error, "coco17 lacks shoulder_l")) << error;
 }
 
 }  // namespace

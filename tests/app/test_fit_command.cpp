@@ -71,6 +71,27 @@ TEST(CommandsTest, SynthThenFitWritesTheThreeFilesAndASummary) {
   EXPECT_EQ(qpos.shape[0], 20u);
 }
 
+TEST(CommandsTest, APose2SimTrcFitsWithTheShippedBody25LayoutAndWithLayoutAuto) {
+  KINEFIT_REQUIRE_SHARED("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const std::string trc = test::sharedPath("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const std::string dir = test::makeTempDir();
+  const CliRun body25 = kinefit("fit " + q(trc) + " --layout body25 --up y --out " + q(dir + "/body25"));
+  ASSERT_EQ(body25.status, 0) << body25.output;
+  const std::string note = "has no pelvis; derived it as pelvis = mean(hip_l, hip_r)";
+  const size_t at = body25.output.find(note);
+  EXPECT_NE(at, std::string::npos) << body25.output;
+  EXPECT_EQ(body25.output.find(note, at + 1), std::string::npos) << "said once";
+  std::ifstream json_file(dir + "/body25/fit.json");
+  const nlohmann::json json = nlohmann::json::parse(json_file);
+  EXPECT_EQ(json["derived_keypoints"], nlohmann::json::array({"pelvis = mean(hip_l, hip_r)"}));
+
+  const CliRun automatic = kinefit("fit " + q(trc) + " --layout auto --up y --out " + q(dir + "/auto"));
+  ASSERT_EQ(automatic.status, 0) << automatic.output;
+  EXPECT_NE(automatic.output.find("layout auto: body25"), std::string::npos) << automatic.output;
+  const CliRun quiet = kinefit("fit " + q(trc) + " --layout auto --up y --quiet --out " + q(dir + "/quiet"));
+  EXPECT_EQ(quiet.output.find("layout auto"), std::string::npos) << quiet.output;
+}
+
 TEST(CommandsTest, QuietFitPrintsNoProgress) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --format npy --quiet").status, 0);

@@ -626,6 +626,59 @@ TEST(KeypointTrc, MissingRequiredMarkersAreListedWithTheNamesAccepted) {
                            "its markers are: RHip, LHip");
 }
 
+// A layout's view with a pelvis that falls back to the mean of the hips.
+KeypointReadOptions pelvisFallbackOptions() {
+  KeypointReadOptions result = options(3, {"pelvis", "hip_r", "hip_l"});
+  result.aliases = {{"MidHip"}, {"RHip"}, {"LHip"}};
+  result.fallback = {{1, 2}, {}, {}};
+  return result;
+}
+
+TEST(KeypointFallback, ATrcWithoutTheKeypointGetsTheMeanOfItsFallback) {
+  const std::string path = writeTemp("hips.trc", trcHeader("2", "2", "m", {"RHip", "LHip"}) + trcRow(1, 2) +
+                                                     "2\t0.0167\t1\t2\t3\tnan\t5\t6\n");
+  const KeypointSequence sequence = readKeypoints(path, pelvisFallbackOptions());
+  ASSERT_EQ(sequence.derived, std::vector<std::string>{"pelvis = mean(hip_r, hip_l)"});
+  EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(105, 1, 2));  // hips at (100, 1, 2) and (110, 1, 2)
+  EXPECT_FALSE(sequence.present(1, 0)) << "missing where a hip is missing";
+}
+
+TEST(KeypointFallback, AFileWithTheKeypointKeepsItsOwnAndOneWithoutTheSourcesIsStillAnError) {
+  const std::string own = writeTemp("mid.trc", trcHeader("1", "3", "m", {"MidHip", "RHip", "LHip"}) + trcRow(1, 3));
+  const KeypointSequence sequence = readKeypoints(own, pelvisFallbackOptions());
+  EXPECT_TRUE(sequence.derived.empty());
+  EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(100, 1, 2));
+  const std::string one_hip = writeTemp("onehip.trc", trcHeader("1", "1", "m", {"RHip"}) + trcRow(1, 1));
+  EXPECT_TRUE(contains(errorOf([&] { readKeypoints(one_hip, pelvisFallbackOptions()); }), "no marker for layout keypoints: pelvis"));
+}
+
+TEST(KeypointFallback, ACsvWithoutTheKeypointsColumnsGetsItsFallbackToo) {
+  const std::string path = writeTemp("hips.csv", "frame,hip_r_x,hip_r_y,hip_r_z,hip_l_x,hip_l_y,hip_l_z\n0,1,2,3,3,4,5\n");
+  const KeypointSequence sequence = readKeypoints(path, pelvisFallbackOptions());
+  EXPECT_EQ(sequence.derived.size(), 1u);
+  EXPECT_EQ(sequence.point(0, 0), Eigen::Vector3d(2, 3, 4));
+}
+
+TEST(KeypointNames, AreATrcsMarkersOrACsvsNamedColumnsAndMatchLayouts) {
+  EXPECT_EQ(keypointNamesInFile(writeTemp("walk.trc", documentedTrc()), KeypointFormat::Auto), kTrcMarkers);
+  EXPECT_EQ(keypointNamesInFile(writeTemp("n.csv", "frame,Nose_x,Nose_y,Nose_z,time\n"), KeypointFormat::Auto),
+            std::vector<std::string>{"Nose"});
+  EXPECT_TRUE(contains(errorOf([&] { keypointNamesInFile(writeTemp("k.txt", "1 2 3\n"), KeypointFormat::Auto); }),
+                       "holds them by position"));
+  Layout layout;
+  layout.name = "test";
+  layout.keypoints = {"pelvis", "hip_r", "hip_l", "nose"};
+  layout.input_keypoints = 4;
+  layout.aliases = {{"MidHip"}, {"RHip"}, {"LHip"}, {}};
+  layout.optional = {false, false, false, true};
+  layout.fallback = {{1, 2}, {}, {}, {}};
+  const LayoutMatch match = matchLayout(layout, {"RHIP", "LHip", "RKnee"});
+  EXPECT_EQ(match.present, 2);
+  EXPECT_EQ(match.derived, 1);
+  EXPECT_TRUE(match.missing.empty());
+  EXPECT_EQ(matchLayout(layout, {"RHip"}).missing, std::vector<std::string>({"pelvis", "hip_l"}));
+}
+
 TEST(KeypointTrc, ARowCountOtherThanNumFramesIsAnError) {
   const std::string path = writeTemp("frames.trc", trcHeader("5", "4", "mm", kTrcMarkers) + trcRow(1, 4) + trcRow(2, 4));
   EXPECT_READ_ERROR(path, trcOptions(), path + ":3: the header says NumFrames 5 but the file has 2 data rows");

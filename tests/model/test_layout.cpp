@@ -275,6 +275,36 @@ TEST(LayoutTest, FindLayoutOfAMissingPathNamesIt) {
 
 // ---- The h36m17 layout keeps its keypoints; aliases match Pose2Sim's marker names ----
 
+// A layout whose keypoints a, b, c carry the given fallback attributes.
+std::string fallbackLayout(const std::string& a, const std::string& b) {
+  return "<layout name=\"f\">\n  <keypoint name=\"a\" " + a + "/>\n  <keypoint name=\"b\" " + b +
+         "/>\n  <keypoint name=\"c\"/>\n  <mapping model=\"m\" root=\"a\">\n    <site keypoint=\"a\" site=\"sa\"/>\n"
+         "    <site keypoint=\"b\" site=\"sb\"/>\n    <local from=\"a\" to=\"b\"/>\n  </mapping>\n</layout>\n";
+}
+
+TEST(LayoutTest, AFallbackNamesOtherInputKeypoints) {
+  const std::string dir = test::makeTempDir();
+  const Layout layout = readLayout(writeFile(dir, "f.xml", fallbackLayout("fallback=\"b c\"", "")));
+  EXPECT_EQ(layout.fallback, (std::vector<std::vector<int>>{{1, 2}, {}, {}}));
+  const auto error = [&](const std::string& a, const std::string& b) {
+    return errorOf([&] { readLayout(writeFile(dir, "bad.xml", fallbackLayout(a, b))); });
+  };
+  EXPECT_TRUE(contains(error("fallback=\"x\"", ""), "bad.xml:2: fallback 'x' of keypoint 'a' must name another"));
+  EXPECT_TRUE(contains(error("fallback=\"a b\"", ""), "fallback 'a' of keypoint 'a'"));
+  EXPECT_TRUE(contains(error("fallback=\"b b\"", ""), "lists 'b' twice"));
+  EXPECT_TRUE(contains(error("fallback=\"b\"", "fallback=\"c\""), "which has a fallback itself"));
+}
+
+TEST(LayoutTest, TheShippedPelvisFallsBackToTheHipMidpoint) {
+  for (const char* name : {"h36m17", "body25"}) {
+    const Layout layout = readLayout(test::repoPath(std::string("models/") + name + ".xml"));
+    const int pelvis = layout.keypointIndex("pelvis");
+    EXPECT_EQ(layout.fallback.at(pelvis),
+              (std::vector<int>{layout.keypointIndex("hip_l"), layout.keypointIndex("hip_r")}))
+        << name;
+  }
+}
+
 TEST(LayoutTest, ShippedH36m17HasNoVirtualKeypointsAndPose2SimAliases) {
   const Layout layout = readLayout(shippedLayoutPath());
   EXPECT_EQ(layout.input_keypoints, 17);
