@@ -17,6 +17,10 @@ find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Rendering: PNG frames with libpng; OSMesa's header (libosmesa6-dev) for the GL context, whose
+# library is loaded at run time (src/render/gl_context.hpp), so no link to it.
+find_package(PNG REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
 # Where the installed executable looks for the shipped models when none are next to it.
 set(KINEFIT_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/kinefit")
@@ -35,7 +39,8 @@ target_compile_definitions(kinefit_lib PRIVATE
   KINEFIT_DATA_DIR="${KINEFIT_DATA_DIR}")
 target_compile_options(kinefit_lib PRIVATE -Wall -Wextra)
 target_link_libraries(kinefit_lib PUBLIC mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE NLopt::nlopt tinyxml2::tinyxml2)
+  PRIVATE NLopt::nlopt tinyxml2::tinyxml2 PNG::PNG ${CMAKE_DL_LIBS})
+target_include_directories(kinefit_lib SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
 target_compile_features(kinefit_lib PUBLIC cxx_std_17)
 add_library(kinefit::kinefit ALIAS kinefit_lib)
 

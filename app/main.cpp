@@ -8,6 +8,7 @@
 #include "fit_batch.hpp"
 #include "fit_command.hpp"
 #include "kinefit/kinefit.hpp"
+#include "render_command.hpp"
 #include "validate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -130,6 +131,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   validate_app->add_flag("--quiet", validate.quiet, "Only the verdict line");
 
+  kinefit::cli::RenderCommand render;
+  CLI::App* render_app = app.add_subcommand(
+      "render", "Draw a qpos trajectory offscreen (MuJoCo on the CPU): an .mp4, one .png (--frame) or a folder of .png");
+  render_app->add_option("--model", render.model, "MJCF model or scene")->capture_default_str();
+  render_app->add_option("--qpos", render.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
+  render_app->add_option("--keypoints", render.keypoints, "Keypoints to draw (spheres and link lines), same frames as the qpos");
+  render_app->add_option("--layout", render.layout, "Keypoint layout")->capture_default_str();
+  render_app->add_option("--format", render.format, "Keypoint format")->capture_default_str();
+  render_app->add_option("--up", render.up, "The keypoints' up axis")->capture_default_str();
+  render_app->add_option("--units", render.units, "The keypoints' units: m, cm, mm, auto")->capture_default_str();
+  render_app->add_option("--frames", render.frames, "Frames A:B of the qpos (an .mp4 or a folder)");
+  render_app->add_option("--frame", render.frame, "The frame of a .png (0-based; negative counts from the end)")
+      ->capture_default_str();
+  render_app->add_option("--size", render.size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  render_app->add_option("--camera", render.camera, "track (follows the root), fixed, or a <camera> name of the model")
+      ->capture_default_str();
+  render_app->add_option("--fps", render.fps, "Frame rate of the video (default: qpos.csv's time column, else 30)");
+  render_app->add_option("--out", render.out, "OUT.mp4, OUT.png or a folder of frame_NNNNN.png")->required();
+  render_app->add_flag("--quiet", render.quiet, "No progress on stderr");
+
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
       app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
@@ -193,6 +214,7 @@ int main(int argc, char** argv) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;
       return kinefit::runBench(bench, std::cout, std::cerr);
     }
+    if (*render_app) return kinefit::cli::runRender(render, std::cout, std::cerr);
     if (*validate_app) return kinefit::cli::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";

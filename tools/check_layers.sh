@@ -14,7 +14,9 @@ declare -A allowed=(
   [physics]="util model solve"
   [api]="util model io solve physics"
   [options]="util model io solve"
-  [eval]="util model io solve physics api options"
+  [render]="util model io solve physics api"
+  [report]="util model io solve physics api render"
+  [eval]="util model io solve physics api options render report"
 )
 
 status=0

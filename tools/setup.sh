@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake make g++ pkg-config libmujoco-dev libgl-dev libnlopt-cxx-dev libeigen3-dev
           libtinyxml2-dev libgtest-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
-          python3-dev pybind11-dev python3-numpy python3-pytest)
+          python3-dev pybind11-dev python3-numpy python3-pytest
+          libpng-dev libosmesa6-dev ffmpeg)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

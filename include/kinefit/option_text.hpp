@@ -8,6 +8,7 @@
 #include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
 #include "kinefit/outputs.hpp"
+#include "kinefit/render.hpp"
 
 namespace kinefit {
 
@@ -37,5 +38,11 @@ ContactTerms parseContactTerms(const std::string& text);
 
 // A comma list of mot, poses, velocities or all ("" = none); keyframe is ExportOptions::keyframe.
 ExportOptions parseExports(const std::string& text, int keyframe);
+
+// "WIDTHxHEIGHT" in pixels, e.g. "640x480".
+void parseImageSize(const std::string& text, int* width, int* height);
+
+// "track", "fixed" (case-insensitive), or the name of a <camera> of the model.
+RenderCamera parseRenderCamera(const std::string& text);
 
 }  // namespace kinefit

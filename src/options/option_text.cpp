@@ -225,3 +225,35 @@ ExportOptions parseExports(const std::string& text, int keyframe) {
 }
 
 }  // namespace kinefit
+
+namespace kinefit {
+
+void parseImageSize(const std::string& text, int* width, int* height) {
+  const std::string lower = lowercase(trim(text));
+  const size_t x = lower.find('x');
+  char* end = nullptr;
+  const long w = x == std::string::npos ? 0 : std::strtol(lower.c_str(), &end, 10);
+  const bool width_ok = x != std::string::npos && end == lower.c_str() + x;
+  const long h = width_ok ? std::strtol(lower.c_str() + x + 1, &end, 10) : 0;
+  if (!width_ok || x + 1 == lower.size() || *end != '\0' || w < 16 || h < 16 || w > 4096 || h > 4096) {
+    throw Error("--size takes WIDTHxHEIGHT in pixels, each 16..4096 (e.g. 640x480), got '" + text + "'");
+  }
+  *width = static_cast<int>(w);
+  *height = static_cast<int>(h);
+}
+
+RenderCamera parseRenderCamera(const std::string& text) {
+  RenderCamera camera;
+  const std::string lower = lowercase(trim(text));
+  if (lower == "track") return camera;
+  if (lower == "fixed") {
+    camera.mode = RenderCamera::Mode::Fixed;
+    return camera;
+  }
+  if (trim(text).empty()) throw Error("--camera takes track, fixed or the name of a <camera> of the model");
+  camera.mode = RenderCamera::Mode::Named;
+  camera.name = trim(text);
+  return camera;
+}
+
+}  // namespace kinefit
