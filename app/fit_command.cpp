@@ -6,6 +6,7 @@
 
 #include "check_table.hpp"
 #include "kinefit/kinefit.hpp"
+#include "kinefit/report.hpp"
 
 namespace kinefit::cli {
 namespace fs = std::filesystem;
@@ -135,6 +136,11 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   }
   out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, fit.json"
       << (result.scaled_mjcf.empty() ? "" : ", model_scaled.xml") << "\n";
+  if (command.report) {
+    ReportOptions report;
+    report.quiet = command.quiet;
+    out << "wrote " << writeFitReport(command.out, report, &err).path << "\n";
+  }
   return 0;
 }
 

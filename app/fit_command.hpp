@@ -37,6 +37,7 @@ struct FitCommand {
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them
+  bool report = false;                    // also write OUT/report.html (kinefit report)
   bool quiet = false;
 };
 

@@ -9,6 +9,7 @@
 #include "fit_command.hpp"
 #include "kinefit/kinefit.hpp"
 #include "render_command.hpp"
+#include "report_command.hpp"
 #include "validate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
   fit_app->add_flag("--keep-spikes", fit.keep_spikes,
                     "frame and sequence: fit keypoints that leap off their track for one frame instead of "
                     "dropping them (fit.json \"spikes\" lists what was dropped)");
+  fit_app->add_flag("--report", fit.report,
+                    "Also write OUT/report.html (summary, checks, plots and rendered frames; kinefit report)");
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
   std::string inspect_model = "mjcf/humanoid.xml", inspect_layout;
@@ -151,12 +154,21 @@ int main(int argc, char** argv) {
   render_app->add_option("--out", render.out, "OUT.mp4, OUT.png or a folder of frame_NNNNN.png")->required();
   render_app->add_flag("--quiet", render.quiet, "No progress on stderr");
 
+  kinefit::cli::ReportCommand report;
+  CLI::App* report_app = app.add_subcommand(
+      "report", "Write FIT_DIR/report.html: summary, checks, plots, rendered frames (and the video), all inline");
+  report_app->add_option("fit_dir", report.fit_dir, "A kinefit fit --out folder")->required();
+  report_app->add_option("--out", report.out, "The page to write (default FIT_DIR/report.html)");
+  report_app->add_flag("--video", report.video, "Render FIT_DIR/render.mp4 (640x480) first and inline it");
+  report_app->add_flag("--no-frames", report.no_frames, "No contact sheet of rendered frames (needs no OpenGL)");
+  report_app->add_flag("--quiet", report.quiet, "No progress on stderr");
+
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
       app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
   bench_app->add_option("--suite", bench.suite,
                         "Benchmark suite: protocol (the paper's tables), speed (frames/s, threads, memory), "
-                        "robustness (noise, missing keypoints, bone lengths), all, or a comma list")
+                        "robustness (noise, missing keypoints, bone lengths), render (frames/s to .mp4), all, or a comma list")
       ->capture_default_str();
   bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
       ->capture_default_str();
@@ -214,6 +226,7 @@ int main(int argc, char** argv) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;
       return kinefit::runBench(bench, std::cout, std::cerr);
     }
+    if (*report_app) return kinefit::cli::runReport(report, std::cout, std::cerr);
     if (*render_app) return kinefit::cli::runRender(render, std::cout, std::cerr);
     if (*validate_app) return kinefit::cli::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {

@@ -48,7 +48,7 @@ struct ScoreCommand {
 
 struct BenchCommand {
   // protocol (the paper's tables), speed (frames/s, threads, memory), robustness (noise, gaps,
-  // bone lengths, outliers), all, or a comma list of them.
+  // bone lengths, outliers), render (frames/s of kinefit render to .mp4), all, or a comma list of them.
   std::string suite = "protocol";
   std::string protocol = "kinepose";                          // the only protocol so far
   std::string model = "mjcf/kinepose_imvip22.xml";
@@ -81,7 +81,7 @@ int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std
 // JSON too with json_out. Exactly one of truth and truth_rotations must be given.
 int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err);
 
-// Runs the command's suites (protocol, speed, robustness) and prints their Markdown, writing it
+// Runs the command's suites (protocol, speed, robustness, render) and prints their Markdown, writing it
 // to command.out too when given. The speed suite re-executes this process's executable (kinefit
 // itself) with `bench --speed-case` for every case it measures.
 int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "util/atomic_file.hpp"
+#include "eval/bench_render.hpp"
 #include "eval/bench_robustness.hpp"
 #include "eval/bench_speed.hpp"
 #include "kinefit/error.hpp"
@@ -144,7 +145,7 @@ double benchLambda(const BenchCommand& command, char speed) {
 }
 
 std::vector<std::string> benchSuites(const BenchCommand& command) {
-  static const std::vector<std::string> known = {"protocol", "speed", "robustness"};
+  static const std::vector<std::string> known = {"protocol", "speed", "robustness", "render"};
   std::set<std::string> asked;
   std::string rest = command.suite;
   do {
@@ -156,7 +157,7 @@ std::vector<std::string> benchSuites(const BenchCommand& command) {
     } else if (std::find(known.begin(), known.end(), item) != known.end()) {
       asked.insert(item);
     } else {
-      throw Error("bench: unknown --suite '" + item + "'; expected protocol, speed, robustness or all");
+      throw Error("bench: unknown --suite '" + item + "'; expected protocol, speed, robustness, render or all");
     }
   } while (!rest.empty());
   std::vector<std::string> suites;
@@ -560,6 +561,8 @@ int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) 
     } else if (suite == "speed") {
       // The link, not its target's name: a rebuild during the run must not swap the binary.
       text = internal::speedBenchMarkdown(command, internal::runSpeedBench(command, "/proc/self/exe", err));
+    } else if (suite == "render") {
+      text = internal::renderBenchMarkdown(command, internal::runRenderBench(command, err));
     } else {
       text = internal::robustnessBenchMarkdown(command, internal::runRobustnessBench(command, err));
     }

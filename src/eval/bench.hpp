@@ -16,7 +16,7 @@
 namespace kinefit::internal {
 
 
-// The suites a command runs, in the order protocol, speed, robustness, from its comma list
+// The suites a command runs, in the order protocol, speed, robustness, render, from its comma list
 // ("all" = every one). Throws kinefit::Error naming an unknown suite and the valid ones.
 std::vector<std::string> benchSuites(const BenchCommand& command);
 

@@ -18,7 +18,7 @@ const float kFloorRgba[4] = {0.62f, 0.66f, 0.7f, 1};
 const float kGridRgba[4] = {0.45f, 0.49f, 0.53f, 1};
 const float kKeypointRgba[4] = {0.1f, 0.4f, 0.95f, 1};
 const float kLinkRgba[4] = {0.95f, 0.8f, 0.1f, 1};
-constexpr float kBodyAlpha = 0.55f;  // the body half transparent, so that keypoints inside show
+constexpr float kBodyAlpha = 0.4f;   // the body half transparent, so that keypoints inside show
 const unsigned char kSkyTop[3] = {178, 196, 214}, kSkyBottom[3] = {232, 238, 243};
 constexpr double kGridStep = 0.5;  // [m]
 constexpr int kGridHalfLines = 10;
@@ -79,7 +79,7 @@ void addKeypoints(const RenderScene& scene, int f, mjvScene* out) {
     if (present(a) && present(b)) addLine(out, point(a), point(b), kLinkRgba, 3);
   }
   for (int k = 0; k < scene.keypoint_count; ++k) {
-    if (present(k)) addSphere(out, point(k), 0.022, kKeypointRgba);
+    if (present(k)) addSphere(out, point(k), 0.028, kKeypointRgba);
   }
 }
 

@@ -264,11 +264,11 @@ TEST_F(BenchTest, BadCommandsFailBeforeAnyWork) {
 TEST_F(BenchTest, SuitesAndThreadsAreChecked) {
   BenchCommand command = reducedCommand({"1b"});
   command.suite = "all";
-  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"protocol", "speed", "robustness"}));
-  command.suite = "robustness,speed";
-  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"speed", "robustness"}));
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"protocol", "speed", "robustness", "render"}));
+  command.suite = "render,robustness,speed";
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"speed", "robustness", "render"}));
   command.suite = "speed,fast";
-  expectBenchError(command, "unknown --suite 'fast'; expected protocol, speed, robustness or all");
+  expectBenchError(command, "unknown --suite 'fast'; expected protocol, speed, robustness, render or all");
   command.suite = "speed";
   command.threads = 0;
   expectBenchError(command, "bench: --threads must be at least 1, got 0");
