@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   score_app->add_option("--joints", score.joints, "rotating, all, or a comma list of bodies")->capture_default_str();
   score_app->add_option("--frames", score.frames, "Score frames A:B only");
   score_app->add_option("--json", score.json_out, "Also write the score as JSON");
+  score_app->add_option("--plot", score.plot_out, "Also write per-joint MPJAS bars as SVG (the paper's Figure 6)");
 
   kinefit::cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(

@@ -44,6 +44,7 @@ struct ScoreCommand {
   std::string joints = "rotating";  // rotating | all | comma list of body names
   std::string frames;           // "A:B" (0-based, B exclusive) or empty for every frame
   std::string json_out;         // optional: write the score as JSON here
+  std::string plot_out;         // optional: per-joint MPJAS bars as SVG here (the paper's Figure 6)
 };
 
 struct BenchCommand {

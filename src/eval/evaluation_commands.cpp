@@ -1,6 +1,9 @@
 // The evaluation commands of kinefit/evaluation.hpp: synth, protocol synth, score.
 #include "kinefit/evaluation.hpp"
+#include "kinefit/report.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +125,18 @@ int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err) 
                       {"keypoints", command.keypoints}, {"joints", command.joints}, {"frames", command.frames}};
     writeFileAtomically(command.json_out, json.dump(2) + "\n");
     out << "wrote " << command.json_out << "\n";
+  }
+  if (!command.plot_out.empty()) {
+    BarChart chart;
+    char title[256];
+    std::snprintf(title, sizeof title, "MPJAS per joint: %s (mean %.2f deg)", command.qpos.c_str(),
+                  score.angles.mpjas * 180 / M_PI);
+    chart.title = title;
+    chart.unit = "deg";
+    chart.labels = score.body_names;
+    for (double v : score.angles.per_body) chart.values.push_back(v * 180 / M_PI);
+    writeFileAtomically(command.plot_out, svgBarChart(chart) + "\n");
+    out << "wrote " << command.plot_out << "\n";
   }
   return 0;
 }

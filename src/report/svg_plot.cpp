@@ -35,15 +35,13 @@ std::vector<double> niceTicks(double low, double high, int count) {
   if (!(high > low)) return {low};
   const double raw = (high - low) / std::max(1, count);
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  // The step of 1, 2, 5 or 10 times the power nearest the raw step (on a log scale).
   double step = power;
-  for (double factor : {1.0, 2.0, 5.0, 10.0}) {
-    step = factor * power;
-    if (step >= raw) break;
+  for (double factor : {2.0, 5.0, 10.0}) {
+    if (std::abs(std::log(factor * power / raw)) < std::abs(std::log(step / raw))) step = factor * power;
   }
   std::vector<double> ticks;
-  for (double t = std::ceil(low / step - 1e-9) * step; t <= high + 1e-9 * step; t += step) {
-    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
-  }
+  for (long i = static_cast<long>(std::ceil(low / step - 1e-9)); i * step <= high + 1e-9 * step; ++i) ticks.push_back(i * step);
   return ticks;
 }
 
