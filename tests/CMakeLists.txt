@@ -90,3 +90,8 @@ kinefit_test(util/test_progress)
 # An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
 add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR})
+
+# report.html in Debian's headless Chromium: screenshot not blank, plots and frames present, the
+# video decoded, no console message (tools/test.sh installs chromium).
+add_test(NAME BrowserReport.ChromiumShowsTheReportsPlotsFramesAndVideoWithoutConsoleMessages
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/browser_test.sh ${CMAKE_BINARY_DIR})

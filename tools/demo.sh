@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# The README's first command: set up, build, then run the main job on an example that kinefit
-# makes itself (a synthetic motion of the default humanoid, seen as Human3.6M keypoints).
+# The README's first command: set up, build, then fit a real recording shipped in examples/ (a
+# Pose2Sim multi-camera trial, BSD-3, examples/POSE2SIM_LICENSE.txt), render it and write its
+# report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 rm -rf example
-build/kinefit synth --out example --frames 120 --seed 7
-build/kinefit fit example/keypoints.csv --out example/fit
-echo "demo: outputs are in example/fit (qpos.csv, qpos.npy, fit.json)"
-# The example's joints follow random sinusoids inside their ranges over a root that glides at
-# standing height: the fit recovers them (link error near 0 deg), and the physical checks say
-# what such motion is, floating feet and crossing thighs.
-echo "demo: the generated motion is random, not physical: its 'float' and 'self_penetration' checks are expected to FAIL"
+trc=examples/pose2sim_demo_participant1_static_12f_body25b.trc
+# Pose2Sim's TRC is y up, in metres, with the lab floor at y = 0.
+build/kinefit fit "$trc" --layout body25b --up y --ground 0 --model mjcf/scene.xml --out example/fit
+build/kinefit render --model mjcf/scene.xml --qpos example/fit/qpos.csv --keypoints "$trc" --layout body25b --up y \
+  --out example/fit/render.mp4
+build/kinefit report example/fit
+echo "demo: the fit, its video and its report are in example/fit; open example/fit/report.html in a browser"

@@ -148,12 +148,18 @@ RenderScene makeRenderScene(std::shared_ptr<const Model> model, const QposTrajec
   const double height = standingHeight(m, d);
   const int root = m->nbody > 1 ? 1 : 0;
   std::vector<Eigen::Vector3d> root_path(qpos.rows());
+  Eigen::Vector2d facing = Eigen::Vector2d::Zero();  // the root's x axis (forward) on the floor, summed
   for (int f = 0; f < qpos.rows(); ++f) {
     mju_copy(d->qpos, qpos.row(f).data(), m->nq);
     mj_kinematics(m, d);
     root_path[f] = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * root);
+    facing += Eigen::Vector2d(d->xmat[9 * root], d->xmat[9 * root + 3]);
   }
   scene.cameras = cameraPath(root_path, height, scene.physics.floor.offset, options.fps, options.camera.mode);
+  // Seen from the front, 35 deg to the body's left: the camera looks along the facing turned
+  // by 180 + 35 deg (MuJoCo's azimuth is the viewing direction).
+  const double heading = facing.norm() > 1e-9 ? std::atan2(facing.y(), facing.x()) * 180 / M_PI : 0;
+  for (CameraPose& pose : scene.cameras) pose.azimuth = std::fmod(heading + 215, 360);
 
   if (keypoints) {
     if (model->layout.keypoints.empty()) throw Error("render: keypoints need a model loaded with a layout");

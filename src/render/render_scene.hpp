@@ -16,7 +16,8 @@
 
 namespace kinefit::internal {
 
-// The camera of one frame (MuJoCo's free camera, degrees), or a model camera.
+// The camera of one frame (MuJoCo's free camera, degrees); makeRenderScene turns the azimuth to
+// face the body's mean heading.
 struct CameraPose {
   Eigen::Vector3d lookat = Eigen::Vector3d::Zero();
   double distance = 3, azimuth = 215, elevation = -12;
