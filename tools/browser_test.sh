@@ -30,9 +30,9 @@ check() {  # check PAGE NAME: prints what it found, returns 1 when a check fails
           python3 -c 'import sys, statistics; d = sys.stdin.buffer.read(); print(len(d), sum(v < 235 for v in d) / len(d), statistics.pstdev(d))')
   read -r pixels inked spread <<<"$stats"
   local svgs imgs video console
-  svgs=$(grep -o '<svg' "$work/$name.dom" | wc -l)
-  imgs=$(grep -o 'src="data:image/png;base64,' "$work/$name.dom" | wc -l)
-  video=$(grep -o 'data-state="[a-z]*"' "$work/$name.dom" | head -1)
+  svgs=$(grep -o '<svg' "$work/$name.dom" | wc -l || true)
+  imgs=$(grep -o 'src="data:image/png;base64,' "$work/$name.dom" | wc -l || true)
+  video=$(grep -o 'data-state="[a-z]*"' "$work/$name.dom" | head -1 || true)
   console=$(grep -c 'CONSOLE' "$work/$name.log" || true)
   echo "$name: screenshot $pixels grey pixels, $(printf '%.3f' "$inked") not white, spread $(printf '%.1f' "$spread"); $svgs svg plots, $imgs images, video ${video:-none}, $console console message(s)"
   python3 -c "import sys; sys.exit(0 if float('$inked') > 0.05 and float('$spread') > 10 else 1)" ||

@@ -108,7 +108,7 @@ std::string footHeightPlot(const FitFolder& folder) {
     }
   }
   LinePlot plot;
-  plot.title = "Foot height above the floor (lowest point of each foot body)";
+  plot.title = "Foot height above the floor";
   plot.unit = "mm";
   plot.x_step = 1 / folder.fps;
   int i = 0;

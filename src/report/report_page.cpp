@@ -74,7 +74,8 @@ th{background:#f0f0f0}td.num{text-align:right;font-variant-numeric:tabular-nums}
 // Records on the video element whether the browser decoded the inlined MP4.
 const char* const kVideoScript = R"(<script>
 for (const v of document.querySelectorAll('video')) {
-  v.addEventListener('loadeddata', () => { v.dataset.state = 'loaded'; });
+  const loaded = () => { v.dataset.state = 'loaded'; };
+  if (v.readyState >= 2) loaded(); else v.addEventListener('loadeddata', loaded);
   v.addEventListener('error', () => { v.dataset.state = 'error'; });
 }
 </script>)";

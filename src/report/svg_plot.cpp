@@ -135,7 +135,7 @@ std::string svgLinePlot(const LinePlot& plot) {
       << fmt(f.width - f.right - 4) << "\" y=\"" << fmt(f.py(line.value) - 3) << "\" text-anchor=\"end\" fill=\"#d62728\">"
       << xmlEscape(line.label) << "</text>";
   }
-  double legend_x = f.left + 180;
+  double legend_x = std::max(f.left + 120, 24 + 7.5 * plot.title.size());  // right of the title
   for (const PlotSeries& series : plot.series) {
     // One polyline per run of finite values; a single isolated value is a dot.
     std::string points;
