@@ -283,7 +283,7 @@ TEST_F(BenchTest, SuitesAndThreadsAreChecked) {
 TEST_F(BenchTest, CommandLineBadSuiteOrThreadsIsOneErrorLineAndExitTwo) {
   std::string output;
   EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite fastest", &output), 2);
-  EXPECT_EQ(output, "kinefit: error: bench: unknown --suite 'fastest'; expected protocol, speed, robustness or all\n");
+  EXPECT_EQ(output, "kinefit: error: bench: unknown --suite 'fastest'; expected protocol, speed, robustness, render or all\n");
   EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite speed --threads 0", &output), 2);
   EXPECT_EQ(output, "kinefit: error: bench: --threads must be at least 1, got 0\n");
 }
