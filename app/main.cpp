@@ -11,6 +11,8 @@
 #include "fit_batch.hpp"
 #include "fit_command.hpp"
 #include "kinefit/kinefit.hpp"
+#include "render_command.hpp"
+#include "report_command.hpp"
 #include "validate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
   fit_app->add_flag("--keep-spikes", fit.keep_spikes,
                     "frame and sequence: fit keypoints that leap off their track for one frame instead of "
                     "dropping them (fit.json \"spikes\" lists what was dropped)");
+  fit_app->add_flag("--report", fit.report,
+                    "Also write OUT/report.html (summary, checks, plots and rendered frames; kinefit report)");
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
   std::string inspect_model = "mjcf/humanoid.xml", inspect_layout;
@@ -106,6 +110,7 @@ int main(int argc, char** argv) {
   score_app->add_option("--joints", score.joints, "rotating, all, or a comma list of bodies")->capture_default_str();
   score_app->add_option("--frames", score.frames, "Score frames A:B only");
   score_app->add_option("--json", score.json_out, "Also write the score as JSON");
+  score_app->add_option("--plot", score.plot_out, "Also write per-joint MPJAS bars as SVG (the paper's Figure 6)");
 
   kinefit::cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(
@@ -135,12 +140,41 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   validate_app->add_flag("--quiet", validate.quiet, "Only the verdict line");
 
+  kinefit::cli::RenderCommand render;
+  CLI::App* render_app = app.add_subcommand(
+      "render", "Draw a qpos trajectory offscreen (MuJoCo on the CPU): an .mp4, one .png (--frame) or a folder of .png");
+  render_app->add_option("--model", render.model, "MJCF model or scene")->capture_default_str();
+  render_app->add_option("--qpos", render.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
+  render_app->add_option("--keypoints", render.keypoints, "Keypoints to draw (spheres and link lines), same frames as the qpos");
+  render_app->add_option("--layout", render.layout, "Keypoint layout")->capture_default_str();
+  render_app->add_option("--format", render.format, "Keypoint format")->capture_default_str();
+  render_app->add_option("--up", render.up, "The keypoints' up axis")->capture_default_str();
+  render_app->add_option("--units", render.units, "The keypoints' units: m, cm, mm, auto")->capture_default_str();
+  render_app->add_option("--frames", render.frames, "Frames A:B of the qpos (an .mp4 or a folder)");
+  render_app->add_option("--frame", render.frame, "The frame of a .png (0-based; negative counts from the end)")
+      ->capture_default_str();
+  render_app->add_option("--size", render.size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  render_app->add_option("--camera", render.camera, "track (follows the root), fixed, or a <camera> name of the model")
+      ->capture_default_str();
+  render_app->add_option("--fps", render.fps, "Frame rate of the video (default: qpos.csv's time column, else 30)");
+  render_app->add_option("--out", render.out, "OUT.mp4, OUT.png or a folder of frame_NNNNN.png")->required();
+  render_app->add_flag("--quiet", render.quiet, "No progress on stderr");
+
+  kinefit::cli::ReportCommand report;
+  CLI::App* report_app = app.add_subcommand(
+      "report", "Write FIT_DIR/report.html: summary, checks, plots, rendered frames (and the video), all inline");
+  report_app->add_option("fit_dir", report.fit_dir, "A kinefit fit --out folder")->required();
+  report_app->add_option("--out", report.out, "The page to write (default FIT_DIR/report.html)");
+  report_app->add_flag("--video", report.video, "Render FIT_DIR/render.mp4 (640x480) first and inline it");
+  report_app->add_flag("--no-frames", report.no_frames, "No contact sheet of rendered frames (needs no OpenGL)");
+  report_app->add_flag("--quiet", report.quiet, "No progress on stderr");
+
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
       app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
   bench_app->add_option("--suite", bench.suite,
                         "Benchmark suite: protocol (the paper's tables), speed (frames/s, threads, memory), "
-                        "robustness (noise, missing keypoints, bone lengths), all, or a comma list")
+                        "robustness (noise, missing keypoints, bone lengths), render (frames/s to .mp4), all, or a comma list")
       ->capture_default_str();
   bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
       ->capture_default_str();
@@ -198,6 +232,8 @@ int main(int argc, char** argv) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;
       return kinefit::runBench(bench, std::cout, std::cerr);
     }
+    if (*report_app) return kinefit::cli::runReport(report, std::cout, std::cerr);
+    if (*render_app) return kinefit::cli::runRender(render, std::cout, std::cerr);
     if (*validate_app) return kinefit::cli::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";
