@@ -134,7 +134,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   validate_app->add_option("--max-skating-ratio", t.max_skating_ratio, "Share of frame pairs with skating")
       ->capture_default_str();
-  validate_app->add_option("--max-jitter", t.max_mean_jitter, "Mean site acceleration [m/s^2]")->capture_default_str();
+  validate_app->add_option("--max-jitter", t.max_mean_jitter, "Mean site acceleration without --keypoints [m/s^2]")
+      ->capture_default_str();
+  validate_app->add_option("--max-jitter-ratio", t.max_jitter_ratio,
+                           "With --keypoints: the mapped sites' mean acceleration over the keypoints' own")
+      ->capture_default_str();
   validate_app->add_option("--joint-range-tolerance", t.joint_range_tolerance, "[rad]")->capture_default_str();
   validate_app->add_option("--max-link-angle", t.max_mean_link_angle, "Mean link-direction error [rad]")
       ->capture_default_str();

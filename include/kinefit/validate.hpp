@@ -34,7 +34,10 @@ struct CheckThresholds {
   // 0.5 m/s is GMD's 2.5 cm between adjacent frames at 20 fps.
   double skating_speed = 0.5;
   double max_skating_ratio = 0.1;       // share of frame pairs with a skating foot
-  double max_mean_jitter = 10;          // mean over frames [m/s^2]
+  double max_mean_jitter = 10;          // mean over frames [m/s^2], without keypoints
+  // With keypoints: the mapped sites' mean acceleration over the keypoints' own (at the model's
+  // scale) at most this. A fast motion is jerky by nature; a fit should not add to it.
+  double max_jitter_ratio = 1.0;
   double joint_range_tolerance = 1e-6;  // worst margin must be >= -this [rad, m for slides]
   double max_mean_link_angle = 10 * M_PI / 180;  // mean over frames [rad]
 };

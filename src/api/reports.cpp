@@ -133,7 +133,8 @@ nlohmann::json checkFramesJson(const PhysicsModel& model, const CheckSeries& ser
   using nlohmann::json;
   json floor = json::array(), floor_geom = json::array(), height = json::array(), lowest = json::array(),
        self = json::array(), pair = json::array(), feet = json::array(), skating = json::array(),
-       jitter = json::array(), margin = json::array(), joint = json::array(), link = json::array();
+       jitter = json::array(), margin = json::array(), joint = json::array(), link = json::array(),
+       site_jitter = json::array(), keypoint_jitter = json::array();
   const size_t nfeet = model.foot_geoms.size();
   for (size_t f = 0; f < series.frames.size(); ++f) {
     const FrameChecks& c = series.frames[f];
@@ -152,12 +153,15 @@ nlohmann::json checkFramesJson(const PhysicsModel& model, const CheckSeries& ser
     feet.push_back(touching);
     skating.push_back(finiteOrNull(c.skating));
     jitter.push_back(finiteOrNull(c.jitter));
+    site_jitter.push_back(finiteOrNull(c.site_jitter));
+    keypoint_jitter.push_back(finiteOrNull(c.keypoint_jitter));
     margin.push_back(finiteOrNull(c.joint_margin));
     joint.push_back(nameOrNull(m, mjOBJ_JOINT, c.margin_joint));
     link.push_back(finiteOrNull(c.link_angle));
   }
   json frames = {{"self_penetration_m", self}, {"self_pair", pair},     {"jitter_m_s2", jitter},
-                 {"joint_margin", margin},     {"margin_joint", joint}, {"link_angle_rad", link}};
+                 {"joint_margin", margin},     {"margin_joint", joint}, {"link_angle_rad", link},
+                 {"site_jitter_m_s2", site_jitter}, {"keypoint_jitter_m_s2", keypoint_jitter}};
   if (model.has_floor) {
     frames["floor_penetration_m"] = floor;
     frames["floor_geom"] = floor_geom;
@@ -176,6 +180,7 @@ nlohmann::json checkThresholdsJson(const CheckThresholds& t) {
           {"skating_speed_m_s", t.skating_speed},
           {"max_skating_ratio", t.max_skating_ratio},
           {"max_mean_jitter_m_s2", t.max_mean_jitter},
+          {"max_jitter_ratio", t.max_jitter_ratio},
           {"joint_range_tolerance", t.joint_range_tolerance},
           {"max_mean_link_angle_rad", t.max_mean_link_angle}};
 }

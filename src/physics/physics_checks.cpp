@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "kinefit/error.hpp"
+#include "solve/sequence_fit.hpp"
 
 namespace kinefit::internal {
 namespace {
@@ -185,6 +187,42 @@ void checkFrame(const PhysicsModel& model, PhysicsWorkspace& ws, FrameChecks* ch
   }
 }
 
+namespace {
+
+// For frame f - 1 once frame f is placed: the mean |second difference| * fps^2 over the mapped
+// keypoints present in frames f - 2, f - 1 and f, of their sites and of the keypoints scaled to
+// the model (series->keypoint_scale).
+void keypointJitter(const Model& model, const KeypointSequence& keypoints, PhysicsWorkspace& ws, int f,
+                    CheckSeries* series) {
+  const int count = keypoints.keypoints;
+  Eigen::Matrix3Xd& now = ws.keypoint_sites[f % 3];
+  now.resize(3, count);
+  for (int k = 0; k < count; ++k) {
+    const int site = model.keypoint_site[k];
+    if (site >= 0) now.col(k) = Eigen::Map<const Eigen::Vector3d>(ws.ws.data->site_xpos + 3 * site);
+  }
+  if (f < 2) return;
+  const Eigen::Matrix3Xd& middle = ws.keypoint_sites[(f - 1) % 3];
+  const Eigen::Matrix3Xd& before = ws.keypoint_sites[(f - 2) % 3];
+  double sites = 0, points = 0;
+  int used = 0;
+  for (int k = 0; k < count; ++k) {
+    if (model.keypoint_site[k] < 0 || !keypoints.present(f, k) || !keypoints.present(f - 1, k) ||
+        !keypoints.present(f - 2, k)) {
+      continue;
+    }
+    sites += (now.col(k) - 2 * middle.col(k) + before.col(k)).norm();
+    points += (keypoints.point(f, k) - 2 * keypoints.point(f - 1, k) + keypoints.point(f - 2, k)).norm();
+    ++used;
+  }
+  if (used == 0) return;
+  const double fps2 = series->fps * series->fps;
+  series->frames[f - 1].site_jitter = sites / used * fps2;
+  series->frames[f - 1].keypoint_jitter = points / used * series->keypoint_scale * fps2;
+}
+
+}  // namespace
+
 CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, const QposTrajectory& qpos,
                             double fps, const KeypointSequence* keypoints) {
   const Model& kinefit_model = *model.model;
@@ -219,6 +257,7 @@ CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, con
   series.fps = fps;
   series.frames.assign(frames, FrameChecks());
   series.foot_contact.assign(static_cast<size_t>(frames) * feet, 0);
+  if (keypoints) series.keypoint_scale = estimateKeypointScale(kinefit_model, ws.ws, *keypoints);
 
   for (int f = 0; f < frames; ++f) {
     FrameChecks& checks = series.frames[f];
@@ -265,6 +304,7 @@ CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, con
     if (keypoints) {
       observedTargets(kinefit_model, *keypoints, f, &ws.targets);
       if (!ws.targets.empty()) checks.link_angle = meanLinkAngle(kinefit_model, ws.ws, ws.targets);
+      keypointJitter(kinefit_model, *keypoints, ws, f, &series);
     }
   }
   return series;
@@ -361,10 +401,35 @@ std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const Check
     summaries.push_back(skate);
   }
 
-  CheckSummary jitter = makeSummary("jitter", "m/s^2", "mean", thresholds.max_mean_jitter);
-  worstAndMean(series, [](const FrameChecks& c) { return c.jitter; }, false, &jitter);
-  judge(&jitter);
-  summaries.push_back(jitter);
+  const bool has_keypoint_jitter = std::any_of(series.frames.begin(), series.frames.end(),
+                                               [](const FrameChecks& c) { return std::isfinite(c.keypoint_jitter); });
+  if (has_keypoint_jitter) {
+    // The keypoints' own acceleration is the yardstick: the mapped sites' over the keypoints',
+    // summed over the frames that have both.
+    CheckSummary jitter = makeSummary("jitter", "m/s^2", "ratio", thresholds.max_jitter_ratio);
+    worstAndMean(series, [](const FrameChecks& c) { return c.site_jitter; }, false, &jitter);
+    double sites = 0, points = 0;
+    int frames = 0;
+    for (const FrameChecks& c : series.frames) {
+      if (!std::isfinite(c.site_jitter) || !std::isfinite(c.keypoint_jitter)) continue;
+      sites += c.site_jitter;
+      points += c.keypoint_jitter;
+      ++frames;
+    }
+    if (points > 0) {
+      jitter.value = sites / points;
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "keypoints' own: mean %.3f m/s^2", points / frames);
+      jitter.detail = detail;
+    }
+    judge(&jitter);
+    summaries.push_back(jitter);
+  } else {
+    CheckSummary jitter = makeSummary("jitter", "m/s^2", "mean", thresholds.max_mean_jitter);
+    worstAndMean(series, [](const FrameChecks& c) { return c.jitter; }, false, &jitter);
+    judge(&jitter);
+    summaries.push_back(jitter);
+  }
 
   CheckSummary range = makeSummary("joint_range", "rad", "worst", -thresholds.joint_range_tolerance);
   range.at_most = false;

@@ -84,6 +84,10 @@ struct FrameChecks {
                                             // foot geom that moved most while touching in both [m/frame]
   int skating_geom = -1;
   double jitter = kNotMeasured;             // mean |second difference| of site positions [m/s^2]
+  // With keypoints: the same over the keypoints present in this frame and both neighbours, of
+  // their mapped sites and of the keypoints themselves at the model's scale [m/s^2].
+  double site_jitter = kNotMeasured;
+  double keypoint_jitter = kNotMeasured;
   double joint_margin = std::numeric_limits<double>::infinity();  // smallest distance to a range
                                             // end [rad, m for slides]; negative = outside
   int margin_joint = -1;                    // that joint; -1 when the model has no limited joint
@@ -93,6 +97,7 @@ struct FrameChecks {
 // Per-frame checks of a whole trajectory.
 struct CheckSeries {
   double fps = 30;
+  double keypoint_scale = 1;       // model metres per keypoint metre (estimateKeypointScale)
   std::vector<FrameChecks> frames;
   std::vector<char> foot_contact;  // (frames x foot_geoms) row-major: 1 = that foot geom touches
 };
@@ -105,6 +110,7 @@ struct PhysicsWorkspace {
   Workspace ws;
   const mjModel* made_for;          // identity only: checkTrajectory refuses a workspace of another model
   Eigen::Matrix3Xd sites[3];        // site positions of the last three frames (3 x jitter_sites)
+  Eigen::Matrix3Xd keypoint_sites[3];  // the same of every layout keypoint's site (3 x keypoints)
   Eigen::Matrix3Xd feet_previous;   // foot geom centres in the previous frame (3 x foot_geoms)
   std::vector<char> contact_previous;
   FrameTargets targets;

@@ -294,6 +294,70 @@ TEST_F(PhysicsChecksTest, LinkAngleIsZeroForKeypointsAtTheModelsOwnSites) {
   EXPECT_NEAR(find(summaries, "link_angle").worst, series.frames[1].link_angle, 1e-12);
 }
 
+// Keypoints at the model's own sites for every frame of q (the layout's keypoints, z up).
+KeypointSequence keypointsAtSites(const Model& model, PhysicsWorkspace& ws, const QposTrajectory& q) {
+  KeypointSequence keypoints;
+  keypoints.frames = static_cast<int>(q.rows());
+  keypoints.keypoints = static_cast<int>(model.layout.keypoints.size());
+  keypoints.xyz.assign(static_cast<size_t>(keypoints.frames) * keypoints.keypoints * 3, std::nan(""));
+  mjData* d = ws.ws.data.get();
+  for (int f = 0; f < keypoints.frames; ++f) {
+    mju_copy(d->qpos, q.row(f).data(), model.mj->nq);
+    mj_kinematics(model.mj.get(), d);
+    for (int k = 0; k < keypoints.keypoints; ++k) {
+      if (model.keypoint_site[k] >= 0) {
+        keypoints.point(f, k) = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * model.keypoint_site[k]);
+      }
+    }
+  }
+  return keypoints;
+}
+
+TEST_F(PhysicsChecksTest, WithKeypointsJitterIsJudgedAgainstTheKeypointsOwn) {
+  const auto model = test::loadH36m17Model("mjcf/scene.xml");
+  PhysicsWorkspace ws(*model);
+  const PhysicsModel checks = makePhysicsModel(model, {}, &ws);
+  // A root that accelerates: keypoints at the model's sites have exactly the sites' acceleration.
+  QposTrajectory q = rest(12);
+  for (int f = 0; f < 12; ++f) q(f, 2) += 0.5 * 3.0 * std::pow(f / 30.0, 2);
+  KeypointSequence keypoints = keypointsAtSites(*model, ws, q);
+  CheckSeries series = checkTrajectory(checks, ws, q, 30, &keypoints);
+  EXPECT_NEAR(series.keypoint_scale, 1, 1e-9);
+  EXPECT_NEAR(series.frames[5].site_jitter, 3.0, 1e-6);
+  EXPECT_NEAR(series.frames[5].keypoint_jitter, 3.0, 1e-6);
+  CheckSummary jitter = find(summarizeChecks(checks, series, CheckThresholds()), "jitter");
+  EXPECT_EQ(jitter.tested, "ratio");
+  EXPECT_NEAR(jitter.value, 1.0, 1e-6);
+  EXPECT_TRUE(jitter.pass);
+
+  // An elbow that shakes while its keypoints stay still adds acceleration the keypoints lack.
+  QposTrajectory shaking = q;
+  for (int f = 0; f < 12; ++f) shaking(f, qposOf("elbow_r_flexion")) = 0.5 + 0.05 * (f % 2);
+  KeypointSequence still = keypointsAtSites(*model, ws, q);
+  series = checkTrajectory(checks, ws, shaking, 30, &still);
+  jitter = find(summarizeChecks(checks, series, CheckThresholds()), "jitter");
+  EXPECT_GT(jitter.value, 1.05);
+  EXPECT_FALSE(jitter.pass);
+  CheckThresholds loose;
+  loose.max_jitter_ratio = 10;
+  EXPECT_TRUE(find(summarizeChecks(checks, series, loose), "jitter").pass);
+
+  // Keypoints twice as far apart (another unit or scale) count at the model's scale: the same ratio.
+  for (double& x : keypoints.xyz) x *= 2;
+  series = checkTrajectory(checks, ws, q, 30, &keypoints);
+  EXPECT_NEAR(series.keypoint_scale, 0.5, 1e-9);
+  EXPECT_NEAR(find(summarizeChecks(checks, series, CheckThresholds()), "jitter").value, 1.0, 1e-6);
+}
+
+TEST_F(PhysicsChecksTest, WithoutKeypointsJitterKeepsItsAbsoluteLimit) {
+  QposTrajectory q = rest(8);
+  for (int f = 0; f < 8; ++f) q(f, 2) += 0.5 * 20.0 * std::pow(f / 30.0, 2);
+  const CheckSummary jitter = find(summarize(run(q)), "jitter");
+  EXPECT_EQ(jitter.tested, "mean");
+  EXPECT_EQ(jitter.threshold, CheckThresholds().max_mean_jitter);
+  EXPECT_FALSE(jitter.pass);  // 20 m/s^2 > 10
+}
+
 TEST_F(PhysicsChecksTest, WrongColumnCountIsRefused) {
   const PhysicsModel& checks = checks_;
   PhysicsWorkspace& ws = *ws_;
