@@ -46,6 +46,11 @@ struct FastFitOptions {
   double cost_tolerance = 1e-14;
   double window_cost_tolerance = 1e-12;
   double step_tolerance = 1e-10;
+  // The sequence mode raises window_cost_tolerance with the keypoints' noise sigma to
+  // noise_stop_share sigma^2, at most noise_stop_cap per frame (windowStopCost,
+  // motion_statistics.hpp); a share of 0 never raises it.
+  double noise_stop_share = 0.1;
+  double noise_stop_cap = 1e-6;
   // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
   // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)
   // where the last frame left it instead of leaving it to the Levenberg-Marquardt damping, whose

@@ -107,4 +107,8 @@ double unsteadyLinkWeight(const MotionStatistics& stats) {
   return seen / (seen + stats.length_wobble * stats.length_wobble);
 }
 
+double windowStopCost(const MotionStatistics& stats, double given, double share, double cap) {
+  return std::max(given, std::min(cap, share * stats.noise * stats.noise));
+}
+
 }  // namespace kinefit::internal

@@ -51,4 +51,13 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // keeps weight 1 (docs/decisions/2026-12-15-unsteady-link-weight.md).
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
+// The windows' stopping rule for keypoints of noise sigma (FastFitOptions::
+// window_cost_tolerance, per frame): noise alone leaves a frame's link terms a cost of about
+// sigma^2, and an iteration that gains less than share sigma^2 per frame only moves the fit
+// within that noise, along directions the keypoints barely fix (on estimator output the
+// windows otherwise run to their iteration cap). At most cap: heavy noise is what the
+// temporal terms smooth out over many iterations, and stopping them early would keep it.
+// Clean input (sigma near 0) keeps given (docs/decisions/2026-12-18-noise-scaled-window-stop.md).
+double windowStopCost(const MotionStatistics& stats, double given, double share, double cap);
+
 }  // namespace kinefit::internal

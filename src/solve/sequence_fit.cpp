@@ -253,8 +253,11 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     fit->lambda = temporal.lambda;
     fit->temporal_huber = temporal.huber;
     Progress refine("fit sequence", keypoints.frames, options.quiet, log);
+    FastFitOptions windows = options.fast;
+    windows.window_cost_tolerance = windowStopCost(motion, options.fast.window_cost_tolerance,
+                                                   options.fast.noise_stop_share, options.fast.noise_stop_cap);
     const int with_acceleration =
-        refineSequenceFast(model, ws, keypoints, columns, options.fast, temporal, scratch, &fit->qpos, &iterations);
+        refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &fit->qpos, &iterations);
     fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
     refine.finish();
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];

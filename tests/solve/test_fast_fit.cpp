@@ -210,9 +210,13 @@ TEST_F(FastFitTest, WindowsStopEarlierAndKeepTheLimbs) {
   // bend and turn, the lumbar twist), whose error is of the order of their whole motion anyway.
   const auto model = load("mjcf/humanoid.xml");
   const SyntheticMotion motion = ownMotion(*model, 200);
-  const SequenceFit standard = fit(*model, motion.keypoints, "sequence");
-  const SequenceFit strict = fitWith(*model, motion.keypoints, "sequence",
-                                     [](SequenceFitOptions* o) { o->fast.window_cost_tolerance = 1e-14; });
+  // Without the rule that raises the tolerance with the keypoints' noise (windowStopCost).
+  const SequenceFit standard = fitWith(*model, motion.keypoints, "sequence",
+                                       [](SequenceFitOptions* o) { o->fast.noise_stop_share = 0; });
+  const SequenceFit strict = fitWith(*model, motion.keypoints, "sequence", [](SequenceFitOptions* o) {
+    o->fast.noise_stop_share = 0;
+    o->fast.window_cost_tolerance = 1e-14;
+  });
   auto evaluations = [](const SequenceFit& f) {
     int sum = 0;
     for (const FrameReport& r : f.frames) sum += r.fit.evaluations;

@@ -134,6 +134,16 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   EXPECT_EQ(short_terms.acceleration, 0.0);
 }
 
+TEST_F(MotionStatisticsTest, WindowStopCostIsAShareOfTheSquaredNoiseUpToTheCap) {
+  MotionStatistics s;
+  EXPECT_EQ(windowStopCost(s, 1e-12, 0.1, 1e-6), 1e-12);  // clean: the given tolerance
+  s.noise = 0.001;
+  EXPECT_NEAR(windowStopCost(s, 1e-12, 0.1, 1e-6), 1e-7, 1e-20);
+  EXPECT_EQ(windowStopCost(s, 1e-12, 0, 1e-6), 1e-12);  // share 0: never raised
+  s.noise = 0.05;                                        // heavy noise: the cap
+  EXPECT_EQ(windowStopCost(s, 1e-12, 0.1, 1e-6), 1e-6);
+}
+
 TEST_F(MotionStatisticsTest, NoiseRaisesTheTemporalWeightAndSpeedLowersIt) {
   KeypointSequence slow = motion().keypoints, fast = motion(2).keypoints;
   const double clean = autoTemporalTerms(*model, measureMotion(*model, slow)).lambda;

@@ -10,6 +10,7 @@
 #include "eval/metrics.hpp"
 #include "util/paths.hpp"
 #include "solve/sequence_fit.hpp"
+#include "eval/corruption.hpp"
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
@@ -78,6 +79,45 @@ SequenceFit quietFit(const Model& model, const KeypointSequence& keypoints) {
 
 void setMissing(KeypointSequence& kp, int frame, int keypoint) {
   kp.point(frame, keypoint).setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+// The windows stop once an iteration gains less than a share of the keypoints' squared noise
+// (windowStopCost): on noisy keypoints far fewer iterations, the same accuracy; on clean ones
+// the same fit to the bit.
+TEST_F(SequenceFitTest, WindowsStopWithinTheNoiseAtTheSameAccuracy) {
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = 120;
+  synth.seed = 11;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  KeypointSequence noisy = motion.keypoints;
+  addKeypointNoise(noisy, 0.0005, 5);  // link directions' noise about 1.5e-3 rad, as a lifter's
+  auto fitWith = [&](const KeypointSequence& keypoints, double share, int* evaluations) {
+    SequenceFitOptions options;
+    options.quiet = true;
+    options.algorithm = Algorithm::FastSequence;  // the default of `kinefit fit`
+    options.fast.noise_stop_share = share;
+    std::ostringstream log;
+    SequenceFit fit = fitSequence(*model, keypoints, options, log);
+    *evaluations = 0;
+    for (const FrameReport& frame : fit.frames) *evaluations += frame.fit.evaluations;
+    return fit.qpos;
+  };
+  int stopped = 0, unstopped = 0;
+  const QposTrajectory early = fitWith(noisy, 0.1, &stopped);
+  const QposTrajectory late = fitWith(noisy, 0, &unstopped);
+  const double early_error = mpjas(*model, early, motion.qpos, rotatingBodies(*model));
+  const double late_error = mpjas(*model, late, motion.qpos, rotatingBodies(*model));
+  std::cout << "noisy: " << stopped << " vs " << unstopped << " evaluations, MPJAS " << early_error << " vs "
+            << late_error << " rad\n";
+  EXPECT_LT(stopped, 0.8 * unstopped);
+  EXPECT_LT(early_error, 1.05 * late_error + 0.002);
+  int clean_a = 0, clean_b = 0;
+  const double clean_early = mpjas(*model, fitWith(motion.keypoints, 0.1, &clean_a), motion.qpos, rotatingBodies(*model));
+  const double clean_late = mpjas(*model, fitWith(motion.keypoints, 0, &clean_b), motion.qpos, rotatingBodies(*model));
+  std::cout << "clean: " << clean_a << " vs " << clean_b << " evaluations, MPJAS " << clean_early << " vs "
+            << clean_late << " rad\n";
+  EXPECT_LT(clean_early, 1.02 * clean_late + 1e-4);
 }
 
 TEST_F(SequenceFitTest, ScaleIsModelSizeOverKeypointSize) {
