@@ -200,6 +200,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_app->add_option("--validate-frames", bench.validate_frames, "speed: frames for kinefit validate")
       ->capture_default_str();
+  bench_app->add_option("--real-keypoints", bench.real_keypoints,
+                        "speed: real keypoints timed against the synthetic long run (skipped when absent)")
+      ->capture_default_str();
+  bench_app->add_option("--real-up", bench.real_up, "speed: the real keypoints' up axis")->capture_default_str();
+  bench_app->add_option("--real-frames", bench.real_frames,
+                        "speed: the real keypoints played forwards then backwards to this many frames")
+      ->capture_default_str();
   bench_app->add_option("--batch-scale", bench.batch_scale, "speed: multiplies the batches' frame counts")
       ->capture_default_str();
   std::string speed_case;  // internal: the speed suite re-runs kinefit with one case to measure it alone

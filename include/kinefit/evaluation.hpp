@@ -68,6 +68,11 @@ struct BenchCommand {
   int repeats = 3;                     // speed: runs per case (medians are reported)
   int long_frames = 100000;            // speed: sequence-mode frames of the long run (short: / 10)
   int validate_frames = 10000;         // speed: trajectory length for `kinefit validate`
+  // speed: real keypoints timed as the synthetic long run is, as read and played forwards then
+  // backwards to real_frames (so that tiling adds no jump); skipped when the file is absent.
+  std::string real_keypoints = "../shared/data/motionbert_baseball_277f_h36m17.npy";
+  std::string real_up = "-y";          // its up axis (parseUpAxis)
+  int real_frames = 5540;
   double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
 };
 

@@ -175,6 +175,9 @@ void validateBenchCommand(const BenchCommand& command) {
   benchSuites(command);
   validateThreadCount("bench", command.threads);
   if (command.repeats < 1) throw Error("bench: --repeats must be at least 1, got " + std::to_string(command.repeats));
+  if (command.real_frames < 2) {
+    throw Error("bench: --real-frames must be at least 2, got " + std::to_string(command.real_frames));
+  }
   if (command.long_frames < 20) {
     throw Error("bench: --long-frames must be at least 20, got " + std::to_string(command.long_frames));
   }

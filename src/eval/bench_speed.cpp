@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +22,8 @@
 #include "util/parallel.hpp"
 #include "solve/sequence_fit.hpp"
 #include "eval/synthetic.hpp"
+#include "io/keypoint_input.hpp"
+#include "kinefit/option_text.hpp"
 
 namespace kinefit::internal {
 namespace fs = std::filesystem;
@@ -209,10 +212,37 @@ double pairedSpeedup(const SpeedRow& baseline, const SpeedRow& faster) {
   return median(ratios);
 }
 
+double marginalFps(const SpeedRow& short_run, const SpeedRow& long_run) {
+  const double extra = long_run.median_seconds - short_run.median_seconds;
+  if (!(extra > 0)) return 0;
+  return (static_cast<double>(long_run.sequences) * long_run.frames -
+          static_cast<double>(short_run.sequences) * short_run.frames) / extra;
+}
+
+KeypointSequence palindromeTiling(const KeypointSequence& keypoints, int frames) {
+  if (keypoints.frames < 1) throw Error("bench: " + keypoints.source + " has no frame to tile");
+  KeypointSequence tiled = keypoints;
+  tiled.frames = frames;
+  const size_t per_frame = static_cast<size_t>(keypoints.keypoints);
+  tiled.xyz.assign(static_cast<size_t>(frames) * per_frame * 3, 0.0);
+  if (!keypoints.confidence.empty()) tiled.confidence.assign(static_cast<size_t>(frames) * per_frame, 1.0);
+  const int period = 2 * keypoints.frames;
+  for (int i = 0; i < frames; ++i) {
+    const int k = i % period, source = k < keypoints.frames ? k : period - 1 - k;
+    std::copy_n(keypoints.xyz.begin() + source * per_frame * 3, per_frame * 3, tiled.xyz.begin() + i * per_frame * 3);
+    if (!keypoints.confidence.empty()) {
+      std::copy_n(keypoints.confidence.begin() + source * per_frame, per_frame,
+                  tiled.confidence.begin() + i * per_frame);
+    }
+  }
+  return tiled;
+}
+
 std::string formatSpeedCase(const SpeedCase& c) {
   std::ostringstream s;
   s << "model=" << c.model << ";layout=" << c.layout << ";algorithm=" << c.algorithm << ";sequences=" << c.sequences
     << ";frames=" << c.frames << ";threads=" << c.threads << ";seed=" << c.seed << ";qpos=" << c.qpos_out;
+  if (!c.input.empty()) s << ";input=" << c.input << ";up=" << c.up;
   return s.str();
 }
 
@@ -233,6 +263,8 @@ SpeedCase parseSpeedCase(const std::string& text) {
       else if (key == "threads") c.threads = std::stoi(value);
       else if (key == "seed") c.seed = std::stoull(value);
       else if (key == "qpos") c.qpos_out = value;
+      else if (key == "input") c.input = value;
+      else if (key == "up") c.up = value;
       else throw Error("bench: unknown speed case key '" + key + "'");
     } catch (const std::logic_error&) {
       throw Error("bench: speed case " + key + "=" + value + " is not a number");
@@ -249,7 +281,13 @@ int runSpeedCase(const SpeedCase& c, std::ostream& out) {
   options.quiet = true;
   const auto model = loadModelAndLayout(c.model, c.layout);
   std::vector<KeypointSequence> inputs;
-  for (int i = 0; i < c.sequences; ++i) {
+  if (!c.input.empty()) {
+    KeypointOptions read;
+    read.up = parseUpAxis(c.up.empty() ? "z" : c.up);
+    const KeypointSequence real = loadKeypoints(*model, c.input, read).keypoints;
+    for (int i = 0; i < c.sequences; ++i) inputs.push_back(palindromeTiling(real, c.frames));
+  }
+  for (int i = 0; c.input.empty() && i < c.sequences; ++i) {
     SyntheticOptions synthetic;
     synthetic.frames = c.frames;
     synthetic.seed = c.seed + i;
@@ -391,6 +429,25 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
     appendRuns(&result.short_run, measureFit(executable, short_case, 1, model->name, "", err, command.quiet));
     result.length_ratios = bracketedRatios(result.short_run.seconds, result.long_run.seconds);
     result.length_ratio = median(result.length_ratios);
+
+    // The same on real estimator output: the file as it is, then tiled to real_frames.
+    if (!fs::exists(command.real_keypoints)) {
+      result.real_skipped = command.real_keypoints + " is absent";
+    } else {
+      SpeedCase real = c;
+      real.input = fs::absolute(command.real_keypoints).string();
+      real.up = command.real_up;
+      KeypointOptions read;
+      read.up = parseUpAxis(real.up);
+      SpeedCase real_short = real, real_long = real;
+      real_short.frames = loadKeypoints(*model, real.input, read).keypoints.frames;
+      real_long.frames = command.real_frames;
+      for (int r = 0; r < command.repeats; ++r) {
+        appendRuns(&result.real_short, measureFit(executable, real_short, 1, model->name, "", err, command.quiet));
+        appendRuns(&result.real_long, measureFit(executable, real_long, 1, model->name, "", err, command.quiet));
+      }
+      appendRuns(&result.real_short, measureFit(executable, real_short, 1, model->name, "", err, command.quiet));
+    }
   }
 
   // `kinefit validate` as a user runs it, on a synthetic trajectory of each model.
@@ -519,6 +576,27 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "| **ratio** | " << fixedText(result.length_ratio, 2) << " (each long run: " << each << "; target <= 12: "
      << (result.length_ratio <= 12 ? "yes" : "**no**") << ") | | peak " << megabytes(result.long_run.peak_rss_kb)
      << " MB (target < 300: " << (result.long_run.peak_rss_kb < 300 * 1024 ? "yes" : "**no**") << ") | |\n\n";
+
+  md << "## Real keypoints against synthetic: sequence mode, one thread\n\n";
+  if (!result.real_skipped.empty()) {
+    md << "Not run: " << result.real_skipped << " (`--real-keypoints`).\n\n";
+  } else {
+    md << "`" << fs::path(command.real_keypoints).filename().string() << "` (up " << command.real_up
+       << ") as read, and played forwards then backwards to " << result.real_long.frames
+       << " frames, in the same alternation as the synthetic runs above. The marginal rate is what the frames "
+          "beyond the short run cost: (long frames - short frames) / (long time - short time), medians; the fixed "
+          "costs (process start, the first frame's several starts) drop out.\n\n";
+    md << "| input | short: frames, s | long: frames, s | marginal frames/s | long-run frames/s |\n";
+    md << "|---|---|---|---|---|\n";
+    auto row = [&](const std::string& name, const SpeedRow& a, const SpeedRow& b) {
+      md << "| " << name << " | " << a.frames << ", " << fixedText(a.median_seconds, 2) << " | " << b.frames << ", "
+         << fixedText(b.median_seconds, 2) << " | " << fixedText(marginalFps(a, b), 0) << " | " << fixedText(b.fps, 0)
+         << " |\n";
+    };
+    row("synthetic (" + result.short_run.model_name + ")", result.short_run, result.long_run);
+    row("real (" + fs::path(command.real_keypoints).filename().string() + ")", result.real_short, result.real_long);
+    md << "\n";
+  }
 
   md << "## kinefit validate on " << command.validate_frames << " frames\n\n";
   md << "The whole command as a user runs it (process start, model load, reading qpos.npy, every physical check, "

@@ -26,7 +26,15 @@ struct SpeedCase {
   int threads = 1;
   uint64_t seed = 1;
   std::string qpos_out;   // optional: every fitted qpos (sequence order, row-major doubles) written here
+  // Optional: fit this keypoint file (up axis `up`) played forwards then backwards to `frames`
+  // (palindromeTiling) instead of synthetic motion; `seed` is then unused.
+  std::string input;
+  std::string up;
 };
+
+// keypoints played forwards, backwards, forwards, ... and cut at frames: frame i is source frame
+// k = i mod 2F if k < F, else 2F - 1 - k. The turns repeat a frame, so no jump is added.
+KeypointSequence palindromeTiling(const KeypointSequence& keypoints, int frames);
 
 // "ALGORITHM+contacts" is the algorithm followed by the floor placement and the contact stage of
 // `kinefit fit --contacts`. Parses the algorithm into options (throws kinefit::Error like
@@ -79,12 +87,21 @@ struct SpeedResult {
   // long, short, ..., short), so that a drift of the machine's speed over the suite cancels.
   std::vector<double> length_ratios;
   double length_ratio = 0;       // median of length_ratios
+  // The real keypoints (BenchCommand::real_keypoints) as read and tiled to real_frames, run in
+  // the same alternation; empty rows (and real_skipped the reason) when the file is absent.
+  SpeedRow real_short, real_long;
+  std::string real_skipped;
   std::vector<ValidateRow> validate;
   double seconds = 0;            // the whole suite [s]
 };
 
 // between[i] / the mean of around[i] and around[i + 1]: each run of one kind against the runs of
 // the other kind on either side of it. Throws kinefit::Error unless around has one more run.
+// Frames per second that the frames beyond the short run's cost: (long frames - short frames) /
+// (long median time - short median time); the fixed costs (start, first frame) drop out.
+// 0 when the long run is not slower.
+double marginalFps(const SpeedRow& short_run, const SpeedRow& long_run);
+
 std::vector<double> bracketedRatios(const std::vector<double>& around, const std::vector<double>& between);
 
 // The median over repeats r of baseline.seconds[r] / faster.seconds[r]: each run against the one

@@ -29,8 +29,12 @@ TEST(BenchSpeed, CaseTextRoundTripsAndRejectsUnknownKeys) {
   c.threads = 2;
   c.seed = 9;
   c.qpos_out = "/tmp/x.bin";
+  c.input = "/data/swing.npy";
+  c.up = "-y";
   const SpeedCase back = parseSpeedCase(formatSpeedCase(c));
   EXPECT_EQ(formatSpeedCase(back), formatSpeedCase(c));
+  EXPECT_EQ(back.input, "/data/swing.npy");
+  EXPECT_EQ(back.up, "-y");
   EXPECT_EQ(back.frames, 77);
   EXPECT_EQ(back.threads, 2);
   EXPECT_TRUE(contains(errorOf([] { parseSpeedCase("model=a;colour=red"); }), "unknown speed case key 'colour'"));
@@ -85,8 +89,11 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   command.validate_frames = 20;
   command.batch_scale = 0.02;
   command.quiet = true;
+  command.real_keypoints = test::repoPath("no_such_keypoints.npy");
   std::ostringstream err;
   const SpeedResult result = runSpeedBench(command, test::cliPath(), err);
+  EXPECT_TRUE(result.real_short.seconds.empty());
+  EXPECT_TRUE(contains(result.real_skipped, "no_such_keypoints.npy is absent")) << result.real_skipped;
   ASSERT_EQ(result.rows.size(), 4u);  // 2 models x 1 mode x (1 thread, 2 threads)
   for (const SpeedRow& row : result.rows) {
     EXPECT_GT(row.fps, 0);
@@ -118,10 +125,65 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
                            "## kinefit validate on 20 frames", "wall clock", "runs alternate short, long, ..., short (2 long, 3 short",
                            "machine ceiling (2 processes / 1)", "cores (std::thread::hardware_concurrency)",
-                           "| kinefit_humanoid | frame | 16 x 20 |", "| kinepose_imvip22 | frame |"}) {
+                           "| kinefit_humanoid | frame | 16 x 20 |", "| kinepose_imvip22 | frame |",
+                           "## Real keypoints against synthetic", "Not run: "}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
   EXPECT_EQ(err.str(), "");
+}
+
+// The real-keypoint rows on the MotionBERT swing, cut short: the file as read, then tiled.
+TEST_F(BenchSpeedTest, RealKeypointsRunAsReadAndTiled) {
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  BenchCommand command;
+  command.suite = "speed";
+  command.algorithms = {"frame"};
+  command.algorithms_given = true;
+  command.threads = 1;
+  command.repeats = 1;
+  command.long_frames = 20;
+  command.validate_frames = 10;
+  command.batch_scale = 0.01;
+  command.quiet = true;
+  command.real_keypoints = test::sharedPath("data/motionbert_baseball_277f_h36m17.npy");
+  command.real_frames = 300;
+  std::ostringstream err;
+  const SpeedResult result = runSpeedBench(command, test::cliPath(), err);
+  EXPECT_EQ(result.real_skipped, "");
+  EXPECT_EQ(result.real_short.frames, 277);
+  EXPECT_EQ(result.real_long.frames, 300);
+  EXPECT_EQ(result.real_short.seconds.size(), 2u);
+  EXPECT_EQ(result.real_long.seconds.size(), 1u);
+  EXPECT_GT(result.real_long.fps, 0);
+  EXPECT_TRUE(contains(speedBenchMarkdown(command, result), "| real (motionbert_baseball_277f_h36m17.npy) | 277, "));
+}
+
+TEST(BenchSpeed, PalindromeTilingPlaysForwardsThenBackwards) {
+  KeypointSequence three;
+  three.frames = 3;
+  three.keypoints = 1;
+  three.source = "three.npy";
+  three.xyz = {0, 0, 0, 1, 1, 1, 2, 2, 2};
+  const KeypointSequence tiled = palindromeTiling(three, 8);
+  ASSERT_EQ(tiled.frames, 8);
+  std::vector<double> xs;
+  for (int f = 0; f < tiled.frames; ++f) xs.push_back(tiled.point(f, 0).x());
+  EXPECT_EQ(xs, (std::vector<double>{0, 1, 2, 2, 1, 0, 0, 1}));
+  EXPECT_TRUE(tiled.confidence.empty());
+  KeypointSequence none = three;
+  none.frames = 0;
+  none.xyz.clear();
+  EXPECT_TRUE(contains(errorOf([&] { palindromeTiling(none, 4); }), "three.npy has no frame to tile"));
+}
+
+TEST(BenchSpeed, MarginalFpsLeavesTheFixedCostsOut) {
+  SpeedRow a, b;
+  a.sequences = b.sequences = 1;
+  a.frames = 100, a.median_seconds = 1.5;  // 1 s of start-up, 100 frames at 200/s
+  b.frames = 1100, b.median_seconds = 6.5;
+  EXPECT_DOUBLE_EQ(marginalFps(a, b), 200.0);
+  b.median_seconds = 1.0;  // the long run no slower: no rate
+  EXPECT_EQ(marginalFps(a, b), 0.0);
 }
 
 TEST(BenchSpeed, PairedSpeedupComparesRunsOfTheSameTurn) {
