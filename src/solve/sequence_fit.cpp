@@ -3,14 +3,12 @@
 #include <algorithm>
 
 #include <chrono>
-#include <functional>
 #include <cmath>
-#include <limits>
-#include <random>
 
 #include "kinefit/error.hpp"
 #include "solve/limb_restart.hpp"
 #include "solve/motion_statistics.hpp"
+#include "solve/multi_start.hpp"
 #include "solve/patch_fit.hpp"
 #include "util/progress.hpp"
 #include "solve/root_alignment.hpp"
@@ -64,51 +62,10 @@ void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target,
 
 namespace {
 
-// The first frame fitted from the rest pose can settle in a local minimum (an arm twisted half a
-// turn, its elbow bent the other way round). Solve it from several starts, each turned to face
-// the keypoints: the rest pose, the model's keyframes and a few in-range poses drawn with a fixed
-// seed, and keep the start whose solution has clearly the lowest loss.
-// solve(start) fits the frame from start in place and returns the loss it reached.
+// The first frame of a pass from the rest pose: the best of frameStarts (multi_start.hpp).
 Eigen::VectorXd bestFirstFrameStart(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
-                                    const std::function<double(Eigen::VectorXd*)>& solve) {
-  const mjModel* m = model.mj.get();
-  std::vector<Eigen::VectorXd> starts;
-  starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq));
-  for (int k = 0; k < m->nkey; ++k) starts.emplace_back(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + k * m->nq, m->nq));
-  // Only the limbs are drawn: the bodies from the parent of each bend joint (knee, elbow) down.
-  // The trunk is decided by the root alignment, and drawing it would leave a random split of
-  // the bend between pelvis and spine, which the keypoints cannot see.
-  std::vector<char> in_limb(model.scalar_joints.size(), 0);
-  for (const Limb& limb : findLimbs(model)) {
-    for (int j : limb.joints) in_limb[j] = 1;
-  }
-  std::mt19937_64 rng(20221);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int k = 0; k < 6; ++k) {
-    Eigen::VectorXd q = starts.front();
-    for (size_t j = 0; j < model.scalar_joints.size(); ++j) {
-      const ScalarJoint& sj = model.scalar_joints[j];
-      if (!in_limb[j] || !std::isfinite(sj.lower) || !std::isfinite(sj.upper)) continue;
-      const double mid = 0.5 * (sj.lower + sj.upper), half = 0.5 * (sj.upper - sj.lower);
-      q[sj.qpos] = mid + 0.6 * half * (2 * unit(rng) - 1);
-    }
-    starts.push_back(q);
-  }
-  Eigen::VectorXd best, solved;
-  double best_loss = std::numeric_limits<double>::infinity();
-  for (Eigen::VectorXd& start : starts) {
-    for (const ScalarJoint& sj : model.scalar_joints) start[sj.qpos] = std::clamp(start[sj.qpos], sj.lower, sj.upper);
-    alignRootOrientation(model, ws, keypoints, frame, &start);
-    solved = start;
-    const double loss = solve(&solved);
-    // A later start must be clearly better: where several reach the same fit (to 1e-4 rad of
-    // loss), the rest pose's solution is kept, as it leaves unseen joints nearest to rest.
-    if (loss < best_loss - 1e-4) {
-      best_loss = loss;
-      best = solved;
-    }
-  }
-  return best;
+                                    const FrameSolve& solve) {
+  return bestOfStarts(model, ws, keypoints, frame, frameStarts(model), solve);
 }
 
 // Frame-by-frame fits (1a: every frame from the initial pose; 1b: from the previous result).
@@ -124,6 +81,13 @@ void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, cons
   Eigen::VectorXd previous = initial;
   Eigen::VectorXd solved(m->nq);
   bool aligned = false;
+  const std::vector<Eigen::VectorXd> starts = restart_every_frame ? frameStarts(model) : std::vector<Eigen::VectorXd>();
+  const FrameSolve solveFrame = [&](Eigen::VectorXd* q) {
+    Eigen::VectorXd out;
+    const double loss = fitFrame(model, ws, targets, *q, options.frame, &out).loss;
+    *q = out;
+    return loss;
+  };
   Progress progress(restart_every_frame ? "fit 1a" : "fit 1b", keypoints.frames, options.quiet, log);
   for (int f = 0; f < keypoints.frames; ++f) {
     observedTargets(model, keypoints, f, &targets);
@@ -131,22 +95,30 @@ void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, cons
     report.links = targets.local_count + targets.global_count;
     Eigen::VectorXd start = restart_every_frame ? initial : previous;
     // Starting from the rest pose, the root may face any way: turn it towards the keypoints
-    // first, or the fit can settle in a local minimum facing the wrong way. 1a keeps the
-    // paper's single start from rest; 1b's first frame tries several.
+    // first, or the fit can settle in a local minimum facing the wrong way. 1a starts from
+    // rest (and tries the others only where that fails, below); 1b's first frame tries several.
     if (from_rest && (restart_every_frame || !aligned) && !targets.empty()) {
       if (restart_every_frame || !options.multi_start) {
         alignRootOrientation(model, ws, keypoints, f, &start);
       } else {
-        start = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
-          Eigen::VectorXd out;
-          const double loss = fitFrame(model, ws, targets, *q, options.frame, &out).loss;
-          *q = out;
-          return loss;
-        });
+        start = bestFirstFrameStart(model, ws, keypoints, f, solveFrame);
       }
       aligned = true;
     }
     report.fit = fitFrame(model, ws, targets, start, options.frame, &solved);
+    // 1a's rest start can end in a wrong basin (an arm raised overhead stuck on the shoulder's
+    // bounds), and with every frame started alike, all similar frames end there: where the fit
+    // misses its keypoints (the frame's links or one limb's more than 1 deg off on average), the
+    // frame is solved from the other starts too.
+    if (restart_every_frame && from_rest && options.multi_start && !targets.empty() &&
+        (report.fit.mean_angle > kStuckLimbAngle || someLimbOff(model, ws, targets))) {
+      const Eigen::VectorXd rest_solution = solved;
+      const std::vector<Eigen::VectorXd> others(starts.begin() + 1, starts.end());
+      start = bestOfStarts(model, ws, keypoints, f, others, solveFrame, &rest_solution, report.fit.loss);
+      const int evaluations = report.fit.evaluations;
+      report.fit = fitFrame(model, ws, targets, start, options.frame, &solved);
+      report.fit.evaluations += evaluations;
+    }
     if (targets.empty()) fit->empty_frames.push_back(f);
     fit->qpos.row(f) = solved.transpose();
     previous = solved;
