@@ -13,7 +13,7 @@ namespace kinefit::internal {
 
 double patchObjective(const Model& model, Workspace& ws, const std::vector<FrameTargets>& targets,
                       const Eigen::VectorXd& reference, const PatchFitOptions& options, const double* x,
-                      const double* previous_x, double* grad) {
+                      const double* previous_x, const double* next_x, double* grad) {
   const int frames = static_cast<int>(targets.size());
   const int n = model.variableCount();
   const double scale = 1.0 / frames;
@@ -30,7 +30,7 @@ double patchObjective(const Model& model, Workspace& ws, const std::vector<Frame
   // on the paper's protocol; the reference tool's convention, changes in turns (radians / 2 pi),
   // reproduces the paper's figures and ordering (docs/decisions/2026-12-14-2m-lambda-per-turn.md).
   const double weight = options.lambda / (2 * M_PI);
-  f += weight * temporalTerm(x, frames, n, previous_x, options.temporal_smoothing, weight, grad);
+  f += weight * temporalTerm(x, frames, n, previous_x, next_x, options.temporal_smoothing, weight, grad);
   return f;
 }
 
@@ -45,6 +45,7 @@ struct PatchContext {
   const Eigen::VectorXd* reference;
   const PatchFitOptions* options;
   const double* previous_x;
+  const double* next_x;
   std::vector<double>* x;
   const std::vector<int>* idx;  // null: y is x itself
   double scale = 1;
@@ -56,7 +57,8 @@ double nloptPatchObjective(unsigned, const double* y, double* g, void* data) {
   auto* c = static_cast<PatchContext*>(data);
   ++c->evaluations;
   if (!c->idx) {
-    const double f = patchObjective(*c->model, *c->ws, *c->targets, *c->reference, *c->options, y, c->previous_x, g);
+    const double f =
+        patchObjective(*c->model, *c->ws, *c->targets, *c->reference, *c->options, y, c->previous_x, c->next_x, g);
     if (g && c->scale != 1) {
       for (size_t i = 0; i < c->x->size(); ++i) g[i] *= c->scale;
     }
@@ -65,7 +67,7 @@ double nloptPatchObjective(unsigned, const double* y, double* g, void* data) {
   const std::vector<int>& idx = *c->idx;
   for (size_t i = 0; i < idx.size(); ++i) (*c->x)[idx[i]] = y[i];
   const double f = patchObjective(*c->model, *c->ws, *c->targets, *c->reference, *c->options, c->x->data(),
-                                  c->previous_x, g ? c->grad.data() : nullptr);
+                                  c->previous_x, c->next_x, g ? c->grad.data() : nullptr);
   if (g) {
     for (size_t i = 0; i < idx.size(); ++i) g[i] = c->scale * c->grad[idx[i]];
   }
@@ -180,8 +182,8 @@ std::vector<std::vector<int>> patchVariableBlocks(const Model& model) {
 }
 
 PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<FrameTargets>& targets,
-                        const QposTrajectory& start, const Eigen::VectorXd* previous, const PatchFitOptions& options,
-                        QposTrajectory* solved) {
+                        const QposTrajectory& start, const Eigen::VectorXd* previous, const Eigen::VectorXd* next,
+                        const PatchFitOptions& options, QposTrajectory* solved) {
   const int frames = static_cast<int>(targets.size());
   const int n = model.variableCount();
   // One reference orientation for the whole patch, so that differences of the root rotation
@@ -196,10 +198,16 @@ PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<Fra
     previous_x.resize(n);
     qposToVariablesAround(model, *previous, reference, previous_x.data());
   }
+  std::vector<double> next_x;
+  if (next) {
+    next_x.resize(n);
+    qposToVariablesAround(model, *next, reference, next_x.data());
+  }
+  const double* nx = next ? next_x.data() : nullptr;
 
   const double* px = previous ? previous_x.data() : nullptr;
   PatchFitResult result;
-  PatchContext context{&model, &ws, &targets, &reference, &options, px, &x, nullptr, 1.0, {}, 0};
+  PatchContext context{&model, &ws, &targets, &reference, &options, px, nx, &x, nullptr, 1.0, {}, 0};
 
   // Block sweeps: SLSQP over one block of variables (in every frame of the patch) at a time, the
   // others held, until a sweep lowers the objective by less than block_ftol_abs.
@@ -211,13 +219,13 @@ PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<Fra
         for (int i : frame_block) blocks.back().push_back(k * n + i);
       }
     }
-    double before = patchObjective(model, ws, targets, reference, options, x.data(), px, nullptr);
+    double before = patchObjective(model, ws, targets, reference, options, x.data(), px, nx, nullptr);
     for (int sweep = 0; sweep < options.block_sweeps; ++sweep) {
       for (const std::vector<int>& block : blocks) {
         context.idx = &block;
         solveSlsqp(context, lower, upper, options.block_ftol_abs, &result.evaluations);
       }
-      const double after = patchObjective(model, ws, targets, reference, options, x.data(), px, nullptr);
+      const double after = patchObjective(model, ws, targets, reference, options, x.data(), px, nx, nullptr);
       const bool settled = before - after < options.block_ftol_abs;
       before = after;
       if (settled) break;
@@ -229,13 +237,13 @@ PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<Fra
   // initial_step long.
   if (options.initial_step > 0) {
     std::vector<double> g(frames * n);
-    patchObjective(model, ws, targets, reference, options, x.data(), px, g.data());
+    patchObjective(model, ws, targets, reference, options, x.data(), px, nx, g.data());
     double largest = 0;
     for (double v : g) largest = std::max(largest, std::abs(v));
     if (largest > 0) context.scale = options.initial_step / largest;
   }
   result.status = solveSlsqp(context, lower, upper, options.ftol_abs, &result.evaluations);
-  result.objective = patchObjective(model, ws, targets, reference, options, x.data(), px, nullptr);
+  result.objective = patchObjective(model, ws, targets, reference, options, x.data(), px, nx, nullptr);
   solved->resize(frames, model.mj->nq);
   Eigen::VectorXd q;
   for (int k = 0; k < frames; ++k) {

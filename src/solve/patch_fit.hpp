@@ -1,6 +1,6 @@
 // Fitting a patch of M consecutive frames jointly (KinePose algorithm 2_M): the mean over the
-// patch of the frame losses plus lambda times the temporal term, stitched to the frame before
-// the patch, with NLopt's SLSQP and analytic gradients.
+// patch of the frame losses plus lambda times the temporal term, stitched to the frames before
+// and after the patch, with NLopt's SLSQP and analytic gradients.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,11 +47,11 @@ struct PatchFitResult {
 };
 
 // The patch objective at variables X (frames x variableCount, each frame's root rotation measured
-// from reference); with grad non-null also its gradient. previous_x: variables of the frame before
-// the patch, or null for the first patch.
+// from reference); with grad non-null also its gradient. previous_x, next_x: variables of the
+// frames before and after the patch, held fixed, or null at the sequence's ends (temporalTerm).
 double patchObjective(const Model& model, Workspace& ws, const std::vector<FrameTargets>& targets,
                       const Eigen::VectorXd& reference, const PatchFitOptions& options, const double* x,
-                      const double* previous_x, double* grad);
+                      const double* previous_x, const double* next_x, double* grad);
 
 // Groups of per-frame variable indices (0..variableCount-1) that partition them: first the
 // trunk (the root rotation and every joint whose body's subtree branches, e.g. pelvis and
@@ -61,10 +61,13 @@ double patchObjective(const Model& model, Workspace& ws, const std::vector<Frame
 std::vector<std::vector<int>> patchVariableBlocks(const Model& model);
 
 // Fits rows of start (M frames, the starting poses, e.g. the 1b result) jointly; previous is the
-// final pose of the frame before the patch (null for the first). Writes the M solved poses into
-// solved (root translations copied from start).
+// final pose of the frame before the patch, next the current pose of the frame after it (its 1b
+// result: the patch cannot see past its last frame, and without it that frame's one-sided
+// difference pulls it back towards the frames before, a lag the next patch is then stitched to).
+// Either is null at the sequence's ends. Writes the M solved poses into solved (root
+// translations copied from start).
 PatchFitResult fitPatch(const Model& model, Workspace& ws, const std::vector<FrameTargets>& targets,
-                        const QposTrajectory& start, const Eigen::VectorXd* previous, const PatchFitOptions& options,
-                        QposTrajectory* solved);
+                        const QposTrajectory& start, const Eigen::VectorXd* previous, const Eigen::VectorXd* next,
+                        const PatchFitOptions& options, QposTrajectory* solved);
 
 }  // namespace kinefit::internal

@@ -128,7 +128,7 @@ void fitFrameByFrame(const Model& model, const KeypointSequence& keypoints, cons
 }
 
 // Algorithm 2_M: consecutive patches of M frames, each started from the frame-by-frame result and
-// stitched to the previous patch's last frame.
+// stitched to the previous patch's last frame and to the next frame's frame-by-frame pose.
 void refineInPatches(const Model& model, const KeypointSequence& keypoints, const SequenceFitOptions& options,
                      Workspace& ws, SequenceFit* fit, std::ostream& log) {
   const int frames = keypoints.frames;
@@ -141,8 +141,10 @@ void refineInPatches(const Model& model, const KeypointSequence& keypoints, cons
     targets.resize(count);
     for (int k = 0; k < count; ++k) observedTargets(model, keypoints, first + k, &targets[k]);
     const QposTrajectory start = fit->qpos.middleRows(first, count);
-    const PatchFitResult result =
-        fitPatch(model, ws, targets, start, first > 0 ? &previous : nullptr, options.patch, &solved);
+    const Eigen::VectorXd next =
+        first + count < frames ? Eigen::VectorXd(fit->qpos.row(first + count).transpose()) : Eigen::VectorXd();
+    const PatchFitResult result = fitPatch(model, ws, targets, start, first > 0 ? &previous : nullptr,
+                                           next.size() ? &next : nullptr, options.patch, &solved);
     for (int k = 0; k < count; ++k) {
       FrameReport& report = fit->frames[first + k];
       ws.qpos = solved.row(k).transpose();

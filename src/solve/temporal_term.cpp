@@ -14,30 +14,28 @@ double smoothAbsDerivative(double x, double smoothing) {
   return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0);
 }
 
-double temporalTerm(const double* params, int frames, int count, const double* previous, double smoothing,
-                    double weight, double* grad) {
+double temporalTerm(const double* params, int frames, int count, const double* previous, const double* next,
+                    double smoothing, double weight, double* grad) {
   const double scale = 1.0 / frames;
+  // Frame -1 is previous, frame M is next.
+  auto at = [&](int f, int p) { return f < 0 ? previous[p] : f >= frames ? next[p] : params[f * count + p]; };
+  auto addGradient = [&](int f, int p, double g) {
+    if (f >= 0 && f < frames) grad[f * count + p] += g;
+  };
   double total = 0;
-  // Each frame's difference D_f = (x_hi - x_lo) * factor with (lo, hi, factor) chosen per frame.
-  for (int f = 0; f < frames && frames > 1; ++f) {
-    const int lo = f == 0 ? 0 : f - 1;
-    const int hi = f == frames - 1 ? frames - 1 : f + 1;
-    const double factor = (f == 0 || f == frames - 1) ? 1.0 : 0.5;
+  for (int f = 0; f < frames; ++f) {
+    const int lo = f > 0 || previous ? f - 1 : f;
+    const int hi = f < frames - 1 || next ? f + 1 : f;
+    if (lo == hi) continue;
+    const double factor = lo < f && hi > f ? 0.5 : 1.0;
     for (int p = 0; p < count; ++p) {
-      const double d = factor * (params[hi * count + p] - params[lo * count + p]);
+      const double d = factor * (at(hi, p) - at(lo, p));
       total += smoothAbs(d, smoothing);
       if (grad) {
         const double g = weight * scale * factor * smoothAbsDerivative(d, smoothing);
-        grad[hi * count + p] += g;
-        grad[lo * count + p] -= g;
+        addGradient(hi, p, g);
+        addGradient(lo, p, -g);
       }
-    }
-  }
-  if (previous) {
-    for (int p = 0; p < count; ++p) {
-      const double d = params[p] - previous[p];
-      total += smoothAbs(d, smoothing);
-      if (grad) grad[p] += weight * scale * smoothAbsDerivative(d, smoothing);
     }
   }
   return scale * total;

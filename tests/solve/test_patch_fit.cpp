@@ -44,14 +44,14 @@ TEST_F(PatchFitTest, PatchObjectiveGradientMatchesFiniteDifferences) {
   options.lambda = 0.5;
   options.temporal_smoothing = 1e-2;
   std::vector<double> grad(x.size(), 0.0);
-  patchObjective(*model, ws, targets, reference, options, x.data(), previous.data(), grad.data());
+  patchObjective(*model, ws, targets, reference, options, x.data(), previous.data(), previous.data(), grad.data());
   const double h = 1e-6;
   for (size_t i = 0; i < x.size(); ++i) {
     std::vector<double> xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
-    const double numeric = (patchObjective(*model, ws, targets, reference, options, xp.data(), previous.data(), nullptr) -
-                            patchObjective(*model, ws, targets, reference, options, xm.data(), previous.data(), nullptr)) /
+    const double numeric = (patchObjective(*model, ws, targets, reference, options, xp.data(), previous.data(), previous.data(), nullptr) -
+                            patchObjective(*model, ws, targets, reference, options, xm.data(), previous.data(), previous.data(), nullptr)) /
                            (2 * h);
     EXPECT_NEAR(grad[i], numeric, 1e-6) << "variable " << i;
   }
@@ -64,7 +64,7 @@ TEST_F(PatchFitTest, LargerLambdaTradesLinkErrorForLessMotion) {
     PatchFitOptions options;
     options.lambda = lambda;
     QposTrajectory solved;
-    fitPatch(*model, ws, targets, motion.qpos, nullptr, options, &solved);
+    fitPatch(*model, ws, targets, motion.qpos, nullptr, nullptr, options, &solved);
     std::vector<double> x(4 * n);
     for (int f = 0; f < 4; ++f) qposToVariablesAround(*model, solved.row(f).transpose(), solved.row(0).transpose(), x.data() + f * n);
     *mean_angle = 0;
@@ -73,7 +73,7 @@ TEST_F(PatchFitTest, LargerLambdaTradesLinkErrorForLessMotion) {
       updateKinematics(*model, ws);
       *mean_angle += meanLinkAngle(*model, ws, targets[f]) / 4;
     }
-    return temporalTerm(x.data(), 4, n, nullptr, 0.0, 0.0, nullptr);
+    return temporalTerm(x.data(), 4, n, nullptr, nullptr, 0.0, 0.0, nullptr);
   };
   double error_small = 0, error_large = 0;
   const double motion_small = motionAndError(0.001, &error_small);
@@ -132,8 +132,8 @@ TEST_F(PatchFitTest, BlockSweepsReachTheObjectiveOfTheJointSolveAlone) {
   PatchFitOptions joint_only;
   joint_only.block_sweeps = 0;
   joint_only.ftol_abs = 1e-9;
-  const double f_joint = fitPatch(*model, ws, targets, start, nullptr, joint_only, &solved).objective;
-  const double f_blocks = fitPatch(*model, ws, targets, start, nullptr, PatchFitOptions(), &solved).objective;
+  const double f_joint = fitPatch(*model, ws, targets, start, nullptr, nullptr, joint_only, &solved).objective;
+  const double f_blocks = fitPatch(*model, ws, targets, start, nullptr, nullptr, PatchFitOptions(), &solved).objective;
   EXPECT_LT(f_blocks, f_joint + 1e-4);
 }
 

@@ -62,6 +62,37 @@ TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
   }
 }
 
+// 2_3's patches cannot see past their last frame. With only a backward difference there, that
+// frame lagged behind the motion, the next patch was stitched to the lag, and the error grew
+// along the sequence (seed 1: last frames of the patches 0.012-0.038 rad, first frames
+// 0.005-0.025, 0.017 overall).
+TEST_F(SequenceFitTest, TwoThreeIsNoWorseAtTheEndOfAPatchThanAtItsStart) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  for (uint64_t seed : {1, 2}) {
+    SyntheticOptions synth;
+    synth.frames = 30;
+    synth.seed = seed;
+    const SyntheticMotion motion = synthesizeMotion(*model, synth);
+    SequenceFitOptions options;
+    options.algorithm = Algorithm::Patches;
+    options.patch_frames = 3;
+    options.quiet = true;
+    std::ostringstream log;
+    const SequenceFit fit = fitSequence(*model, motion.keypoints, options, log);
+    const std::vector<int> bodies = rotatingBodies(*model);
+    // Patch ends inside the sequence: the last frame of each patch, and the first of the next.
+    double last = 0, first = 0;
+    int patches = 0;
+    for (int f = 2; f + 2 < synth.frames; f += 3) {
+      last += mpjas(*model, fit.qpos.middleRows(f, 1), motion.qpos.middleRows(f, 1), bodies);
+      first += mpjas(*model, fit.qpos.middleRows(f + 1, 1), motion.qpos.middleRows(f + 1, 1), bodies);
+      ++patches;
+    }
+    EXPECT_LT(last / patches, 1.5 * first / patches + 1e-3) << "seed " << seed;
+    EXPECT_LT(mpjas(*model, fit.qpos, motion.qpos, bodies), 0.01) << "seed " << seed;
+  }
+}
+
 SyntheticMotion shortMotion(const Model& model, int frames, uint64_t seed) {
   SyntheticOptions synth;
   synth.frames = frames;
