@@ -64,7 +64,7 @@ TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
 
 // 2_3's patches cannot see past their last frame. With only a backward difference there, that
 // frame lagged behind the motion, the next patch was stitched to the lag, and the error grew
-// along the sequence (seed 1: last frames of the patches 0.012-0.038 rad, first frames
+// along the sequence (seed 1: last frames of the patches 0.012-0.032 rad, first frames
 // 0.005-0.025, 0.017 overall).
 TEST_F(SequenceFitTest, TwoThreeIsNoWorseAtTheEndOfAPatchThanAtItsStart) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
