@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   synth_app->add_option("--fps", synth.fps, "Frames per second")->capture_default_str();
   synth_app->add_option("--seed", synth.seed, "Random seed")->capture_default_str();
   synth_app->add_option("--max-step", synth.max_step_deg, "Largest joint change per frame [deg]")->capture_default_str();
+  synth_app->add_option("--stance", synth.stance,
+                        "A foot body (foot_r, foot_l) planted flat and still on the floor: a one-leg stance");
   synth_app->add_flag("--quiet", synth.quiet, "No progress on stderr");
   std::string protocol;
   synth_app->add_option("--protocol", protocol,

@@ -22,6 +22,7 @@ struct SynthCommand {
   double fps = 30;
   uint64_t seed = 1;
   double max_step_deg = 1.8;              // largest per-frame joint change [deg]
+  std::string stance;                     // a foot body kept flat and still (one-leg stance), or none
   bool quiet = false;
 };
 

@@ -38,6 +38,7 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   options.fps = command.fps;
   options.seed = command.seed;
   options.max_step = command.max_step_deg * M_PI / 180;
+  options.planted_foot = command.stance;
   const SyntheticMotion motion = synthesizeMotion(*model, options);
 
   std::error_code ec;

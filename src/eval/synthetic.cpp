@@ -1,13 +1,49 @@
 #include "eval/synthetic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "kinefit/error.hpp"
 #include "model/so3.hpp"
 #include "model/workspace.hpp"
 
 namespace kinefit::internal {
+namespace {
+
+using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+// Where a one-leg stance holds each body: on the planted foot's chain from the root (1), below
+// the foot (2), elsewhere (0). All 0 without a planted foot.
+std::vector<int> stanceRoles(const mjModel* m, const std::string& foot) {
+  std::vector<int> role(m->nbody, 0);
+  if (foot.empty()) return role;
+  const int planted = mj_name2id(m, mjOBJ_BODY, foot.c_str());
+  if (planted <= 1) throw Error("synth: the planted foot '" + foot + "' is not a body below the model's root");
+  for (int b = planted; b > 0; b = m->body_parentid[b]) role[b] = 1;
+  for (int b = planted + 1; b < m->nbody; ++b) {  // MuJoCo numbers parents before children
+    const int parent = m->body_parentid[b];
+    if (parent == planted || role[parent] == 2) role[b] = 2;
+  }
+  return role;
+}
+
+// Moves the root so that body `foot` has the world pose (rotation, position) given.
+void holdBody(const Model& model, Workspace& ws, int foot, const Eigen::Matrix3d& rotation,
+              const Eigen::Vector3d& position, Eigen::VectorXd* qpos) {
+  qpos->segment<3>(model.root_qpos).setZero();
+  qpos->segment<4>(model.root_qpos + 3) << 1, 0, 0, 0;
+  ws.qpos = *qpos;
+  updateKinematics(model, ws);
+  const Eigen::Matrix3d relative = Eigen::Map<const RowMatrix3>(ws.data->xmat + 9 * foot);
+  const Eigen::Vector3d offset = Eigen::Map<const Eigen::Vector3d>(ws.data->xpos + 3 * foot);
+  const Eigen::Matrix3d root = rotation * relative.transpose();
+  qpos->segment<3>(model.root_qpos) = position - root * offset;
+  quaternionToWxyz(Eigen::Quaterniond(root).normalized(), qpos->data() + model.root_qpos + 3);
+}
+
+}  // namespace
 
 void keypointsAt(const Model& model, Workspace& ws, const Eigen::VectorXd& qpos, double* xyz) {
   ws.qpos = qpos;
@@ -26,7 +62,11 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   SyntheticMotion motion;
-  motion.moving_joints = model.observable_joints;
+  const std::vector<int> stance = stanceRoles(m, options.planted_foot);
+  Eigen::VectorXd held = Eigen::Map<const Eigen::VectorXd>(m->qpos_spring, m->nq);
+  for (int j : model.observable_joints) {
+    if (stance[m->jnt_bodyid[model.scalar_joints[j].joint]] != 2) motion.moving_joints.push_back(j);
+  }
   const int frames = options.frames;
   const double dt = 1.0 / options.fps;
 
@@ -42,6 +82,12 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
       // Bend towards the wide side of the range, at least min_bend.
       if (hi > -lo) lo = std::max(lo, options.min_bend);
       else hi = std::min(hi, -options.min_bend);
+    }
+    if (stance[m->jnt_bodyid[sj.joint]] == 1) {
+      // The stance leg: the part of the range nearest rest, so that the body stays over the foot.
+      const double width = options.stance_share * (hi - lo);
+      lo = std::clamp(m->qpos0[sj.qpos] - 0.5 * width, lo, hi - width);
+      hi = lo + width;
     }
     const double centre = 0.5 * (lo + hi);
     const double half = 0.5 * (hi - lo) * options.range_share;
@@ -74,6 +120,23 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
 
   Workspace ws(model);
   Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  for (int b = 1; b < m->nbody; ++b) {
+    if (stance[b] != 2) continue;
+    for (int j = m->body_jntadr[b]; j < m->body_jntadr[b] + m->body_jntnum[b]; ++j) {
+      qpos[m->jnt_qposadr[j]] = held[m->jnt_qposadr[j]];
+    }
+  }
+  // The planted foot's pose at rest, turned to the first frame's heading.
+  const int foot = options.planted_foot.empty() ? -1 : mj_name2id(m, mjOBJ_BODY, options.planted_foot.c_str());
+  Eigen::Matrix3d foot_rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d foot_position = Eigen::Vector3d::Zero();
+  if (foot > 0) {
+    ws.qpos = qpos;
+    updateKinematics(model, ws);
+    const Eigen::Matrix3d heading = expQuaternion(Eigen::Vector3d(0, 0, yaw0)).toRotationMatrix();
+    foot_rotation = heading * Eigen::Map<const RowMatrix3>(ws.data->xmat + 9 * foot);
+    foot_position = heading * Eigen::Map<const Eigen::Vector3d>(ws.data->xpos + 3 * foot);
+  }
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt;
     for (size_t i = 0; i < motion.moving_joints.size(); ++i) {
@@ -89,6 +152,7 @@ SyntheticMotion synthesizeMotion(const Model& model, const SyntheticOptions& opt
     qpos[model.root_qpos + 0] = m->qpos0[model.root_qpos + 0] + 0.3 * t;
     qpos[model.root_qpos + 1] = m->qpos0[model.root_qpos + 1] + 0.1 * std::sin(t);
     qpos[model.root_qpos + 2] = m->qpos0[model.root_qpos + 2];
+    if (foot > 0) holdBody(model, ws, foot, foot_rotation, foot_position, &qpos);
     motion.qpos.row(f) = qpos.transpose();
     keypointsAt(model, ws, qpos, &kp.xyz[static_cast<size_t>(f) * kp.keypoints * 3]);
   }

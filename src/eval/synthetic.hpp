@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "kinefit/keypoints.hpp"
@@ -25,6 +26,12 @@ struct SyntheticOptions {
   double min_period_frames = 20;
   // Share of each range the motion may use, centred in the range (keeps clear of the limits).
   double range_share = 0.6;
+  // A one-leg stance: this body (a foot, e.g. "foot_r") stays flat and still where it stands at
+  // rest, turned by the first frame's heading; the root moves to keep it there. The joints from
+  // the root to it move within stance_share of each range, the part nearest rest; the joints
+  // below it (the toes) stay at their springref. Empty: no stance.
+  std::string planted_foot;
+  double stance_share = 0.3;
 };
 
 struct SyntheticMotion {

@@ -1,5 +1,7 @@
-// Synthetic motions: inside the ranges, no faster than asked, reproducible, keypoints at the sites.
+// Synthetic motions: inside the ranges, no faster than asked, reproducible, keypoints at the sites;
+// a one-leg stance keeps its foot flat and still.
 #include "model/layout.hpp"
+#include "model/workspace.hpp"
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
@@ -93,6 +95,48 @@ TEST_F(SyntheticTest, BendJointsAreKneesAndElbows) {
   for (const std::string& name : bend) {
     EXPECT_TRUE(name.find("knee") != std::string::npos || name.find("elbow") != std::string::npos) << name;
   }
+}
+
+TEST_F(SyntheticTest, APlantedFootStaysFlatAndStillWithItsToesAtSpringref) {
+  const auto humanoid =
+      loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/body25b.xml")));
+  SyntheticOptions options;
+  options.frames = 40;
+  options.planted_foot = "foot_r";
+  const SyntheticMotion motion = synthesizeMotion(*humanoid, options);
+  const mjModel* m = humanoid->mj.get();
+  const int foot = mj_name2id(m, mjOBJ_BODY, "foot_r");
+  const int toes = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "toes_r_flexion")];
+  const int ankle = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "ankle_r_dorsiflexion")];
+  Workspace ws(*humanoid);
+  Eigen::Vector3d first_position;
+  Eigen::Matrix3d first_rotation;
+  double ankle_low = 1e9, ankle_high = -1e9;
+  for (int f = 0; f < options.frames; ++f) {
+    ws.qpos = motion.qpos.row(f).transpose();
+    updateKinematics(*humanoid, ws);
+    const Eigen::Vector3d position = Eigen::Map<const Eigen::Vector3d>(ws.data->xpos + 3 * foot);
+    const Eigen::Matrix3d rotation =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(ws.data->xmat + 9 * foot);
+    if (f == 0) {
+      first_position = position;
+      first_rotation = rotation;
+      EXPECT_NEAR(position.z(), 0.06825, 1e-9) << "the ankle above the sole at rest";
+      EXPECT_NEAR(rotation(2, 2), 1.0, 1e-12) << "flat";
+    }
+    EXPECT_LT((position - first_position).norm(), 1e-9) << "frame " << f;
+    EXPECT_LT((rotation - first_rotation).norm(), 1e-9) << "frame " << f;
+    EXPECT_EQ(motion.qpos(f, toes), m->qpos_spring[toes]);
+    ankle_low = std::min(ankle_low, motion.qpos(f, ankle));
+    ankle_high = std::max(ankle_high, motion.qpos(f, ankle));
+  }
+  EXPECT_GT(ankle_high - ankle_low, 0.05) << "the ankle moves under the still foot";
+  EXPECT_EQ(errorOf([&] {
+              SyntheticOptions bad = options;
+              bad.planted_foot = "hoof";
+              synthesizeMotion(*humanoid, bad);
+            }),
+            "synth: the planted foot 'hoof' is not a body below the model's root");
 }
 
 }  // namespace
