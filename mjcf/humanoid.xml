@@ -227,19 +227,30 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
           <body name="foot_r" pos="0 0 -0.4305">
             <joint name="ankle_r_dorsiflexion" axis="0 -1 0" range="-0.87266 0.34907"/>  <!-- -50 .. 20 deg -->
             <joint name="subtalar_r_inversion" axis="1 0 0" range="-0.26180 0.61087"/>   <!-- -15 .. 35 deg -->
-            <inertial pos="0.045 0 -0.035" mass="0.95" diaginertia="0.000926 0.00314 0.0035"/>
-            <geom name="foot_r_geom" type="box" pos="0.045 0 -0.03625" size="0.09 0.04 0.028"/>
-            <geom name="heel_r_geom" type="sphere" pos="-0.027 0 -0.04025" size="0.028"/>
+            <!-- the talus's share of the foot's mass, at the ankle centre -->
+            <inertial pos="0 0 0" mass="0.1" diaginertia="0.000016 0.000016 0.000016"/>
             <site name="ankle_r" pos="0 0 0"/>
-            <site name="heel_r" pos="-0.055 0 -0.06825"/>
 
-            <!-- toes: origin on the metatarsophalangeal line, 0.02 m above the sole -->
-            <body name="toes_r" pos="0.131 0 -0.04825">
-              <joint name="toes_r_flexion" axis="0 1 0" range="-1.22173 0.78540"/>  <!-- -70 .. 45 deg -->
-              <inertial pos="0.035 0 -0.008" mass="0.1375" diaginertia="0.000102 0.0000645 0.000152"/>
-              <geom name="toe_r_geom" type="capsule" fromto="0.064 0.02 -0.008 0.024 -0.04 -0.008" size="0.012"/>
-              <site name="big_toe_r" pos="0.08 0.025 -0.02"/>
-              <site name="small_toe_r" pos="0.034 -0.045 -0.02"/>
+            <!-- sole_r: welded to the foot, origin on the sole under the ankle centre. Its offset is
+                 the ankle's height above the sole, which scaling sets with the foot_r factor apart
+                 from the foot's length and breadth (the sole_r factor). Capsules and a sphere,
+                 no box: their contacts agree between MuJoCo 2.2.2 and 3.x. -->
+            <body name="sole_r" pos="0 0 -0.06825">
+              <inertial pos="0.0503 0 0.0291" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
+              <geom name="heel_r_geom" type="sphere" pos="-0.027 0 0.028" size="0.028"/>
+              <geom name="sole_r_medial_geom" type="capsule" fromto="0 0.015 0.022 0.125 0.03 0.022" size="0.022"/>
+              <geom name="sole_r_lateral_geom" type="capsule" fromto="0 -0.02 0.022 0.115 -0.035 0.022" size="0.022"/>
+              <!-- heel and toe points at shoe height, where 2D detectors and shoe markers put them -->
+              <site name="heel_r" pos="-0.055 0 0.045"/>
+
+              <!-- toes: origin on the metatarsophalangeal line, 0.02 m above the sole -->
+              <body name="toes_r" pos="0.131 0 0.02">
+                <joint name="toes_r_flexion" axis="0 1 0" range="-1.22173 0.78540" stiffness="10" springref="0"/>  <!-- -70 .. 45 deg -->
+                <inertial pos="0.035 0 -0.008" mass="0.1375" diaginertia="0.000102 0.0000645 0.000152"/>
+                <geom name="toe_r_geom" type="capsule" fromto="0.064 0.02 -0.008 0.024 -0.04 -0.008" size="0.012"/>
+                <site name="big_toe_r" pos="0.08 0.025 0.01"/>
+                <site name="small_toe_r" pos="0.034 -0.045 0.01"/>
+              </body>
             </body>
           </body>
         </body>
@@ -262,18 +273,30 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
           <body name="foot_l" pos="0 0 -0.4305">
             <joint name="ankle_l_dorsiflexion" axis="0 -1 0" range="-0.87266 0.34907"/>  <!-- -50 .. 20 deg -->
             <joint name="subtalar_l_inversion" axis="-1 0 0" range="-0.26180 0.61087"/>  <!-- -15 .. 35 deg -->
-            <inertial pos="0.045 0 -0.035" mass="0.95" diaginertia="0.000926 0.00314 0.0035"/>
-            <geom name="foot_l_geom" type="box" pos="0.045 0 -0.03625" size="0.09 0.04 0.028"/>
-            <geom name="heel_l_geom" type="sphere" pos="-0.027 0 -0.04025" size="0.028"/>
+            <!-- the talus's share of the foot's mass, at the ankle centre -->
+            <inertial pos="0 0 0" mass="0.1" diaginertia="0.000016 0.000016 0.000016"/>
             <site name="ankle_l" pos="0 0 0"/>
-            <site name="heel_l" pos="-0.055 0 -0.06825"/>
 
-            <body name="toes_l" pos="0.131 0 -0.04825">
-              <joint name="toes_l_flexion" axis="0 1 0" range="-1.22173 0.78540"/>  <!-- -70 .. 45 deg -->
-              <inertial pos="0.035 0 -0.008" mass="0.1375" diaginertia="0.000102 0.0000645 0.000152"/>
-              <geom name="toe_l_geom" type="capsule" fromto="0.064 -0.02 -0.008 0.024 0.04 -0.008" size="0.012"/>
-              <site name="big_toe_l" pos="0.08 -0.025 -0.02"/>
-              <site name="small_toe_l" pos="0.034 0.045 -0.02"/>
+            <!-- sole_l: welded to the foot, origin on the sole under the ankle centre. Its offset is
+                 the ankle's height above the sole, which scaling sets with the foot_l factor apart
+                 from the foot's length and breadth (the sole_l factor). Capsules and a sphere,
+                 no box: their contacts agree between MuJoCo 2.2.2 and 3.x. -->
+            <body name="sole_l" pos="0 0 -0.06825">
+              <inertial pos="0.0503 0 0.0291" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
+              <geom name="heel_l_geom" type="sphere" pos="-0.027 0 0.028" size="0.028"/>
+              <geom name="sole_l_medial_geom" type="capsule" fromto="0 -0.015 0.022 0.125 -0.03 0.022" size="0.022"/>
+              <geom name="sole_l_lateral_geom" type="capsule" fromto="0 0.02 0.022 0.115 0.035 0.022" size="0.022"/>
+              <!-- heel and toe points at shoe height, where 2D detectors and shoe markers put them -->
+              <site name="heel_l" pos="-0.055 0 0.045"/>
+
+              <!-- toes: origin on the metatarsophalangeal line, 0.02 m above the sole -->
+              <body name="toes_l" pos="0.131 0 0.02">
+                <joint name="toes_l_flexion" axis="0 1 0" range="-1.22173 0.78540" stiffness="10" springref="0"/>  <!-- -70 .. 45 deg -->
+                <inertial pos="0.035 0 -0.008" mass="0.1375" diaginertia="0.000102 0.0000645 0.000152"/>
+                <geom name="toe_l_geom" type="capsule" fromto="0.064 -0.02 -0.008 0.024 0.04 -0.008" size="0.012"/>
+                <site name="big_toe_l" pos="0.08 -0.025 0.01"/>
+                <site name="small_toe_l" pos="0.034 0.045 0.01"/>
+              </body>
             </body>
           </body>
         </body>
@@ -283,7 +306,8 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
 
   <!-- Pairs that overlap or touch by design around a joint: every parent-child pair (written out
        so that they stay excluded whatever the filterparent flag), plus lumbar-thigh (the thigh
-       folds against the lower abdomen at the groin in deep hip flexion, e.g. squatting) and
+       folds against the lower abdomen at the groin in deep hip flexion, e.g. squatting),
+       shank-sole (the welded sole is the foot's geometry, around the ankle like the foot) and
        neck-clavicle (siblings meeting at the base of the neck when shrugging and side-bending).
        Every other pair collides: arms against trunk, head and neck, thigh against thigh, etc.
        At rest the closest non-excluded pairs are forearm-thigh (5 mm), thorax-upperarm (13 mm),
@@ -311,8 +335,12 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
     <exclude body1="thigh_l" body2="shank_l"/>
     <exclude body1="shank_r" body2="foot_r"/>
     <exclude body1="shank_l" body2="foot_l"/>
-    <exclude body1="foot_r" body2="toes_r"/>
-    <exclude body1="foot_l" body2="toes_l"/>
+    <exclude body1="foot_r" body2="sole_r"/>
+    <exclude body1="foot_l" body2="sole_l"/>
+    <exclude body1="shank_r" body2="sole_r"/>
+    <exclude body1="shank_l" body2="sole_l"/>
+    <exclude body1="sole_r" body2="toes_r"/>
+    <exclude body1="sole_l" body2="toes_l"/>
   </contact>
 
   <!-- qpos layout (nq = 50): 0-2 root position, 3-6 root quaternion (w x y z), then the hinges in

@@ -76,7 +76,7 @@ TEST_F(ValidateTest, StandingRestPosePasses) {
   EXPECT_TRUE(report["pass"].get<bool>());
   EXPECT_EQ(report["frames"].get<int>(), 20);
   EXPECT_EQ(report["per_frame"]["floor_penetration_m"].size(), 20u);
-  EXPECT_EQ(report["per_frame"]["foot_contacts"][0].size(), 6u);
+  EXPECT_EQ(report["per_frame"]["foot_contacts"][0].size(), 8u);  // every foot geom of the rest pose
   EXPECT_TRUE(report["per_frame"]["jitter_m_s2"][0].is_null());  // undefined at the first frame
 }
 

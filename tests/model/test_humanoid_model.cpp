@@ -42,7 +42,8 @@ ModelPtr loadModel(const std::string& relative) {
 const std::vector<std::string> kBodies = {
     "pelvis",     "lumbar",     "thorax",    "neck",      "head",      "clavicle_r", "clavicle_l",
     "upperarm_r", "upperarm_l", "forearm_r", "forearm_l", "hand_r",    "hand_l",     "thigh_r",
-    "thigh_l",    "shank_r",    "shank_l",   "foot_r",    "foot_l",    "toes_r",     "toes_l"};
+    "thigh_l",    "shank_r",    "shank_l",   "foot_r",    "foot_l",    "sole_r",     "sole_l",
+    "toes_r",     "toes_l"};
 
 const std::vector<std::string> kSites = {
     "pelvis",  "hip_r",   "knee_r",      "ankle_r",     "heel_r",     "big_toe_r",  "small_toe_r",
@@ -59,8 +60,10 @@ const std::vector<std::pair<std::string, std::string>> kJointCentreSites = {
     {"elbow_r", "forearm_r"},     {"elbow_l", "forearm_l"},   {"wrist_r", "hand_r"},
     {"wrist_l", "hand_l"}};
 
-const std::vector<std::string> kFloorContactGeoms = {"heel_r_geom", "heel_l_geom", "toe_r_geom",
-                                                     "toe_l_geom"};
+// Every geom of the soles touches the floor at rest: heel spheres, sole capsules, toe capsules.
+const std::vector<std::string> kFloorContactGeoms = {
+    "heel_r_geom", "heel_l_geom", "sole_r_medial_geom", "sole_l_medial_geom", "sole_r_lateral_geom",
+    "sole_l_lateral_geom", "toe_r_geom", "toe_l_geom"};
 
 // The name with its side swapped ("knee_r" <-> "knee_l", "shoulder_r_flexion" <-> ...); empty if
 // the name has no side.
@@ -137,7 +140,7 @@ double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) 
 }
 
 TEST_F(HumanoidModel, LoadsWithFreeRootAndFortyThreeHinges) {
-  EXPECT_EQ(m->nbody, 22);  // world + 21 segments
+  EXPECT_EQ(m->nbody, 24);  // world + 21 segments + the two soles welded to the feet
   EXPECT_EQ(m->njnt, 44);
   EXPECT_EQ(m->nq, 7 + 43);
   EXPECT_EQ(m->nv, 6 + 43);
@@ -169,15 +172,53 @@ TEST_F(HumanoidModel, HasEveryListedBodyAndSite) {
 
 TEST_F(HumanoidModel, EveryGeomIsNamedAndEveryMovingBodyHasMassAndInertia) {
   double total = 0;
+  std::vector<int> rigid_geoms(m->nbody, 0);  // geoms of each body and the bodies welded to it
+  for (int b = 1; b < m->nbody; ++b) rigid_geoms[m->body_weldid[b]] += m->body_geomnum[b];
   for (int b = 1; b < m->nbody; ++b) {
     const char* name = mj_id2name(m, mjOBJ_BODY, b);
     EXPECT_GT(m->body_mass[b], 0) << name;
     for (int k = 0; k < 3; ++k) EXPECT_GT(m->body_inertia[3 * b + k], 0) << name;
-    EXPECT_GE(m->body_geomnum[b], 1) << name << " has no collision geom";
+    EXPECT_GE(rigid_geoms[m->body_weldid[b]], 1) << name << " moves without a collision geom";
     total += m->body_mass[b];
   }
   EXPECT_NEAR(total, 75.0, 1.0);
+  // The foot (talus at the ankle, sole welded under it) keeps Winter's 0.95 kg of the foot
+  // without the toes, its centre of mass 45 mm ahead of and 35 mm below the ankle.
+  for (const char* side : {"r", "l"}) {
+    const int foot = bodyId(std::string("foot_") + side), sole = bodyId(std::string("sole_") + side);
+    EXPECT_NEAR(m->body_mass[foot] + m->body_mass[sole], 0.95, 1e-9) << side;
+    const double* a = d->xipos + 3 * foot;
+    const double* b = d->xipos + 3 * sole;
+    const double* ankle = d->xpos + 3 * foot;
+    const double wa = m->body_mass[foot] / 0.95, wb = m->body_mass[sole] / 0.95;
+    EXPECT_NEAR(wa * a[0] + wb * b[0] - ankle[0], 0.045, 1e-3) << side;
+    EXPECT_NEAR(wa * a[2] + wb * b[2] - ankle[2], -0.035, 1e-3) << side;
+  }
   for (int g = 0; g < m->ngeom; ++g) EXPECT_NE(mj_id2name(m, mjOBJ_GEOM, g), nullptr) << "geom " << g;
+}
+
+// MuJoCo 2.2.2 and 3.x disagree on contacts with boxes (docs: MUJOCO-2.2.2 notes, issue 15);
+// capsules, spheres and ellipsoids give the same penetration in both.
+TEST(ShippedModels, HaveNoBoxGeoms) {
+  for (const char* file : {"mjcf/humanoid.xml", "mjcf/scene.xml", "mjcf/kinepose_imvip22.xml"}) {
+    ModelPtr model = loadModel(file);
+    ASSERT_NE(model, nullptr) << file;
+    for (int g = 0; g < model->ngeom; ++g) {
+      const char* name = mj_id2name(model.get(), mjOBJ_GEOM, g);
+      EXPECT_NE(model->geom_type[g], mjGEOM_BOX) << file << ": geom " << (name ? name : std::to_string(g));
+    }
+  }
+}
+
+// Heel and toe sites sit where shoe markers and 2D detectors put them, on the shoe above the sole.
+TEST_F(HumanoidModel, HeelAndToeSitesSitOnTheShoeAboveTheSole) {
+  EXPECT_NEAR(site("heel_r")[2], 0.045, kExact);
+  EXPECT_NEAR(site("big_toe_r")[2], 0.030, kExact);
+  EXPECT_NEAR(site("small_toe_r")[2], 0.030, kExact);
+  // The toes joint is a spring: the fit holds it at springref unless the toe keypoints disagree.
+  const int toes = jointId("toes_r_flexion");
+  EXPECT_GT(m->jnt_stiffness[toes], 0);
+  EXPECT_EQ(m->qpos_spring[m->jnt_qposadr[toes]], 0.0);
 }
 
 TEST_F(HumanoidModel, StandingHeightIs175cmWithSolesAtZeroAndWinterProportions) {
@@ -575,7 +616,7 @@ TEST_F(HumanoidScene, LoadsTheHumanoidOnceWithAFloorAndOffscreenBuffer) {
   EXPECT_STREQ(scene->names, "kinefit_scene");
 }
 
-TEST_F(HumanoidScene, AtRestOnlyHeelAndToeGeomsTouchTheFloor) {
+TEST_F(HumanoidScene, AtRestOnlyTheSoleGeomsTouchTheFloor) {
   ModelPtr scene = loadModel("mjcf/scene.xml");
   ASSERT_NE(scene, nullptr);
   DataPtr data(mj_makeData(scene.get()));

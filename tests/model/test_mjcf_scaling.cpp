@@ -64,7 +64,7 @@ TEST_F(MjcfScalingTest, ABodyNotListedTakesItsParentsFactor) {
   const mjModel* a = base->mj.get();
   const mjModel* b = leg->mj.get();
   auto id = [&](const char* name) { return mj_name2id(a, mjOBJ_BODY, name); };
-  for (const char* child : {"shank_r", "foot_r", "toes_r"}) {
+  for (const char* child : {"shank_r", "foot_r", "sole_r", "toes_r"}) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(b->body_pos[3 * id(child) + k], 1.1 * a->body_pos[3 * id(child) + k], 1e-12);
   }
   for (const char* same : {"thigh_r", "thigh_l", "shank_l", "lumbar"}) {

@@ -72,8 +72,8 @@ TEST_F(PhysicsChecksTest, SceneFloorIsThePlaneGeomAndFeetAreHeelSoleAndToeGeoms)
   EXPECT_NEAR(checks.floor.offset, 0, kExact);
   std::set<std::string> feet;
   for (int g : checks.foot_geoms) feet.insert(geomName(g));
-  EXPECT_EQ(feet, (std::set<std::string>{"foot_r_geom", "heel_r_geom", "toe_r_geom", "foot_l_geom", "heel_l_geom",
-                                         "toe_l_geom"}));
+  EXPECT_EQ(feet, (std::set<std::string>{"heel_r_geom", "sole_r_medial_geom", "sole_r_lateral_geom", "toe_r_geom",
+                                         "heel_l_geom", "sole_l_medial_geom", "sole_l_lateral_geom", "toe_l_geom"}));
   EXPECT_EQ(std::count(checks.body_geoms.begin(), checks.body_geoms.end(), checks.floor.geom), 0);
 }
 
@@ -84,7 +84,7 @@ TEST_F(PhysicsChecksTest, RestPoseStandsOnTheFloorWithoutPenetrationOrJitter) {
     EXPECT_NEAR(c.float_height, 0, kExact);
     EXPECT_EQ(c.self_penetration, 0);
     EXPECT_EQ(c.self_body1, -1);
-    EXPECT_EQ(c.foot_contacts, 6);  // heels and toes touch, the sole boxes are 4 mm up
+    EXPECT_EQ(c.foot_contacts, 8);  // heels, both sole capsules and toes: every foot geom touches
   }
   // A static pose has no acceleration: jitter is exactly 0 where it is defined (not at the ends).
   EXPECT_TRUE(std::isnan(series.frames.front().jitter));
@@ -101,7 +101,7 @@ TEST_F(PhysicsChecksTest, LoweringTheStandingModelByDGivesPenetrationD) {
     const CheckSeries series = run(q);
     EXPECT_NEAR(series.frames[0].floor_penetration, depth, kDepthTolerance) << "depth " << depth;
     const std::string geom = geomName(series.frames[0].floor_geom);
-    EXPECT_TRUE(geom.rfind("heel_", 0) == 0 || geom.rfind("toe_", 0) == 0) << geom;
+    EXPECT_TRUE(geom.rfind("heel_", 0) == 0 || geom.rfind("sole_", 0) == 0 || geom.rfind("toe_", 0) == 0) << geom;
     EXPECT_EQ(series.frames[0].float_height, 0);
   }
 }
@@ -110,7 +110,7 @@ TEST_F(PhysicsChecksTest, FloorDistanceAgreesWithMujocoPlaneContacts) {
   // Two routes: the analytic lowest geom point and MuJoCo's plane contacts (dist = -depth).
   QposTrajectory q = rest(1);
   q(0, 2) -= 0.03;
-  q(0, qposOf("ankle_r_dorsiflexion")) = 0.3;  // tilts the right sole box into the floor
+  q(0, qposOf("ankle_r_dorsiflexion")) = 0.3;  // tilts the right sole capsules into the floor
   q(0, qposOf("toes_l_flexion")) = -0.5;
   const PhysicsModel& checks = checks_;
   PhysicsWorkspace& ws = *ws_;
@@ -131,7 +131,7 @@ TEST_F(PhysicsChecksTest, FloorDistanceAgreesWithMujocoPlaneContacts) {
     EXPECT_NEAR(geomPlaneDistance(mj(), d, g, checks.floor), deepest, 1e-9) << geomName(g);
     ++compared;
   }
-  EXPECT_GE(compared, 5);  // both heels, the right toe and both sole boxes at least
+  EXPECT_GE(compared, 5);  // both heels, the right toe and the sole capsules at least
 }
 
 TEST_F(PhysicsChecksTest, RaisedModelFloatsByTheLiftAndTouchesNothing) {
