@@ -39,6 +39,10 @@ struct LinkPath {
   std::vector<Piece> pieces;
   double rest_length = 0;
   bool rigid = true;  // all pieces in one rigid body (or welded bodies): the length never changes
+  // Its ends lie on two bodies welded together (the ankle on the foot, the heel on the sole welded
+  // under it): the link measures a detail of the segment's shape, such as the ankle's height
+  // above the sole, which shoes and keypoint conventions change far more than body size does.
+  bool welded_detail = false;
 };
 
 // The body whose frame moves with body b: b itself, or the nearest ancestor with a joint.
@@ -87,6 +91,7 @@ LinkPath linkPath(const mjModel* m, const mjData* d, const SiteLink& link, int i
   for (const Piece& p : path.pieces) {
     if (rigidGroup(m, p.body) != rigidGroup(m, path.pieces.front().body)) path.rigid = false;
   }
+  path.welded_detail = from_body != to_body && rigidGroup(m, from_body) == rigidGroup(m, to_body);
   return path;
 }
 
@@ -329,7 +334,10 @@ ScaleEstimate estimateWith(const Model& model, const KeypointSequence& keypoints
   for (size_t l = 0; l < estimate.segments.size(); ++l) {
     SegmentScale& segment = estimate.segments[l];
     const double relative = segment.factor / estimate.median_factor;
-    segment.implausible = relative > options.max_relative_factor || relative < 1 / options.max_relative_factor;
+    // A welded detail (the foot's height) may differ from body size by far more: a 119 mm ankle
+    // keypoint over a 68 mm model ankle is 1.5 times a median factor of 0.9 (Pose2Sim's trial).
+    segment.implausible = !measured[l].welded_detail &&
+                          (relative > options.max_relative_factor || relative < 1 / options.max_relative_factor);
     if (!segment.implausible) {
       plausible_paths.push_back(measured[l]);
       plausible_factors.push_back(segment.factor);

@@ -38,7 +38,9 @@ struct ScaleEstimateOptions {
   // then of mirror-image bodies: monocular estimates of the two sides differ by noise, not anatomy.
   bool average_symmetric = true;
   // A segment whose factor differs from the median factor by more than this ratio is taken as a
-  // keypoint placed elsewhere than its model site and treated as unmeasured.
+  // keypoint placed elsewhere than its model site and treated as unmeasured; except a link
+  // between two bodies welded together (the ankle on the foot, the heel on the sole under it),
+  // which measures a detail of shape (the ankle's height above the sole) rather than size.
   double max_relative_factor = 1.6;
   // A frame's ratio is an outlier when it deviates from the median by more than outlier_mads
   // times 1.4826 MAD (the MAD scaled to a standard deviation for normal data).

@@ -118,6 +118,32 @@ TEST_F(SegmentScalesTest, RestLengthsAreExactForLimbsWhoseLengthDoesNotDependOnT
   EXPECT_NEAR(estimate.body_scale.at("hand_l"), 0.9, 1e-9);
 }
 
+// Heel and toe markers on the shoe and an ankle keypoint high above them: the foot's height (the
+// sole's offset below the ankle, scaled with the foot body) comes back from the ankle-heel link
+// like any segment length, apart from the foot's length and breadth (the sole body's factor).
+TEST_F(SegmentScalesTest, FootHeightComesBackOnAScaledSubject) {
+  layout = readLayout(test::repoPath("models/body25b.xml"));
+  const BodyScale subject = {{"thigh_r", 0.9}, {"thigh_l", 0.9}, {"foot_r", 1.5}, {"foot_l", 1.5},
+                             {"sole_r", 0.9},  {"sole_l", 0.9}};
+  const auto generator = scaled("mjcf/humanoid.xml", subject);
+  SyntheticOptions synth;
+  synth.frames = 40;
+  synth.seed = 9;
+  const SyntheticMotion motion = synthesizeMotion(*generator, synth);
+  const auto base = loadModel(test::repoPath("mjcf/humanoid.xml"), layout);
+  const ScaleEstimate estimate = estimateSegmentScales(*base, motion.keypoints);
+  for (const char* side : {"r", "l"}) {
+    EXPECT_NEAR(estimate.body_scale.at(std::string("foot_") + side), 1.5, 1.5 * kSegmentTolerance) << side;
+    EXPECT_NEAR(estimate.body_scale.at(std::string("sole_") + side), 0.9, 0.9 * kSegmentTolerance) << side;
+  }
+  // The rescaled model stands on its sole: the ankle 1.5 x 68.25 mm above it.
+  const auto rescaled = scaled("mjcf/humanoid.xml", estimate.body_scale);
+  const mjModel* m = rescaled->mj.get();
+  const int sole = mj_name2id(m, mjOBJ_BODY, "sole_r");
+  EXPECT_NEAR(-m->body_pos[3 * sole + 2], 1.5 * 0.06825, 1.5 * 0.06825 * kSegmentTolerance);
+  for (const SegmentScale& s : estimate.segments) EXPECT_FALSE(s.implausible) << s.keypoint_from << "-" << s.keypoint_to;
+}
+
 TEST_F(SegmentScalesTest, MissingKeypointsAndOutlierFramesAreIgnored) {
   const auto base = loadModel(test::repoPath("mjcf/humanoid.xml"), layout);
   const auto generator = scaled("mjcf/humanoid.xml", uniformBodyScale(*base, 0.9));
