@@ -56,7 +56,7 @@ bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gr
 
 ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) {
   const int links = static_cast<int>(model.local_links.size() + model.global_links.size());
-  const int max_rows = 3 * links + columns.size();
+  const int max_rows = 3 * links + 2 * columns.size();  // links, the neutral pull, the prior
   r = Eigen::VectorXd::Zero(max_rows);
   J = Eigen::MatrixXd::Zero(max_rows, columns.size());
   link_jac = Eigen::MatrixXd::Zero(3, columns.size());
@@ -321,6 +321,18 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
       (*gradient)[c] += options.neutral_weight * d;
     }
   }
+  if (options.prior_weight.size()) {
+    for (int c = 3; c < columns.size(); ++c) {
+      const int a = columns.qpos[c];
+      const double w = options.prior_weight[a];
+      if (!(w > 0)) continue;
+      const double d = ws.qpos[a] - options.prior_target[a];
+      cost += 0.5 * w * d * d;
+      if (!hessian) continue;
+      (*hessian)(c, c) += w;
+      (*gradient)[c] += w * d;
+    }
+  }
   if (hessian) {
     for (int a = 0; a < columns.size(); ++a) {
       for (int b = 0; b < a; ++b) (*hessian)(b, a) = (*hessian)(a, b);
@@ -354,7 +366,37 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
       buffers->J(row, c) = w;
     }
   }
+  if (options.prior_weight.size()) {
+    for (int c = 3; c < columns.size(); ++c) {
+      const int a = columns.qpos[c];
+      const double w = options.prior_weight[a];
+      if (!(w > 0)) continue;
+      const double d = ws.qpos[a] - options.prior_target[a];
+      cost += 0.5 * w * d * d;
+      if (!buffers) continue;
+      const int row = buffers->rows++;
+      buffers->r[row] = std::sqrt(w) * d;
+      buffers->J.row(row).setZero();
+      buffers->J(row, c) = std::sqrt(w);
+    }
+  }
   return cost;
+}
+
+void setStiffnessPrior(const Model& model, double noise, ResidualOptions* options) {
+  const mjModel* m = model.mj.get();
+  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  options->prior_weight.resize(0);
+  options->prior_target.resize(0);
+  for (const ScalarJoint& joint : model.scalar_joints) {
+    const double stiffness = m->jnt_stiffness[joint.joint];
+    if (!(stiffness > 0)) continue;
+    if (options->prior_weight.size() == 0) {
+      options->prior_weight = Eigen::VectorXd::Zero(m->nq);
+      options->prior_target = Eigen::Map<const Eigen::VectorXd>(m->qpos_spring, m->nq);
+    }
+    options->prior_weight[joint.qpos] = link_weight * noise * noise * stiffness;
+  }
 }
 
 }  // namespace kinefit::internal

@@ -49,9 +49,22 @@ struct ResidualOptions {
   // Weight of the links that are not bones (SiteLink::bone) relative to the bones. 1 for rigid
   // input; unsteadyLinkWeight lowers it when the keypoints' bone lengths wobble.
   double unsteady_link_weight = 1;
+  // A pull of single joints towards a target, 0.5 prior_weight[a] (q_a - prior_target[a])^2 per
+  // qpos address a of a fitted joint (both of size nq, or empty: none): the humanoid's toes, which
+  // trade against the ankle for the same heel and toe keypoints, held at their springref as far
+  // as the keypoints' noise leaves them undecided (setStiffnessPrior).
+  Eigen::VectorXd prior_weight, prior_target;
 };
 
-// Preallocated buffers: rows = 3 * links + fitted joints.
+// options->prior_weight and prior_target from the MJCF joints with a positive stiffness k
+// [N m/rad, N/m for slides], read as a MAP prior like the temporal terms (motion_statistics.hpp):
+// link directions of noise `noise` [rad] weigh c/2 |e|^2 each (c = 1 / local links), and such a
+// joint is believed within 1 / sqrt(k) rad of its springref (k = 10: 18 deg), so it is pulled
+// there with weight c noise^2 k. Exact keypoints leave the joint wholly to them; noisy ones move
+// it only as far as they agree on it. Both are left empty when no joint has a stiffness.
+void setStiffnessPrior(const Model& model, double noise, ResidualOptions* options);
+
+// Preallocated buffers: rows = 3 * links + twice the fitted joints (the neutral pull, the prior).
 struct ResidualBuffers {
   ResidualBuffers(const Model& model, const FitColumns& columns);
   Eigen::VectorXd r;      // residuals, already multiplied by sqrt(weight)
@@ -85,8 +98,8 @@ struct ResidualBuffers {
   Eigen::Matrix3Xd subtree_gradient;
 };
 
-// Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 at ws's kinematics; with
-// buffers non-null fills the IRLS-weighted residuals and their Jacobian (needs
+// Cost 0.5 * sum_k c_k rho(|e_k|) + 0.5 * w_n sum_j (q_j - q0_j)^2 + the prior (prior_weight) at
+// ws's kinematics; with buffers non-null fills the IRLS-weighted residuals and their Jacobian (needs
 // updateLinkJacobians). Huber rho(s) = s^2 for s <= d, 2 d s - d^2 beyond.
 double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets& targets, const FitColumns& columns,
                      const ResidualOptions& options, ResidualBuffers* buffers);

@@ -307,6 +307,9 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     SequenceFitOptions weighed = options;
     if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
     fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
+    if (options.stiffness_prior && weighed.fast.residual.prior_weight.size() == 0) {
+      setStiffnessPrior(model, motion.noise, &weighed.fast.residual);
+    }
     fitFast(model, keypoints, motion, weighed, ws, &fit, log);
   } else {
     fitFrameByFrame(model, keypoints, options, ws, &fit, log);

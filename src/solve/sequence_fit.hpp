@@ -40,6 +40,10 @@ struct SequenceFitOptions {
   bool weigh_unsteady_links = true;
   // frame and sequence: fit without the keypoint tracks' single-frame spikes (spike_filter.hpp).
   bool drop_spikes = true;
+  // frame and sequence: pull the joints that have an MJCF stiffness towards their springref as
+  // far as the keypoints' noise leaves them undecided (setStiffnessPrior, link_residuals.hpp),
+  // unless fast.residual already has a prior.
+  bool stiffness_prior = true;
 };
 
 struct FrameReport {

@@ -101,6 +101,7 @@ void expectNormalEquationsAgree(const Model& model, int frames, FitColumns colum
   options.neutral_weight = 1e-2;
   options.huber = 0.02;  // some links beyond it: the rows are reweighted the same way
   options.unsteady_link_weight = 0.3;
+  setStiffnessPrior(model, 0.3, &options);  // a strong pull where the model has springs
   std::mt19937 rng(5);
   std::normal_distribution<double> normal(0.0, 0.05);
   for (int f = 0; f < frames; ++f) {
@@ -126,6 +127,32 @@ void expectNormalEquationsAgree(const Model& model, int frames, FitColumns colum
         << model.name << " frame " << f;
     EXPECT_NEAR(linkNormalEquations(model, fast, targets, columns, options, &buffers, nullptr, nullptr), cost, 1e-15);
   }
+}
+
+// The toes' spring as a MAP prior: weight c sigma^2 k (c = 1 / local links) at the toes only, and
+// none for exact keypoints; the normal equations keep agreeing with the residual Jacobian.
+TEST_F(LinkResidualsTest, TheStiffnessPriorWeighsTheSpringsByTheKeypointNoise) {
+  const auto feet = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/body25b.xml")));
+  const mjModel* m = feet->mj.get();
+  ResidualOptions options;
+  setStiffnessPrior(*feet, 0.05, &options);
+  ASSERT_EQ(options.prior_weight.size(), m->nq);
+  const double c = 1.0 / feet->local_links.size();
+  for (int j = 0; j < m->njnt; ++j) {
+    const int a = m->jnt_qposadr[j];
+    const std::string name = mj_id2name(m, mjOBJ_JOINT, j);
+    if (m->jnt_type[j] == mjJNT_FREE) continue;
+    EXPECT_NEAR(options.prior_weight[a], name.rfind("toes_", 0) == 0 ? c * 0.05 * 0.05 * m->jnt_stiffness[j] : 0.0,
+                1e-15)
+        << name;
+    EXPECT_EQ(options.prior_target[a], m->qpos_spring[a]) << name;
+  }
+  setStiffnessPrior(*feet, 0.0, &options);
+  EXPECT_EQ(options.prior_weight.maxCoeff(), 0.0);
+  setStiffnessPrior(*model, 0.05, &options);  // the humanoid's springs, whatever the layout sees
+  EXPECT_GT(options.prior_weight.maxCoeff(), 0.0);
+  setStiffnessPrior(*test::loadH36m17Model("mjcf/kinepose_imvip22.xml"), 0.05, &options);
+  EXPECT_EQ(options.prior_weight.size(), 0) << "no spring, no prior";
 }
 
 TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {

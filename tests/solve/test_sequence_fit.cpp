@@ -10,6 +10,7 @@
 #include "eval/metrics.hpp"
 #include "util/paths.hpp"
 #include "solve/sequence_fit.hpp"
+#include "eval/corruption.hpp"
 #include "eval/synthetic.hpp"
 #include "test_support.hpp"
 
@@ -150,6 +151,69 @@ TEST_F(SequenceFitTest, KeypointCountOtherThanTheLayoutsIsAnError) {
   kp.xyz.assign(15, 0.0);
   kp.source = "five.txt";
   EXPECT_THROW(quietFit(*model, kp), Error);
+}
+
+// The humanoid with Pose2Sim's BODY_25B markers: heels and toes seen, on the shoe.
+std::shared_ptr<const Model> loadBody25b() {
+  return loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/body25b.xml")));
+}
+
+// RMS of the fitted minus the true angle of a joint over the frames [deg].
+double rmsErrorDeg(const Model& model, const QposTrajectory& fitted, const QposTrajectory& truth, const char* joint) {
+  const int a = model.mj->jnt_qposadr[mj_name2id(model.mj.get(), mjOBJ_JOINT, joint)];
+  return std::sqrt((fitted.col(a) - truth.col(a)).array().square().mean()) * 180 / M_PI;
+}
+
+// kinefit's default mode (the internal default is the paper's 1b).
+SequenceFit fitWithPrior(const Model& model, const KeypointSequence& keypoints, bool prior) {
+  SequenceFitOptions options;
+  options.algorithm = Algorithm::FastSequence;
+  options.quiet = true;
+  options.stiffness_prior = prior;
+  std::ostringstream log;
+  return fitSequence(model, keypoints, options, log);
+}
+
+// One-leg stance on the right foot, flat and still, its toes at their springref (0) in the truth;
+// 1 cm keypoint noise gives the toes something to chase. The stiffness prior holds them nearer
+// springref without costing the ankle (seed 11: toes 8.3 deg RMS with it, 11.6 without; ankle
+// 5.6 / 5.7 deg).
+TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheFoot) {
+  const auto model = loadBody25b();
+  SyntheticOptions synth;
+  synth.frames = 60;
+  synth.seed = 11;
+  synth.planted_foot = "foot_r";
+  SyntheticMotion motion = synthesizeMotion(*model, synth);
+  addKeypointNoise(motion.keypoints, 0.01, 12);
+  const SequenceFit held = fitWithPrior(*model, motion.keypoints, true);
+  const SequenceFit free = fitWithPrior(*model, motion.keypoints, false);
+  const double toes_held = rmsErrorDeg(*model, held.qpos, motion.qpos, "toes_r_flexion");
+  const double toes_free = rmsErrorDeg(*model, free.qpos, motion.qpos, "toes_r_flexion");
+  const double ankle_held = rmsErrorDeg(*model, held.qpos, motion.qpos, "ankle_r_dorsiflexion");
+  const double ankle_free = rmsErrorDeg(*model, free.qpos, motion.qpos, "ankle_r_dorsiflexion");
+  std::cout << "stance toes_r RMS error " << toes_held << " deg with the prior, " << toes_free
+            << " without; ankle_r " << ankle_held << " / " << ankle_free << " deg\n";
+  EXPECT_LT(toes_held, 10.0);
+  EXPECT_LT(toes_held, 0.8 * toes_free);
+  EXPECT_LT(ankle_held, 8.0);
+  EXPECT_LE(ankle_held, ankle_free + 0.25);
+}
+
+// Where the toe keypoints do move (the generator swings the toes through most of their range)
+// and are exact, the prior (weighed by the keypoints' noise) does not hold the toes back.
+TEST_F(SequenceFitTest, ToesFollowToeKeypointsThatDemandIt) {
+  const auto model = loadBody25b();
+  SyntheticOptions synth;
+  synth.frames = 60;
+  synth.seed = 13;
+  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SequenceFit fit = fitWithPrior(*model, motion.keypoints, true);
+  for (const char* joint : {"toes_r_flexion", "toes_l_flexion", "ankle_r_dorsiflexion", "ankle_l_dorsiflexion"}) {
+    const double error = rmsErrorDeg(*model, fit.qpos, motion.qpos, joint);
+    std::cout << joint << " RMS error " << error << " deg\n";
+    EXPECT_LT(error, 1.0) << joint;
+  }
 }
 
 }  // namespace
