@@ -7,9 +7,10 @@ cd "$(dirname "$0")/.."
 bash tools/setup.sh
 rm -rf example
 trc=examples/pose2sim_demo_participant1_static_12f_body25b.trc
-# Pose2Sim's TRC is y up, in metres, with the lab floor at y = 0.
-build/kinefit fit "$trc" --layout body25b --up y --ground 0 --model mjcf/scene.xml --out example/fit
-build/kinefit render --model mjcf/scene.xml --qpos example/fit/qpos.csv --keypoints "$trc" --layout body25b --up y \
+# Pose2Sim's TRC is y up, in metres, with the lab floor at y = 0. --scale auto fits the subject's
+# segment lengths and foot height (shoe markers, an ankle keypoint above the model's ankle).
+build/kinefit fit "$trc" --layout body25b --up y --ground 0 --scale auto --model mjcf/scene.xml --out example/fit
+build/kinefit render --model example/fit/model_scaled.xml --qpos example/fit/qpos.csv --keypoints "$trc" --layout body25b --up y \
   --out example/fit/render.mp4
 build/kinefit report example/fit
 echo "demo: the fit, its video and its report are in example/fit; open example/fit/report.html in a browser"

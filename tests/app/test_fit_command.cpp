@@ -92,6 +92,46 @@ TEST(CommandsTest, APose2SimTrcFitsWithTheShippedBody25LayoutAndWithLayoutAuto) 
   EXPECT_EQ(quiet.output.find("layout auto"), std::string::npos) << quiet.output;
 }
 
+// Issue 15's feet that stand: on the Pose2Sim static trial (lab floor at y = 0, heel and toe
+// markers on the shoes, the ankle keypoints 119 mm up) the lowest body geom rests 0-20 mm above
+// the floor on average and never more than 10 mm below it, without --contacts: with --scale auto,
+// in the OpenSim workflow (scale on the static trial, fit again with the scaled model) and with
+// --ground auto. The unscaled model's 68 mm ankle cannot match this subject's feet: with
+// --ground 0 alone it stands 1.3 mm into the floor (docs/decisions/2026-12-18-feet.md), held here
+// within 5 mm.
+TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
+  KINEFIT_REQUIRE_SHARED("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const std::string trc = test::sharedPath("data/pose2sim_demo_participant1_static_12f_body25b.trc");
+  const std::string dir = test::makeTempDir();
+  const std::string base = "fit " + q(trc) + " --layout body25b --up y --quiet ";
+  const std::vector<std::pair<std::string, std::string>> workflows = {
+      {"ground0", "--ground 0"},
+      {"ground0_scaled", "--ground 0 --scale auto"},
+      {"auto", ""},
+      {"opensim", "--model " + q(dir + "/ground0_scaled/model_scaled.xml") + " --ground 0"}};
+  for (const auto& [name, options] : workflows) {
+    const CliRun run = kinefit(base + options + " --out " + q(dir + "/" + name));
+    ASSERT_EQ(run.status, 0) << name << ": " << run.output;
+    std::ifstream file(dir + "/" + name + "/fit.json");
+    const nlohmann::json json = nlohmann::json::parse(file);
+    const nlohmann::json& frames = json["physics"]["per_frame"];
+    double sum = 0, lowest = 1e9;
+    for (size_t f = 0; f < frames["float_m"].size(); ++f) {
+      const double depth = frames["floor_penetration_m"][f].get<double>();
+      const double height = depth > 0 ? -depth : frames["float_m"][f].get<double>();
+      sum += height;
+      lowest = std::min(lowest, height);
+    }
+    const double mean = sum / frames["float_m"].size();
+    std::cout << name << ": lowest geom " << 1e3 * mean << " mm above the floor on average, " << 1e3 * lowest
+              << " mm at the lowest; link error " << json["totals"]["mean_link_angle_deg"] << " deg\n";
+    EXPECT_GE(mean, name == "ground0" ? -0.005 : 0.0) << name;
+    EXPECT_LE(mean, 0.020) << name;
+    EXPECT_GE(lowest, -0.010) << name;
+    if (name == "auto") EXPECT_TRUE(json["ground"]["reliable"].get<bool>()) << json["ground"].dump();
+  }
+}
+
 TEST(CommandsTest, QuietFitPrintsNoProgress) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --format npy --quiet").status, 0);
