@@ -35,7 +35,7 @@ Sign conventions (positive angle = the motion in the joint's name)
 
 Proportions: D. A. Winter, Biomechanics and Motor Control of Human Movement (4th ed., 2009),
   fig. 4.1 (segment lengths as fractions of height H, after Drillis & Contini), H = 1.75 m:
-  hip joint 0.530H = 0.9275, knee 0.285H = 0.49875, ankle 0.039H = 0.06825, shoulder 0.818H =
+  hip joint 0.530H = 0.9275, knee 0.285H = 0.49875, ankle 0.039H = 0.06825 (barefoot), shoulder 0.818H =
   1.4315, chin 0.870H = 1.5225, eye 0.936H = 1.638, vertex 1.0H = 1.75; upper arm 0.186H =
   0.3255, forearm 0.146H = 0.2555, hand 0.108H = 0.189, foot length 0.152H = 0.266.
   Winter's widths 0.259H (shoulders, 0.453 m) and 0.191H (hips, 0.334 m) are outer breadths of
@@ -43,6 +43,13 @@ Proportions: D. A. Winter, Biomechanics and Motor Control of Human Movement (4th
   y = +-0.185 (0.37 m apart; plus the 0.042 m upper-arm radius gives 0.454 m = 0.259H), hip joint
   centres at y = +-0.085 (0.17 m apart, adult hip-joint-centre separation; plus the 0.062 m thigh
   radius gives 0.294 m, the collision thighs are kept slim so the hanging hands stay clear).
+  Shoes: the model stands in shoes, as subjects in a lab and in video do. Heights above the floor
+  keep Winter's values from the knee up; the ankle is 0.110 above the shoe's sole, Winter's 0.068
+  plus the shoe and the higher ankle of pose estimators (the Pose2Sim static trial's ankle
+  keypoints are 0.119 up), so the shank is 0.38875 (Winter 0.4305). Heel and toe sites sit on the
+  shoe, 0.045 and 0.030 above the sole, where markers and 2D detectors put them. Together they
+  give the ankle-to-heel drop of shod data (65 mm); a barefoot ankle under shoe markers (23 mm)
+  pitches an unscaled fit's foot to its limits (docs/decisions/2026-12-18-feet.md).
 Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.016, upper arm
   0.028, foot 0.0145 (foot + toes), leg 0.0465, thigh 0.100, head and neck 0.081, thorax 0.216
   (0.6 kg of it given to the clavicles), abdomen 0.139 (lumbar body), pelvis 0.142. Centres of
@@ -220,11 +227,11 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
 
         <body name="shank_r" pos="0 0 -0.42875">
           <joint name="knee_r_flexion" axis="0 1 0" range="-0.08727 2.35619"/>  <!-- -5 .. 135 deg -->
-          <inertial pos="0 0 -0.1864" mass="3.4875" diaginertia="0.0589 0.0589 0.00436"/>
-          <geom name="shank_r_geom" type="capsule" fromto="0 0 -0.02 0 0 -0.39" size="0.045"/>
+          <inertial pos="0 0 -0.16833" mass="3.4875" diaginertia="0.04807 0.04807 0.00436"/>
+          <geom name="shank_r_geom" type="capsule" fromto="0 0 -0.02 0 0 -0.39" size="0.045"/>  <!-- down to the shoe: 46 mm below the ankle -->
           <site name="knee_r" pos="0 0 0"/>
 
-          <body name="foot_r" pos="0 0 -0.4305">
+          <body name="foot_r" pos="0 0 -0.38875">
             <joint name="ankle_r_dorsiflexion" axis="0 -1 0" range="-0.87266 0.34907"/>  <!-- -50 .. 20 deg -->
             <joint name="subtalar_r_inversion" axis="1 0 0" range="-0.26180 0.61087"/>   <!-- -15 .. 35 deg -->
             <!-- the talus's share of the foot's mass, at the ankle centre -->
@@ -235,8 +242,8 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
                  the ankle's height above the sole, which scaling sets with the foot_r factor apart
                  from the foot's length and breadth (the sole_r factor). Capsules and a sphere,
                  no box: their contacts agree between MuJoCo 2.2.2 and 3.x. -->
-            <body name="sole_r" pos="0 0 -0.06825">
-              <inertial pos="0.0503 0 0.0291" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
+            <body name="sole_r" pos="0 0 -0.110">
+              <inertial pos="0.0503 0 0.0709" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
               <geom name="heel_r_geom" type="sphere" pos="-0.027 0 0.028" size="0.028"/>
               <geom name="sole_r_medial_geom" type="capsule" fromto="0 0.015 0.022 0.125 0.03 0.022" size="0.022"/>
               <geom name="sole_r_lateral_geom" type="capsule" fromto="0 -0.02 0.022 0.115 -0.035 0.022" size="0.022"/>
@@ -266,11 +273,11 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
 
         <body name="shank_l" pos="0 0 -0.42875">
           <joint name="knee_l_flexion" axis="0 1 0" range="-0.08727 2.35619"/>  <!-- -5 .. 135 deg -->
-          <inertial pos="0 0 -0.1864" mass="3.4875" diaginertia="0.0589 0.0589 0.00436"/>
-          <geom name="shank_l_geom" type="capsule" fromto="0 0 -0.02 0 0 -0.39" size="0.045"/>
+          <inertial pos="0 0 -0.16833" mass="3.4875" diaginertia="0.04807 0.04807 0.00436"/>
+          <geom name="shank_l_geom" type="capsule" fromto="0 0 -0.02 0 0 -0.39" size="0.045"/>  <!-- down to the shoe: 46 mm below the ankle -->
           <site name="knee_l" pos="0 0 0"/>
 
-          <body name="foot_l" pos="0 0 -0.4305">
+          <body name="foot_l" pos="0 0 -0.38875">
             <joint name="ankle_l_dorsiflexion" axis="0 -1 0" range="-0.87266 0.34907"/>  <!-- -50 .. 20 deg -->
             <joint name="subtalar_l_inversion" axis="-1 0 0" range="-0.26180 0.61087"/>  <!-- -15 .. 35 deg -->
             <!-- the talus's share of the foot's mass, at the ankle centre -->
@@ -281,8 +288,8 @@ Masses: Winter table 4.1 (Dempster) fractions of 75 kg: hand 0.006, forearm 0.01
                  the ankle's height above the sole, which scaling sets with the foot_l factor apart
                  from the foot's length and breadth (the sole_l factor). Capsules and a sphere,
                  no box: their contacts agree between MuJoCo 2.2.2 and 3.x. -->
-            <body name="sole_l" pos="0 0 -0.06825">
-              <inertial pos="0.0503 0 0.0291" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
+            <body name="sole_l" pos="0 0 -0.110">
+              <inertial pos="0.0503 0 0.0709" mass="0.85" diaginertia="0.00083 0.00281 0.00313"/>
               <geom name="heel_l_geom" type="sphere" pos="-0.027 0 0.028" size="0.028"/>
               <geom name="sole_l_medial_geom" type="capsule" fromto="0 -0.015 0.022 0.125 -0.03 0.022" size="0.022"/>
               <geom name="sole_l_lateral_geom" type="capsule" fromto="0 0.02 0.022 0.115 0.035 0.022" size="0.022"/>

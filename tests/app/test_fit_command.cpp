@@ -96,9 +96,9 @@ TEST(CommandsTest, APose2SimTrcFitsWithTheShippedBody25LayoutAndWithLayoutAuto) 
 // markers on the shoes, the ankle keypoints 119 mm up) the lowest body geom rests 0-20 mm above
 // the floor on average and never more than 10 mm below it, without --contacts: with --scale auto,
 // in the OpenSim workflow (scale on the static trial, fit again with the scaled model) and with
-// --ground auto. The unscaled model's 68 mm ankle cannot match this subject's feet: with
-// --ground 0 alone it stands 1.3 mm into the floor (docs/decisions/2026-12-18-feet.md), held here
-// within 5 mm.
+// --ground auto. Unscaled, the body is placed by the root keypoint and its legs are the model's:
+// with --ground 0 alone it stands 5.1 mm into the floor (docs/decisions/2026-12-18-feet.md),
+// held here within 7.5 mm.
 TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
   KINEFIT_REQUIRE_SHARED("data/pose2sim_demo_participant1_static_12f_body25b.trc");
   const std::string trc = test::sharedPath("data/pose2sim_demo_participant1_static_12f_body25b.trc");
@@ -125,7 +125,7 @@ TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
     const double mean = sum / frames["float_m"].size();
     std::cout << name << ": lowest geom " << 1e3 * mean << " mm above the floor on average, " << 1e3 * lowest
               << " mm at the lowest; link error " << json["totals"]["mean_link_angle_deg"] << " deg\n";
-    EXPECT_GE(mean, name == "ground0" ? -0.005 : 0.0) << name;
+    EXPECT_GE(mean, name == "ground0" ? -0.0075 : 0.0) << name;
     EXPECT_LE(mean, 0.020) << name;
     EXPECT_GE(lowest, -0.010) << name;
     if (name == "auto") EXPECT_TRUE(json["ground"]["reliable"].get<bool>()) << json["ground"].dump();

@@ -121,7 +121,7 @@ TEST_F(SyntheticTest, APlantedFootStaysFlatAndStillWithItsToesAtSpringref) {
     if (f == 0) {
       first_position = position;
       first_rotation = rotation;
-      EXPECT_NEAR(position.z(), 0.06825, 1e-9) << "the ankle above the sole at rest";
+      EXPECT_NEAR(position.z(), 0.110, 1e-9) << "the ankle above the sole at rest";
       EXPECT_NEAR(rotation(2, 2), 1.0, 1e-12) << "flat";
     }
     EXPECT_LT((position - first_position).norm(), 1e-9) << "frame " << f;

@@ -132,7 +132,7 @@ TEST_F(GroundTest, FootKeypointsOfH36mAreTheAnklesAtTheirRestHeight) {
   ASSERT_EQ(feet.size(), 2u);
   EXPECT_EQ(feet[0].keypoint, keypoint("ankle_r"));
   EXPECT_EQ(feet[1].keypoint, keypoint("ankle_l"));
-  EXPECT_NEAR(feet[0].sole_offset, 0.06825, 1e-9);  // Winter's ankle height 0.039 H
+  EXPECT_NEAR(feet[0].sole_offset, 0.110, 1e-9);  // the ankle above the shoe's sole
 }
 
 TEST_F(GroundTest, StandingOnAPlaneRecoversItsHeight) {

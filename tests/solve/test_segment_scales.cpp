@@ -136,11 +136,11 @@ TEST_F(SegmentScalesTest, FootHeightComesBackOnAScaledSubject) {
     EXPECT_NEAR(estimate.body_scale.at(std::string("foot_") + side), 1.5, 1.5 * kSegmentTolerance) << side;
     EXPECT_NEAR(estimate.body_scale.at(std::string("sole_") + side), 0.9, 0.9 * kSegmentTolerance) << side;
   }
-  // The rescaled model stands on its sole: the ankle 1.5 x 68.25 mm above it.
+  // The rescaled model stands on its sole: the ankle 1.5 x 110 mm above it.
   const auto rescaled = scaled("mjcf/humanoid.xml", estimate.body_scale);
   const mjModel* m = rescaled->mj.get();
   const int sole = mj_name2id(m, mjOBJ_BODY, "sole_r");
-  EXPECT_NEAR(-m->body_pos[3 * sole + 2], 1.5 * 0.06825, 1.5 * 0.06825 * kSegmentTolerance);
+  EXPECT_NEAR(-m->body_pos[3 * sole + 2], 1.5 * 0.110, 1.5 * 0.110 * kSegmentTolerance);
   for (const SegmentScale& s : estimate.segments) EXPECT_FALSE(s.implausible) << s.keypoint_from << "-" << s.keypoint_to;
 }
 

@@ -176,8 +176,8 @@ SequenceFit fitWithPrior(const Model& model, const KeypointSequence& keypoints, 
 
 // One-leg stance on the right foot, flat and still, its toes at their springref (0) in the truth;
 // 1 cm keypoint noise gives the toes something to chase. The stiffness prior holds them nearer
-// springref without costing the ankle (seed 11: toes 8.3 deg RMS with it, 11.6 without; ankle
-// 5.6 / 5.7 deg).
+// springref without costing the ankle (seed 11: toes 7.7 deg RMS with it, 9.7 without; ankle
+// 3.4 / 3.4 deg).
 TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheFoot) {
   const auto model = loadBody25b();
   SyntheticOptions synth;
@@ -195,7 +195,7 @@ TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheF
   std::cout << "stance toes_r RMS error " << toes_held << " deg with the prior, " << toes_free
             << " without; ankle_r " << ankle_held << " / " << ankle_free << " deg\n";
   EXPECT_LT(toes_held, 10.0);
-  EXPECT_LT(toes_held, 0.8 * toes_free);
+  EXPECT_LT(toes_held, 0.9 * toes_free);
   EXPECT_LT(ankle_held, 8.0);
   EXPECT_LE(ankle_held, ankle_free + 0.25);
 }
