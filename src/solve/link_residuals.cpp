@@ -285,6 +285,24 @@ void addSharedColumns(ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen:
   }
 }
 
+// The prior's terms 0.5 w_a (q_a - target_a)^2 of the fitted joints: one call per term with the
+// column, sqrt(w) and the weighted residual sqrt(w) d, after adding the cost.
+template <typename AddTerm>
+double priorTerms(const ResidualOptions& options, const FitColumns& columns, const Eigen::VectorXd& qpos,
+                  AddTerm add_term) {
+  double cost = 0;
+  if (options.prior_weight.size() == 0) return cost;
+  for (int c = 3; c < columns.size(); ++c) {
+    const int a = columns.qpos[c];
+    const double w = options.prior_weight[a];
+    if (!(w > 0)) continue;
+    const double d = qpos[a] - options.prior_target[a];
+    cost += 0.5 * w * d * d;
+    add_term(c, std::sqrt(w), std::sqrt(w) * d);
+  }
+  return cost;
+}
+
 }  // namespace
 
 double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
@@ -321,18 +339,11 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
       (*gradient)[c] += options.neutral_weight * d;
     }
   }
-  if (options.prior_weight.size()) {
-    for (int c = 3; c < columns.size(); ++c) {
-      const int a = columns.qpos[c];
-      const double w = options.prior_weight[a];
-      if (!(w > 0)) continue;
-      const double d = ws.qpos[a] - options.prior_target[a];
-      cost += 0.5 * w * d * d;
-      if (!hessian) continue;
-      (*hessian)(c, c) += w;
-      (*gradient)[c] += w * d;
-    }
-  }
+  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+    if (!hessian) return;
+    (*hessian)(c, c) += root_w * root_w;
+    (*gradient)[c] += root_w * r;
+  });
   if (hessian) {
     for (int a = 0; a < columns.size(); ++a) {
       for (int b = 0; b < a; ++b) (*hessian)(b, a) = (*hessian)(a, b);
@@ -366,20 +377,13 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
       buffers->J(row, c) = w;
     }
   }
-  if (options.prior_weight.size()) {
-    for (int c = 3; c < columns.size(); ++c) {
-      const int a = columns.qpos[c];
-      const double w = options.prior_weight[a];
-      if (!(w > 0)) continue;
-      const double d = ws.qpos[a] - options.prior_target[a];
-      cost += 0.5 * w * d * d;
-      if (!buffers) continue;
-      const int row = buffers->rows++;
-      buffers->r[row] = std::sqrt(w) * d;
-      buffers->J.row(row).setZero();
-      buffers->J(row, c) = std::sqrt(w);
-    }
-  }
+  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+    if (!buffers) return;
+    const int row = buffers->rows++;
+    buffers->r[row] = r;
+    buffers->J.row(row).setZero();
+    buffers->J(row, c) = root_w;
+  });
   return cost;
 }
 
