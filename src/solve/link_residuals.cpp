@@ -56,7 +56,7 @@ bool heldAtBound(const FitColumns& columns, const double* qpos, int c, double gr
 
 ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) {
   const int links = static_cast<int>(model.local_links.size() + model.global_links.size());
-  const int max_rows = 3 * links + columns.size();
+  const int max_rows = 3 * links + 2 * columns.size();  // links, the neutral pull, the prior
   r = Eigen::VectorXd::Zero(max_rows);
   J = Eigen::MatrixXd::Zero(max_rows, columns.size());
   link_jac = Eigen::MatrixXd::Zero(3, columns.size());
@@ -285,6 +285,24 @@ void addSharedColumns(ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen:
   }
 }
 
+// The prior's terms 0.5 w_a (q_a - target_a)^2 of the fitted joints: one call per term with the
+// column, sqrt(w) and the weighted residual sqrt(w) d, after adding the cost.
+template <typename AddTerm>
+double priorTerms(const ResidualOptions& options, const FitColumns& columns, const Eigen::VectorXd& qpos,
+                  AddTerm add_term) {
+  double cost = 0;
+  if (options.prior_weight.size() == 0) return cost;
+  for (int c = 3; c < columns.size(); ++c) {
+    const int a = columns.qpos[c];
+    const double w = options.prior_weight[a];
+    if (!(w > 0)) continue;
+    const double d = qpos[a] - options.prior_target[a];
+    cost += 0.5 * w * d * d;
+    add_term(c, std::sqrt(w), std::sqrt(w) * d);
+  }
+  return cost;
+}
+
 }  // namespace
 
 double linkNormalEquations(const Model& model, const Workspace& ws, const FrameTargets& targets,
@@ -321,6 +339,11 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
       (*gradient)[c] += options.neutral_weight * d;
     }
   }
+  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+    if (!hessian) return;
+    (*hessian)(c, c) += root_w * root_w;
+    (*gradient)[c] += root_w * r;
+  });
   if (hessian) {
     for (int a = 0; a < columns.size(); ++a) {
       for (int b = 0; b < a; ++b) (*hessian)(b, a) = (*hessian)(a, b);
@@ -354,7 +377,30 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
       buffers->J(row, c) = w;
     }
   }
+  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+    if (!buffers) return;
+    const int row = buffers->rows++;
+    buffers->r[row] = r;
+    buffers->J.row(row).setZero();
+    buffers->J(row, c) = root_w;
+  });
   return cost;
+}
+
+void setStiffnessPrior(const Model& model, double noise, ResidualOptions* options) {
+  const mjModel* m = model.mj.get();
+  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  options->prior_weight.resize(0);
+  options->prior_target.resize(0);
+  for (const ScalarJoint& joint : model.scalar_joints) {
+    const double stiffness = m->jnt_stiffness[joint.joint];
+    if (!(stiffness > 0)) continue;
+    if (options->prior_weight.size() == 0) {
+      options->prior_weight = Eigen::VectorXd::Zero(m->nq);
+      options->prior_target = Eigen::Map<const Eigen::VectorXd>(m->qpos_spring, m->nq);
+    }
+    options->prior_weight[joint.qpos] = link_weight * noise * noise * stiffness;
+  }
 }
 
 }  // namespace kinefit::internal
