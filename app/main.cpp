@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
   validate_app->add_option("--max-jitter-ratio", t.max_jitter_ratio,
                            "With --keypoints: the mapped sites' mean acceleration over the keypoints' own")
       ->capture_default_str();
+  validate_app->add_option("--jitter-floor", t.jitter_floor,
+                           "With --keypoints: the keypoints' own mean acceleration counts as at least this [m/s^2]")
+      ->capture_default_str();
   validate_app->add_option("--joint-range-tolerance", t.joint_range_tolerance, "[rad]")->capture_default_str();
   validate_app->add_option("--max-link-angle", t.max_mean_link_angle, "Mean link-direction error [rad]")
       ->capture_default_str();

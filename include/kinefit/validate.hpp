@@ -38,6 +38,10 @@ struct CheckThresholds {
   // With keypoints: the mapped sites' mean acceleration over the keypoints' own (at the model's
   // scale) at most this. A fast motion is jerky by nature; a fit should not add to it.
   double max_jitter_ratio = 1.0;
+  // The keypoints' own mean acceleration counts as at least this in that ratio [m/s^2]: a subject
+  // standing still leaves both near zero (noise), where a ratio of two tiny numbers says nothing
+  // and accelerations a tenth of max_mean_jitter are not jitter anyone sees.
+  double jitter_floor = 1.0;
   double joint_range_tolerance = 1e-6;  // worst margin must be >= -this [rad, m for slides]
   double max_mean_link_angle = 10 * M_PI / 180;  // mean over frames [rad]
 };

@@ -410,7 +410,7 @@ The GIL is released while fitting, so threads fit in parallel.)");
             {"max_float", &t.max_mean_float},                    {"skating_speed", &t.skating_speed},
             {"max_skating_ratio", &t.max_skating_ratio},         {"max_jitter", &t.max_mean_jitter},
             {"joint_range_tolerance", &t.joint_range_tolerance}, {"max_link_angle", &t.max_mean_link_angle},
-            {"max_jitter_ratio", &t.max_jitter_ratio}};
+            {"max_jitter_ratio", &t.max_jitter_ratio}, {"jitter_floor", &t.jitter_floor}};
         for (const auto& [key, value] : thresholds) {
           const std::string name = py::str(key);
           auto it = std::find_if(names.begin(), names.end(), [&](const auto& n) { return name == n.first; });

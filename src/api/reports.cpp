@@ -181,6 +181,7 @@ nlohmann::json checkThresholdsJson(const CheckThresholds& t) {
           {"max_skating_ratio", t.max_skating_ratio},
           {"max_mean_jitter_m_s2", t.max_mean_jitter},
           {"max_jitter_ratio", t.max_jitter_ratio},
+          {"jitter_floor_m_s2", t.jitter_floor},
           {"joint_range_tolerance", t.joint_range_tolerance},
           {"max_mean_link_angle_rad", t.max_mean_link_angle}};
 }

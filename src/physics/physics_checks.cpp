@@ -416,10 +416,11 @@ std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const Check
       points += c.keypoint_jitter;
       ++frames;
     }
-    if (points > 0) {
-      jitter.value = sites / points;
-      char detail[96];
-      std::snprintf(detail, sizeof detail, "keypoints' own: mean %.3f m/s^2", points / frames);
+    if (frames > 0) {
+      jitter.value = sites / std::max(points, thresholds.jitter_floor * frames);
+      char detail[128];
+      std::snprintf(detail, sizeof detail, "keypoints' own: mean %.3f m/s^2%s", points / frames,
+                    points < thresholds.jitter_floor * frames ? " (counted as the floor)" : "");
       jitter.detail = detail;
     }
     judge(&jitter);

@@ -349,6 +349,29 @@ TEST_F(PhysicsChecksTest, WithKeypointsJitterIsJudgedAgainstTheKeypointsOwn) {
   EXPECT_NEAR(find(summarizeChecks(checks, series, CheckThresholds()), "jitter").value, 1.0, 1e-6);
 }
 
+TEST_F(PhysicsChecksTest, AStillSubjectsJitterIsJudgedAgainstTheFloor) {
+  // A subject standing still: the keypoints do not move at all, the fitted elbow trembles by
+  // 0.002 rad (a wrist moving half a millimetre). A ratio to the keypoints' zero would fail any
+  // fit; against the floor of 1 m/s^2 it is a small fraction.
+  const auto model = test::loadH36m17Model("mjcf/scene.xml");
+  PhysicsWorkspace ws(*model);
+  const PhysicsModel checks = makePhysicsModel(model, {}, &ws);
+  const QposTrajectory q = rest(12);
+  QposTrajectory trembling = q;
+  for (int f = 0; f < 12; ++f) trembling(f, qposOf("elbow_r_flexion")) = 0.5 + 0.002 * (f % 2);
+  KeypointSequence still = keypointsAtSites(*model, ws, q);
+  const CheckSeries series = checkTrajectory(checks, ws, trembling, 30, &still);
+  CheckSummary jitter = find(summarizeChecks(checks, series, CheckThresholds()), "jitter");
+  EXPECT_EQ(jitter.tested, "ratio");
+  EXPECT_GT(jitter.value, 0.001);
+  EXPECT_LT(jitter.value, 0.5);
+  EXPECT_TRUE(jitter.pass);
+  EXPECT_TRUE(contains(jitter.detail, "counted as the floor")) << jitter.detail;
+  CheckThresholds low_floor;  // a floor far below the tremble: the tremble fails
+  low_floor.jitter_floor = 1e-3;
+  EXPECT_FALSE(find(summarizeChecks(checks, series, low_floor), "jitter").pass);
+}
+
 TEST_F(PhysicsChecksTest, WithoutKeypointsJitterKeepsItsAbsoluteLimit) {
   QposTrajectory q = rest(8);
   for (int f = 0; f < 8; ++f) q(f, 2) += 0.5 * 20.0 * std::pow(f / 30.0, 2);
