@@ -29,6 +29,10 @@ std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps);
 // A trajectory as an F x nq float64 .npy (numpy.load reads it).
 void writeQposNpy(const std::string& path, const QposTrajectory& qpos);
 
+// Writes text to path through a temporary name and a rename; throws kinefit::Error naming path and
+// the system's reason (a full disk, a missing folder).
+void writeTextFile(const std::string& path, const std::string& text);
+
 // validation.json (validation.report) at path, creating its folder.
 void writeValidation(const std::string& path, const Validation& validation);
 

@@ -30,18 +30,20 @@ void writeFitOutputs(const std::string& dir, const FitResult& result, const Expo
                 std::to_string(result.qpos.rows()) + " frames fitted (0.." + std::to_string(result.qpos.rows() - 1) +
                 ")");
   }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw Error(dir + ": cannot create the output folder");
-  const fs::path base(dir);
-  internal::writeFileAtomically((base / "qpos.csv").string(), qposCsv(result.model, result.qpos, result.fps));
-  writeQposNpy((base / "qpos.npy").string(), result.qpos);
-  internal::writeFileAtomically((base / "fit.json").string(), result.report.dump(1) + "\n");
-  internal::writeMotionExports(dir, result.model.impl(), result.qpos, result.fps, exports);
-  if (!result.scaled_mjcf.empty()) {
-    internal::writeFileAtomically((base / "model_scaled.xml").string(), result.scaled_mjcf);
-  }
+  // Every file goes to a temporary name first and all are renamed at the end, fit.json last: a
+  // full disk or a stop midway leaves the folder's earlier files as they were.
+  internal::OutputFiles files(dir);
+  files.write("qpos.csv", qposCsv(result.model, result.qpos, result.fps));
+  files.write("qpos.npy", internal::npyBytes({static_cast<size_t>(result.qpos.rows()), static_cast<size_t>(result.qpos.cols())},
+                                             std::vector<double>(result.qpos.data(), result.qpos.data() + result.qpos.size())));
+  internal::addMotionExports(files, result.model.impl(), result.qpos, result.fps, exports);
+  if (!result.scaled_mjcf.empty()) files.write("model_scaled.xml", result.scaled_mjcf);
+  if (!result.frame_table.empty()) files.write("frames.csv", result.frame_table);
+  files.write("fit.json", result.report.dump(1) + "\n");
+  files.commit();
 }
+
+void writeTextFile(const std::string& path, const std::string& text) { internal::writeFileAtomically(path, text); }
 
 void writeValidation(const std::string& path, const Validation& validation) {
   std::error_code ec;

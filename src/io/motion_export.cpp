@@ -322,32 +322,33 @@ std::string keyframeXml(const Model& model, const QposTrajectory& qpos, int fram
   return text;
 }
 
-void writeMotionExports(const std::string& dir, const Model& model, const QposTrajectory& qpos, double fps,
-                        const ExportOptions& options) {
-  checkTrajectory(model, qpos, dir.c_str());
-  checkFps(fps, dir.c_str());
+void addMotionExports(OutputFiles& files, const Model& model, const QposTrajectory& qpos, double fps,
+                      const ExportOptions& options) {
+  checkTrajectory(model, qpos, files.dir().c_str());
+  checkFps(fps, files.dir().c_str());
   // Validate before writing anything, so a bad frame number leaves no partial set of files.
   const std::string keyframe = options.keyframe >= 0 ? keyframeXml(model, qpos, options.keyframe) : "";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": cannot create the output folder");
-  const std::filesystem::path base(dir);
-  if (options.mot) writeFileAtomically((base / "joint_angles.mot").string(), motText(model, qpos, fps));
+  if (options.mot) files.write("joint_angles.mot", motText(model, qpos, fps));
   if (options.poses || options.velocities) {
     const BodyTrajectory poses = bodyTrajectory(model, qpos);
     if (options.poses) {
-      writeFileAtomically((base / "body_poses_global.csv").string(), bodyPosesCsv(model, poses, fps, PoseFrame::Global));
-      writeFileAtomically((base / "body_poses_local.csv").string(), bodyPosesCsv(model, poses, fps, PoseFrame::Local));
+      files.write("body_poses_global.csv", bodyPosesCsv(model, poses, fps, PoseFrame::Global));
+      files.write("body_poses_local.csv", bodyPosesCsv(model, poses, fps, PoseFrame::Local));
     }
     if (options.velocities) {
       const BodyVelocities velocities = bodyVelocities(model, poses, fps);
-      writeFileAtomically((base / "body_velocities.csv").string(), bodyVelocitiesCsv(model, velocities, fps));
-      writeFileAtomically((base / "site_velocities.csv").string(), siteVelocitiesCsv(model, velocities, fps));
+      files.write("body_velocities.csv", bodyVelocitiesCsv(model, velocities, fps));
+      files.write("site_velocities.csv", siteVelocitiesCsv(model, velocities, fps));
     }
   }
-  if (!keyframe.empty()) {
-    writeFileAtomically((base / ("keyframe_" + std::to_string(options.keyframe) + ".xml")).string(), keyframe);
-  }
+  if (!keyframe.empty()) files.write("keyframe_" + std::to_string(options.keyframe) + ".xml", keyframe);
+}
+
+void writeMotionExports(const std::string& dir, const Model& model, const QposTrajectory& qpos, double fps,
+                        const ExportOptions& options) {
+  OutputFiles files(dir);
+  addMotionExports(files, model, qpos, fps, options);
+  files.commit();
 }
 
 }  // namespace kinefit::internal

@@ -22,6 +22,7 @@
 #include "model/model.hpp"
 #include "kinefit/outputs.hpp"
 #include "kinefit/trajectory.hpp"
+#include "util/atomic_file.hpp"
 
 namespace kinefit::internal {
 
@@ -109,7 +110,11 @@ std::string siteVelocitiesCsv(const Model& model, const BodyVelocities& velociti
 // model whose nq matches.
 std::string keyframeXml(const Model& model, const QposTrajectory& qpos, int frame);
 
-// Writes the chosen files into dir (created if needed), each atomically (temporary + rename).
+// Adds the chosen files to a set of outputs (written under temporary names, renamed on commit).
+void addMotionExports(OutputFiles& files, const Model& model, const QposTrajectory& qpos, double fps,
+                      const ExportOptions& options);
+
+// Writes the chosen files into dir (created if needed), renamed into place together.
 void writeMotionExports(const std::string& dir, const Model& model, const QposTrajectory& qpos, double fps,
                         const ExportOptions& options);
 

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "kinefit/error.hpp"
+#include "kinefit/interrupt.hpp"
 
 namespace kinefit::internal {
 namespace {
@@ -221,6 +221,7 @@ CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, con
   series.foot_contact.assign(static_cast<size_t>(frames) * feet, 0);
 
   for (int f = 0; f < frames; ++f) {
+    throwIfStopRequested();
     FrameChecks& checks = series.frames[f];
     char* contact = feet ? &series.foot_contact[f * feet] : nullptr;
     mju_copy(d->qpos, qpos.row(f).data(), m->nq);
@@ -272,24 +273,6 @@ CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, con
 
 namespace {
 
-// Worst (largest, or smallest when lowest_is_worst) and mean of the finite per-frame values.
-void worstAndMean(const CheckSeries& series, const std::function<double(const FrameChecks&)>& value,
-                  bool lowest_is_worst, CheckSummary* summary) {
-  double sum = 0;
-  int count = 0;
-  for (size_t f = 0; f < series.frames.size(); ++f) {
-    const double v = value(series.frames[f]);
-    if (!std::isfinite(v)) continue;
-    sum += v;
-    ++count;
-    if (summary->worst_frame < 0 || (lowest_is_worst ? v < summary->worst : v > summary->worst)) {
-      summary->worst = v;
-      summary->worst_frame = static_cast<int>(f);
-    }
-  }
-  if (count > 0) summary->mean = sum / count;
-}
-
 // Fills value and pass from the statistic named in summary->tested.
 void judge(CheckSummary* summary) {
   if (summary->tested == "worst") summary->value = summary->worst;
@@ -311,77 +294,109 @@ CheckSummary makeSummary(const std::string& name, const std::string& unit, const
   return summary;
 }
 
+// The per-frame value of each statistic, in CheckAccumulator's order.
+double statisticValue(int statistic, const FrameChecks& c) {
+  switch (statistic) {
+    case 0: return c.floor_penetration;
+    case 1: return c.float_height;
+    case 2: return c.self_penetration;
+    case 3: return c.skating;
+    case 4: return c.jitter;
+    case 5: return c.joint_margin;
+    default: return c.link_angle;
+  }
+}
+
 }  // namespace
 
-std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const CheckSeries& series,
-                                          const CheckThresholds& thresholds) {
-  const mjModel* m = model.model->mj.get();
+CheckAccumulator::CheckAccumulator(const PhysicsModel& model, const CheckThresholds& thresholds, double fps)
+    : model_(&model), thresholds_(thresholds), skating_limit_(thresholds.skating_speed / fps) {}
+
+void CheckAccumulator::add(const FrameChecks& checks, int frame) {
+  for (int k = 0; k < kStatistics; ++k) {
+    Statistic& s = statistics_[k];
+    const double v = statisticValue(k, checks);
+    if (!std::isfinite(v)) continue;
+    s.sum += v;
+    ++s.count;
+    // The joint margin's worst is its smallest; on a tie the first frame stays.
+    if (s.worst_frame < 0 || (k == 5 ? v < s.worst : v > s.worst)) {
+      s.worst = v;
+      s.worst_frame = frame;
+      s.at_worst = checks;
+    }
+  }
+  if (std::isfinite(checks.skating)) skating_frames_ += checks.skating > skating_limit_;
+}
+
+std::vector<CheckSummary> CheckAccumulator::summaries() const {
+  const mjModel* m = model_->model->mj.get();
+  const CheckThresholds& thresholds = thresholds_;
   std::vector<CheckSummary> summaries;
-  auto worstFrame = [&](const CheckSummary& s) -> const FrameChecks* {
-    return s.worst_frame >= 0 ? &series.frames[s.worst_frame] : nullptr;
+  // worst, worst_frame and mean of a statistic, and the frame checks at its worst (null if none).
+  auto fill = [&](int k, CheckSummary* summary) -> const FrameChecks* {
+    const Statistic& s = statistics_[k];
+    summary->worst = s.worst;
+    summary->worst_frame = s.worst_frame;
+    if (s.count > 0) summary->mean = s.sum / s.count;
+    return s.worst_frame >= 0 ? &s.at_worst : nullptr;
   };
 
-  if (model.has_floor) {
+  if (model_->has_floor) {
     CheckSummary floor = makeSummary("floor_penetration", "m", "worst", thresholds.max_floor_penetration);
-    worstAndMean(series, [](const FrameChecks& c) { return c.floor_penetration; }, false, &floor);
-    if (const FrameChecks* w = worstFrame(floor); w && w->floor_geom >= 0) floor.detail = geomName(m, w->floor_geom);
+    if (const FrameChecks* w = fill(0, &floor); w && w->floor_geom >= 0) floor.detail = geomName(m, w->floor_geom);
     judge(&floor);
     summaries.push_back(floor);
 
     CheckSummary high = makeSummary("float", "m", "mean", thresholds.max_mean_float);
-    worstAndMean(series, [](const FrameChecks& c) { return c.float_height; }, false, &high);
-    if (const FrameChecks* w = worstFrame(high); w && w->lowest_geom >= 0) high.detail = geomName(m, w->lowest_geom);
+    if (const FrameChecks* w = fill(1, &high); w && w->lowest_geom >= 0) high.detail = geomName(m, w->lowest_geom);
     judge(&high);
     summaries.push_back(high);
   }
 
   CheckSummary self = makeSummary("self_penetration", "m", "worst", thresholds.max_self_penetration);
-  worstAndMean(series, [](const FrameChecks& c) { return c.self_penetration; }, false, &self);
-  if (const FrameChecks* w = worstFrame(self); w && w->self_body1 >= 0) {
+  if (const FrameChecks* w = fill(2, &self); w && w->self_body1 >= 0) {
     self.detail = bodyName(m, w->self_body1) + " / " + bodyName(m, w->self_body2);
   }
   judge(&self);
   summaries.push_back(self);
 
-  if (model.has_floor) {
+  if (model_->has_floor) {
     // GMD's skating ratio: the share of adjacent-frame pairs in which a foot in contact moves
     // faster than the threshold speed.
     CheckSummary skate = makeSummary("skating", "m/frame", "ratio", thresholds.max_skating_ratio);
-    worstAndMean(series, [](const FrameChecks& c) { return c.skating; }, false, &skate);
-    if (const FrameChecks* w = worstFrame(skate); w && w->skating_geom >= 0) skate.detail = geomName(m, w->skating_geom);
-    const double limit = thresholds.skating_speed / series.fps;
-    int pairs = 0, skating = 0;
-    for (const FrameChecks& c : series.frames) {
-      if (!std::isfinite(c.skating)) continue;
-      ++pairs;
-      skating += c.skating > limit;
-    }
-    if (pairs > 0) skate.value = static_cast<double>(skating) / pairs;
+    if (const FrameChecks* w = fill(3, &skate); w && w->skating_geom >= 0) skate.detail = geomName(m, w->skating_geom);
+    const int pairs = statistics_[3].count;
+    if (pairs > 0) skate.value = static_cast<double>(skating_frames_) / pairs;
     judge(&skate);
     summaries.push_back(skate);
   }
 
   CheckSummary jitter = makeSummary("jitter", "m/s^2", "mean", thresholds.max_mean_jitter);
-  worstAndMean(series, [](const FrameChecks& c) { return c.jitter; }, false, &jitter);
+  fill(4, &jitter);
   judge(&jitter);
   summaries.push_back(jitter);
 
   CheckSummary range = makeSummary("joint_range", "rad", "worst", -thresholds.joint_range_tolerance);
   range.at_most = false;
-  worstAndMean(series, [](const FrameChecks& c) { return c.joint_margin; }, true, &range);
-  if (const FrameChecks* w = worstFrame(range); w && w->margin_joint >= 0) range.detail = jointName(m, w->margin_joint);
+  if (const FrameChecks* w = fill(5, &range); w && w->margin_joint >= 0) range.detail = jointName(m, w->margin_joint);
   judge(&range);
   summaries.push_back(range);
 
-  const bool has_link_angles = std::any_of(series.frames.begin(), series.frames.end(),
-                                           [](const FrameChecks& c) { return std::isfinite(c.link_angle); });
-  if (has_link_angles) {
+  if (statistics_[6].count > 0) {
     CheckSummary link = makeSummary("link_angle", "rad", "mean", thresholds.max_mean_link_angle);
-    worstAndMean(series, [](const FrameChecks& c) { return c.link_angle; }, false, &link);
+    fill(6, &link);
     judge(&link);
     summaries.push_back(link);
   }
   return summaries;
+}
+
+std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const CheckSeries& series,
+                                          const CheckThresholds& thresholds) {
+  CheckAccumulator accumulator(model, thresholds, series.fps);
+  for (size_t f = 0; f < series.frames.size(); ++f) accumulator.add(series.frames[f], static_cast<int>(f));
+  return accumulator.summaries();
 }
 
 }  // namespace kinefit::internal

@@ -121,4 +121,30 @@ CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, con
 std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const CheckSeries& series,
                                           const CheckThresholds& thresholds);
 
+// The same summaries over frames that arrive a block at a time (a long fit's chunks), without
+// keeping them: summarizeChecks adds a whole series frame by frame.
+class CheckAccumulator {
+ public:
+  CheckAccumulator(const PhysicsModel& model, const CheckThresholds& thresholds, double fps);
+  // The checks of frame number frame; frames come in increasing order.
+  void add(const FrameChecks& checks, int frame);
+  std::vector<CheckSummary> summaries() const;
+
+ private:
+  // floor penetration, float, self-penetration, skating, jitter, joint margin, link angle
+  static constexpr int kStatistics = 7;
+  struct Statistic {
+    double sum = 0;
+    int count = 0;
+    double worst = kNotMeasured;
+    int worst_frame = -1;
+    FrameChecks at_worst;  // names the geom, pair or joint of the worst frame
+  };
+  const PhysicsModel* model_;
+  CheckThresholds thresholds_;
+  double skating_limit_;  // [m/frame]
+  Statistic statistics_[kStatistics];
+  int skating_frames_ = 0;
+};
+
 }  // namespace kinefit::internal

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kinefit/interrupt.hpp"
 #include "model/so3.hpp"
 
 namespace kinefit::internal {
@@ -421,6 +422,7 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
   Eigen::VectorXd previous, earlier;
   QposTrajectory block;
   for (int start = 0; start < total;) {
+    throwIfStopRequested();  // a window takes milliseconds; a sequence of them, minutes
     const int end = std::min(total, start + window);
     const int frames = end - start;
     const int keep = end == total ? frames : std::max(1, frames - lookahead);

@@ -1,5 +1,6 @@
 #include "util/npy.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -23,15 +24,25 @@ constexpr size_t kAlign = 64;
 // digits; we reproduce it so our headers are byte-identical to numpy.save's.
 constexpr size_t kGrowthAxisMaxDigits = 21;
 
-std::string readWholeFile(const std::string& path) {
+// Opens path for reading its bytes; throws naming the file when it cannot.
+std::ifstream openNpy(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) throw Error(path + ": no such file");
   if (fs::is_directory(status)) throw Error(path + ": is a directory, expected an .npy file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open for reading (permissions?)");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return in;
+}
+
+// Up to count bytes from offset.
+std::string readBytes(std::ifstream& in, const std::string& path, size_t offset, size_t count) {
+  std::string bytes(count, '\0');
+  in.seekg(static_cast<std::streamoff>(offset));
+  in.read(&bytes[0], static_cast<std::streamsize>(count));
   if (in.bad()) throw Error(path + ": read error");
+  bytes.resize(static_cast<size_t>(in.gcount()));
+  in.clear();
   return bytes;
 }
 
@@ -221,12 +232,15 @@ void appendLittleEndian(std::string& out, uint64_t value, int count) {
 
 }  // namespace
 
-NpyArray readNpy(const std::string& path) {
-  const std::string bytes = readWholeFile(path);
-  if (bytes.empty()) throw Error(path + ": file is empty, expected an .npy array");
-  if (bytes.size() < kMagicLength + 2 || bytes.compare(0, kMagicLength, kMagic, kMagicLength) != 0)
+NpyHeader readNpyHeader(const std::string& path) {
+  std::ifstream in = openNpy(path);
+  in.seekg(0, std::ios::end);
+  const size_t size = static_cast<size_t>(in.tellg());
+  if (size == 0) throw Error(path + ": file is empty, expected an .npy array");
+  const std::string start = readBytes(in, path, 0, std::min<size_t>(size, kMagicLength + 6));
+  if (start.size() < kMagicLength + 2 || start.compare(0, kMagicLength, kMagic, kMagicLength) != 0)
     throw Error(path + ": not an .npy file (missing the \\x93NUMPY magic at the start)");
-  const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
+  const auto* raw = reinterpret_cast<const unsigned char*>(start.data());
   const int major = raw[6];
   const int minor = raw[7];
   if (major < 1 || major > 3 || minor != 0)
@@ -234,15 +248,16 @@ NpyArray readNpy(const std::string& path) {
                 " is not supported; expected 1.0, 2.0 or 3.0");
   const size_t length_bytes = major == 1 ? 2 : 4;
   const size_t prefix = kMagicLength + 2 + length_bytes;
-  if (bytes.size() < prefix) throw Error(path + ": truncated .npy file (ends inside the header length)");
+  if (size < prefix) throw Error(path + ": truncated .npy file (ends inside the header length)");
   const uint64_t header_length = littleEndian(raw + kMagicLength + 2, static_cast<int>(length_bytes));
-  if (header_length > bytes.size() - prefix)
+  if (header_length > size - prefix)
     throw Error(path + ": truncated .npy file: header of " + std::to_string(header_length) +
-                " bytes declared, only " + std::to_string(bytes.size() - prefix) + " bytes follow");
-  const std::string header = bytes.substr(prefix, static_cast<size_t>(header_length));
+                " bytes declared, only " + std::to_string(size - prefix) + " bytes follow");
+  const std::string header = readBytes(in, path, prefix, static_cast<size_t>(header_length));
 
   const std::map<std::string, HeaderValue> dict = HeaderParser(path, header).parseDict();
-  const int item_size = floatItemSize(path, requireKey(path, dict, "descr"));
+  NpyHeader result;
+  result.item_size = floatItemSize(path, requireKey(path, dict, "descr"));
   const HeaderValue& fortran = requireKey(path, dict, "fortran_order");
   if (fortran.kind != HeaderValue::Bool)
     throw Error(path + ": .npy header 'fortran_order' is " + printable(fortran.text) +
@@ -252,16 +267,17 @@ NpyArray readNpy(const std::string& path) {
                 ": fortran_order True (column-major) is not supported; expected a C-order array "
                 "(save with numpy.ascontiguousarray)");
 
-  NpyArray array;
-  array.shape = parseShape(path, requireKey(path, dict, "shape"));
-  const size_t available = bytes.size() - prefix - static_cast<size_t>(header_length);
+  result.shape = parseShape(path, requireKey(path, dict, "shape"));
+  result.data_offset = prefix + static_cast<size_t>(header_length);
+  const size_t available = size - result.data_offset;
+  const size_t item_size = static_cast<size_t>(result.item_size);
   const size_t capacity = available / item_size;
   const size_t limit = std::numeric_limits<size_t>::max() / item_size;
   // A zero extent makes the array empty whatever the other extents, so an overflowing product of
   // the others must not be reported before all extents have been seen.
   bool fits = true;
   size_t count = 1;
-  for (size_t extent : array.shape) {
+  for (size_t extent : result.shape) {
     if (extent == 0) {
       count = 0;
       fits = true;
@@ -271,27 +287,46 @@ NpyArray readNpy(const std::string& path) {
     if (fits) count *= extent;
   }
   if (!fits || count > capacity)
-    throw Error(path + ": truncated .npy data: shape " + formatShape(array.shape) + " of " +
+    throw Error(path + ": truncated .npy data: shape " + formatShape(result.shape) + " of " +
                 std::to_string(item_size * 8) + "-bit floats needs " +
                 (fits ? std::to_string(count * item_size) : std::string("more")) + " bytes, found " +
                 std::to_string(available));
   // Bytes after the data are ignored, as numpy.load does (several arrays may share one file).
+  result.count = count;
+  return result;
+}
 
-  array.data.resize(count);
-  const unsigned char* data = raw + prefix + header_length;
+std::vector<double> readNpyValues(const std::string& path, const NpyHeader& header, size_t first, size_t count) {
+  if (first > header.count || count > header.count - first)
+    throw Error(path + ": values " + std::to_string(first) + "+" + std::to_string(count) + " are outside the " +
+                std::to_string(header.count) + " values of the array");
+  std::ifstream in = openNpy(path);
+  const size_t item_size = static_cast<size_t>(header.item_size);
+  const std::string bytes = readBytes(in, path, header.data_offset + first * item_size, count * item_size);
+  if (bytes.size() != count * item_size) throw Error(path + ": truncated .npy data (the file shrank while read)");
+  std::vector<double> values(count);
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   for (size_t i = 0; i < count; ++i) {
-    const uint64_t bits = littleEndian(data + i * item_size, item_size);
+    const uint64_t bits = littleEndian(data + i * item_size, header.item_size);
     if (item_size == 4) {
       const uint32_t narrow = static_cast<uint32_t>(bits);
       float value;
       std::memcpy(&value, &narrow, sizeof value);
-      array.data[i] = value;
+      values[i] = value;
     } else {
       double value;
       std::memcpy(&value, &bits, sizeof value);
-      array.data[i] = value;
+      values[i] = value;
     }
   }
+  return values;
+}
+
+NpyArray readNpy(const std::string& path) {
+  const NpyHeader header = readNpyHeader(path);
+  NpyArray array;
+  array.shape = header.shape;
+  array.data = readNpyValues(path, header, 0, header.count);
   return array;
 }
 
@@ -301,13 +336,7 @@ std::string shapeText(const std::vector<size_t>& shape) {
   return text + ")";
 }
 
-void writeNpy(const std::string& path, const std::vector<size_t>& shape, const std::vector<double>& data) {
-  size_t count = 1;
-  for (size_t extent : shape) count *= extent;
-  if (count != data.size())
-    throw Error(path + ": cannot write .npy: shape " + formatShape(shape) + " holds " +
-                std::to_string(count) + " values but " + std::to_string(data.size()) + " were given");
-
+std::string npyHeader(const std::vector<size_t>& shape) {
   std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': " + formatShape(shape) + ", }";
   if (!shape.empty()) {
     const size_t digits = std::to_string(shape[0]).size();
@@ -319,18 +348,41 @@ void writeNpy(const std::string& path, const std::vector<size_t>& shape, const s
   dict.append(kAlign - unpadded % kAlign, ' ');
   dict += '\n';
   if (dict.size() > 0xffff)
-    throw Error(path + ": cannot write .npy: shape " + formatShape(shape) + " is too long");
+    throw Error("cannot write .npy: shape " + formatShape(shape) + " is too long");
 
   std::string bytes(kMagic, kMagicLength);
   bytes += '\x01';
   bytes += '\x00';
   appendLittleEndian(bytes, dict.size(), 2);
-  bytes += dict;
-  bytes.reserve(bytes.size() + data.size() * 8);
-  for (double value : data) {
+  return bytes + dict;
+}
+
+std::string npyData(const double* values, size_t count) {
+  std::string bytes;
+  bytes.reserve(count * 8);
+  for (size_t i = 0; i < count; ++i) {
     uint64_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
+    std::memcpy(&bits, &values[i], sizeof bits);
     appendLittleEndian(bytes, bits, 8);
+  }
+  return bytes;
+}
+
+std::string npyBytes(const std::vector<size_t>& shape, const std::vector<double>& data) {
+  size_t count = 1;
+  for (size_t extent : shape) count *= extent;
+  if (count != data.size())
+    throw Error("cannot write .npy: shape " + formatShape(shape) + " holds " +
+                std::to_string(count) + " values but " + std::to_string(data.size()) + " were given");
+  return npyHeader(shape) + npyData(data.data(), data.size());
+}
+
+void writeNpy(const std::string& path, const std::vector<size_t>& shape, const std::vector<double>& data) {
+  std::string bytes;
+  try {
+    bytes = npyBytes(shape, data);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
   }
   writeFileAtomically(path, bytes);
 }

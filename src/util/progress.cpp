@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "kinefit/interrupt.hpp"
+
 namespace kinefit::internal {
 
 Progress::Progress(std::string label, int total, bool quiet, std::ostream& out)
@@ -19,6 +21,7 @@ double Progress::elapsedSeconds() const {
 }
 
 void Progress::update(int done) {
+  throwIfStopRequested();  // every long loop reports progress, so this is where a stop takes effect
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   // A terminal gets a refreshed line several times a second; a log file one line every 2 s.

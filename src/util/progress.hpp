@@ -11,7 +11,8 @@ class Progress {
  public:
   // Reports nothing when quiet; label names the work ("fit"); the items are frames.
   Progress(std::string label, int total, bool quiet, std::ostream& out);
-  // Called after each item; prints when enough time has passed since the last line.
+  // Called after each item; prints when enough time has passed since the last line. Throws
+  // kinefit::Interrupted when a stop was requested (kinefit/interrupt.hpp), quiet or not.
   void update(int done);
   // Prints the final line (done, total time, rate).
   void finish();

@@ -69,5 +69,49 @@ TEST(AtomicFileTest, AFailedRenameLeavesNoTemporaryFileAndKeepsTheTarget) {
   EXPECT_TRUE(fs::is_directory(path + "/inside"));
 }
 
+TEST(OutputFilesTest, CommitRenamesEveryFileIntoPlace) {
+  const std::string dir = test::makeTempDir() + "/out/nested";
+  {
+    OutputFiles files(dir);
+    files.write("a.txt", "first\n");
+    std::ofstream(files.add("b.bin"), std::ios::binary) << "streamed";
+    EXPECT_FALSE(fs::exists(dir + "/a.txt")) << "nothing is in place before commit";
+    files.commit();
+  }
+  EXPECT_EQ(readAll(dir + "/a.txt"), "first\n");
+  EXPECT_EQ(readAll(dir + "/b.bin"), "streamed");
+  EXPECT_EQ(listDirectory(dir).size(), 2u) << "no temporary file left";
+}
+
+TEST(OutputFilesTest, AnUncommittedSetKeepsTheEarlierFilesAndLeavesNoTemporaryFile) {
+  const std::string dir = test::makeTempDir();
+  writeFileAtomically(dir + "/a.txt", "earlier a");
+  writeFileAtomically(dir + "/b.txt", "earlier b");
+  try {
+    OutputFiles files(dir);
+    files.write("a.txt", "new a");
+    files.write("b.txt", "new b");
+    throw Error("a failure before commit");
+  } catch (const Error&) {
+  }
+  EXPECT_EQ(readAll(dir + "/a.txt"), "earlier a");
+  EXPECT_EQ(readAll(dir + "/b.txt"), "earlier b");
+  EXPECT_EQ(listDirectory(dir).size(), 2u);
+}
+
+TEST(OutputFilesTest, AFolderThatCannotBeMadeIsAnErrorNamingIt) {
+  const std::string dir = test::makeTempDir();
+  writeFileAtomically(dir + "/plain", "a file where the folder should be");
+  const std::string message = errorOf([&] { OutputFiles files(dir + "/plain/out"); });
+  EXPECT_TRUE(contains(message, dir + "/plain/out: cannot create the output folder")) << message;
+}
+
+TEST(OutputFilesTest, AWriteErrorNamesTheFileAndTheSystemsReason) {
+  // /dev/full fails every write with ENOSPC, as a full disk does.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string message = errorOf([] { writeWholeFile("/dev/full", "bytes", "out/qpos.csv"); });
+  EXPECT_EQ(message, "out/qpos.csv: write failed: no space left on the device (disk full)");
+}
+
 }  // namespace
 }  // namespace kinefit::internal
