@@ -9,6 +9,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "kinefit/error.hpp"
 #include "util/npy.hpp"
@@ -48,38 +49,108 @@ void requireRegularFile(const std::string& path) {
   if (fs::is_directory(status)) throw Error(path + ": is a directory, expected a keypoint file");
 }
 
-std::string readWholeFile(const std::string& path) {
-  requireRegularFile(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open for reading (permissions?)");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(path + ": read error");
-  if (bytes.empty()) throw Error(path + ": file is empty, expected keypoints");
-  return bytes;
-}
-
 struct Line {
   size_t number;  // 1-based, as an editor shows it
   std::string text;
 };
 
-// The non-blank, non-comment lines of a text file, trimmed; tolerates CRLF and a UTF-8 BOM
-// (spreadsheet exports).
-std::vector<Line> contentLines(const std::string& path) {
-  std::string bytes = readWholeFile(path);
-  if (bytes.compare(0, 6, "\x93NUMPY") == 0)
-    throw Error(path + ": is an .npy file but is being read as text; name it *.npy or pass the npy format");
-  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
-  std::vector<Line> lines;
-  size_t start = 0;
-  for (size_t number = 1; start <= bytes.size(); ++number) {
-    size_t end = bytes.find('\n', start);
-    if (end == std::string::npos) end = bytes.size();
-    const std::string text = trim(bytes.substr(start, end - start));
-    if (!text.empty() && text[0] != '#') lines.push_back({number, text});
-    start = end + 1;
+// The lines of a text file that hold content, found in one pass over the file and read back a
+// range at a time, so that a long file need not be held in memory. keep(line) turns a raw line
+// (without its '\n'; a UTF-8 BOM, which spreadsheet exports write, removed from the first) into
+// the text a reader sees, or "" for a line that holds no content.
+class LineFile {
+ public:
+  using Keep = std::string (*)(const std::string& raw);
+
+  LineFile(const std::string& path, Keep keep) : path_(path), keep_(keep) {
+    requireRegularFile(path);
+    std::ifstream in = open();
+    std::string raw;
+    size_t offset = 0;
+    for (size_t number = 1; std::getline(in, raw); ++number) {
+      const size_t length = raw.size() + (in.eof() ? 0 : 1);
+      if (number == 1) {
+        first_line_ = raw;
+        if (raw.compare(0, 3, "\xEF\xBB\xBF") == 0) {
+          raw.erase(0, 3);
+          bom_ = 3;
+        }
+      }
+      if (!keep_(raw).empty()) {
+        if (count_ % kGroup == 0) marks_.push_back({offset, number});
+        ++count_;
+      }
+      offset += length;
+    }
+    if (in.bad()) throw Error(path + ": read error");
+    if (offset == 0) throw Error(path + ": file is empty, expected keypoints");
   }
-  return lines;
+
+  size_t count() const { return count_; }
+  // The first line as it is in the file (BOM included), for recognising other formats.
+  const std::string& firstLine() const { return first_line_; }
+
+  // Content lines [first, last) (0-based among the content lines).
+  std::vector<Line> lines(size_t first, size_t last) const {
+    std::vector<Line> result;
+    if (first >= last) return result;
+    result.reserve(last - first);
+    std::ifstream in = open();
+    const Mark& mark = marks_[first / kGroup];
+    in.seekg(static_cast<std::streamoff>(mark.offset));
+    size_t index = first / kGroup * kGroup;
+    std::string raw;
+    for (size_t number = mark.number; index < last && std::getline(in, raw); ++number) {
+      if (number == 1 && bom_) raw.erase(0, bom_);
+      std::string text = keep_(raw);
+      if (text.empty()) continue;
+      if (index >= first) result.push_back({number, std::move(text)});
+      ++index;
+    }
+    if (in.bad() || result.size() != last - first) throw Error(path_ + ": read error (the file changed while read?)");
+    return result;
+  }
+
+ private:
+  static constexpr size_t kGroup = 256;  // a mark every this many content lines
+  struct Mark {
+    size_t offset;  // byte offset of the line
+    size_t number;  // its line number
+  };
+  std::ifstream open() const {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw Error(path_ + ": cannot open for reading (permissions?)");
+    return in;
+  }
+
+  std::string path_;
+  Keep keep_;
+  size_t count_ = 0;
+  size_t bom_ = 0;
+  std::string first_line_;
+  std::vector<Mark> marks_;
+};
+
+// Text and CSV: lines trimmed; blank lines and '#' comments hold no content.
+std::string trimmedContent(const std::string& raw) {
+  std::string text = trim(raw);
+  return !text.empty() && text[0] == '#' ? std::string() : text;
+}
+
+// TRC: tabs kept, as an empty cell between two tabs is a missing value, so a row is not trimmed
+// before it is split; only blank lines hold no content.
+std::string trcContent(const std::string& raw) {
+  std::string text = raw;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  return trim(text).empty() ? std::string() : text;
+}
+
+// A text or CSV keypoint file: not an .npy read as text by mistake.
+LineFile textLines(const std::string& path) {
+  LineFile file(path, trimmedContent);
+  if (file.firstLine().compare(0, 6, "\x93NUMPY") == 0)
+    throw Error(path + ": is an .npy file but is being read as text; name it *.npy or pass the npy format");
+  return file;
 }
 
 // strtod with a whole-token check, so "1.2abc" is an error rather than 1.2. NaN (any case) is a
@@ -182,56 +253,91 @@ std::string nameWithAliases(const KeypointReadOptions& options, int keypoint) {
   return text;
 }
 
-KeypointSequence readText(const std::string& path, const KeypointReadOptions& options) {
-  const std::vector<Line> lines = contentLines(path);
-  std::vector<double> values;
-  values.reserve(lines.size() * 3);
-  for (const Line& line : lines) {
-    const std::vector<std::string> tokens = splitTextRow(line.text);
-    if (tokens.size() != 3)
-      throw Error(where(path, line.number) + ": expected 3 numbers (x y z), found " +
-                  std::to_string(tokens.size()) + " in " + quoted(line.text));
-    for (const std::string& token : tokens) values.push_back(parseNumber(token, where(path, line.number)));
-  }
-  const size_t rows = lines.size();
-  if (rows == 0) throw Error(path + ": no keypoint rows found, only blank lines and comments");
-  const size_t j = static_cast<size_t>(options.keypoints);
-  if (rows % j != 0)
-    throw Error(path + ": " + std::to_string(rows) + " rows is not a multiple of " + std::to_string(j) +
-                " keypoints per frame (wrong layout, or a truncated file?)");
-  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(rows / j));
-  sequence.xyz = std::move(values);
-  return sequence;
-}
+}  // namespace
 
-KeypointSequence readNpyKeypoints(const std::string& path, const KeypointReadOptions& options) {
-  const NpyArray array = readNpy(path);
-  const size_t j = static_cast<size_t>(options.keypoints);
-  const std::vector<size_t>& shape = array.shape;
-  if (shape.size() != 3 || shape[1] != j || (shape[2] != 3 && shape[2] != 4)) {
-    std::string found = "(";
-    for (size_t i = 0; i < shape.size(); ++i) found += (i ? ", " : "") + std::to_string(shape[i]);
-    found += shape.size() == 1 ? ",)" : ")";
-    throw Error(path + ": array shape " + found + " is not supported; expected (frames, " +
-                std::to_string(j) + ", 3), or (frames, " + std::to_string(j) + ", 4) with confidence last");
-  }
-  if (shape[0] == 0) throw Error(path + ": array has 0 frames; expected at least one");
-  if (shape[0] > static_cast<size_t>(std::numeric_limits<int>::max()))
-    throw Error(path + ": array has too many frames (" + std::to_string(shape[0]) + ")");
+// A keypoint file's frames, read a range at a time (KeypointFile); one subclass per format.
+class KeypointFile::Source {
+ public:
+  virtual ~Source() = default;
+  int frames = 0;
+  // Frames [begin, end) into sequence, made by emptySequence for end - begin frames.
+  virtual void read(int begin, int end, KeypointSequence* sequence) const = 0;
+};
 
-  const int frames = static_cast<int>(shape[0]);
-  KeypointSequence sequence = emptySequence(path, options, frames);
-  const size_t stride = shape[2];
-  if (stride == 4) sequence.confidence.assign(static_cast<size_t>(frames) * j, 1.0);
-  for (int f = 0; f < frames; ++f) {
-    for (size_t k = 0; k < j; ++k) {
-      const double* source = &array.data[(f * j + k) * stride];
-      sequence.point(f, static_cast<int>(k)) = Eigen::Vector3d(source[0], source[1], source[2]);
-      if (stride == 4) setConfidence(sequence, f, static_cast<int>(k), source[3], path);
+namespace {
+
+// The reference text layout: F*J rows of x y z.
+class TextSource : public KeypointFile::Source {
+ public:
+  TextSource(const std::string& path, const KeypointReadOptions& options)
+      : path_(path), j_(static_cast<size_t>(options.keypoints)), file_(textLines(path)) {
+    const size_t rows = file_.count();
+    if (rows == 0) throw Error(path + ": no keypoint rows found, only blank lines and comments");
+    if (rows % j_ != 0)
+      throw Error(path + ": " + std::to_string(rows) + " rows is not a multiple of " + std::to_string(j_) +
+                  " keypoints per frame (wrong layout, or a truncated file?)");
+    if (rows / j_ > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
+    frames = static_cast<int>(rows / j_);
+  }
+
+  void read(int begin, int end, KeypointSequence* sequence) const override {
+    const std::vector<Line> lines = file_.lines(begin * j_, end * j_);
+    for (size_t r = 0; r < lines.size(); ++r) {
+      const Line& line = lines[r];
+      const std::vector<std::string> tokens = splitTextRow(line.text);
+      if (tokens.size() != 3)
+        throw Error(where(path_, line.number) + ": expected 3 numbers (x y z), found " +
+                    std::to_string(tokens.size()) + " in " + quoted(line.text));
+      for (int axis = 0; axis < 3; ++axis) sequence->xyz[3 * r + axis] = parseNumber(tokens[axis], where(path_, line.number));
     }
   }
-  return sequence;
-}
+
+ private:
+  std::string path_;
+  size_t j_;
+  LineFile file_;
+};
+
+// F x J x 3 (or x 4 with a confidence) float32/float64.
+class NpySource : public KeypointFile::Source {
+ public:
+  NpySource(const std::string& path, const KeypointReadOptions& options)
+      : path_(path), j_(static_cast<size_t>(options.keypoints)), header_(readNpyHeader(path)) {
+    const std::vector<size_t>& shape = header_.shape;
+    if (shape.size() != 3 || shape[1] != j_ || (shape[2] != 3 && shape[2] != 4)) {
+      std::string found = "(";
+      for (size_t i = 0; i < shape.size(); ++i) found += (i ? ", " : "") + std::to_string(shape[i]);
+      found += shape.size() == 1 ? ",)" : ")";
+      throw Error(path + ": array shape " + found + " is not supported; expected (frames, " +
+                  std::to_string(j_) + ", 3), or (frames, " + std::to_string(j_) + ", 4) with confidence last");
+    }
+    if (shape[0] == 0) throw Error(path + ": array has 0 frames; expected at least one");
+    if (shape[0] > static_cast<size_t>(std::numeric_limits<int>::max()))
+      throw Error(path + ": array has too many frames (" + std::to_string(shape[0]) + ")");
+    frames = static_cast<int>(shape[0]);
+    stride_ = shape[2];
+  }
+
+  void read(int begin, int end, KeypointSequence* sequence) const override {
+    const size_t frame_values = j_ * stride_;
+    const std::vector<double> data =
+        readNpyValues(path_, header_, static_cast<size_t>(begin) * frame_values, static_cast<size_t>(end - begin) * frame_values);
+    if (stride_ == 4) sequence->confidence.assign(static_cast<size_t>(end - begin) * j_, 1.0);
+    for (int f = 0; f < end - begin; ++f) {
+      for (size_t k = 0; k < j_; ++k) {
+        const double* source = &data[(f * j_ + k) * stride_];
+        sequence->point(f, static_cast<int>(k)) = Eigen::Vector3d(source[0], source[1], source[2]);
+        if (stride_ == 4) setConfidence(*sequence, f, static_cast<int>(k), source[3], path_);
+      }
+    }
+  }
+
+ private:
+  std::string path_;
+  size_t j_;
+  NpyHeader header_;
+  size_t stride_ = 3;
+};
 
 enum class CsvRole { Ignored, X, Y, Z, Confidence };
 
@@ -353,68 +459,63 @@ void mapPositionalHeader(const std::string& path, const Line& header, const std:
   }
 }
 
-KeypointSequence readCsv(const std::string& path, const KeypointReadOptions& options) {
-  if (!options.names.empty() && options.names.size() != static_cast<size_t>(options.keypoints))
-    throw Error(path + ": the layout has " + std::to_string(options.names.size()) + " names for " +
-                std::to_string(options.keypoints) + " keypoints");
-  const std::vector<Line> lines = contentLines(path);
-  if (lines.empty()) throw Error(path + ": no CSV header found, only blank lines and comments");
-  const std::vector<std::string> header = splitCsvRow(lines[0].text);
-  std::vector<CsvColumn> columns;
-  if (!mapNamedHeader(path, lines[0], header, options, &columns))
-    mapPositionalHeader(path, lines[0], header, options, &columns);
-  if (lines.size() == 1) throw Error(path + ": CSV has a header but no data rows");
-  if (lines.size() - 1 > static_cast<size_t>(std::numeric_limits<int>::max()))
-    throw Error(path + ": too many rows");
+// A header row, then one row per frame.
+class CsvSource : public KeypointFile::Source {
+ public:
+  CsvSource(const std::string& path, const KeypointReadOptions& options)
+      : path_(path), keypoints_(options.keypoints), file_(checkedNames(path, options)) {
+    if (file_.count() == 0) throw Error(path + ": no CSV header found, only blank lines and comments");
+    const Line header_line = file_.lines(0, 1).front();
+    const std::vector<std::string> header = splitCsvRow(header_line.text);
+    if (!mapNamedHeader(path, header_line, header, options, &columns_))
+      mapPositionalHeader(path, header_line, header, options, &columns_);
+    if (file_.count() == 1) throw Error(path + ": CSV has a header but no data rows");
+    if (file_.count() - 1 > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
+    frames = static_cast<int>(file_.count() - 1);
+    has_confidence_ = std::any_of(columns_.begin(), columns_.end(),
+                                  [](const CsvColumn& c) { return c.role == CsvRole::Confidence; });
+  }
 
-  const int frames = static_cast<int>(lines.size() - 1);
-  KeypointSequence sequence = emptySequence(path, options, frames);
-  const bool has_confidence = std::any_of(columns.begin(), columns.end(),
-                                          [](const CsvColumn& c) { return c.role == CsvRole::Confidence; });
-  if (has_confidence) sequence.confidence.assign(static_cast<size_t>(frames) * options.keypoints, 1.0);
-
-  for (int f = 0; f < frames; ++f) {
-    const Line& line = lines[f + 1];
-    const std::string location = where(path, line.number);
-    const std::vector<std::string> cells = splitCsvRow(line.text);
-    if (cells.size() != columns.size())
-      throw Error(location + ": expected " + std::to_string(columns.size()) +
-                  " cells as in the header, found " + std::to_string(cells.size()));
-    std::vector<std::pair<int, double>> confidences;
-    for (size_t c = 0; c < cells.size(); ++c) {
-      const CsvColumn& column = columns[c];
-      if (column.role == CsvRole::Ignored) continue;
-      const double value = parseNumber(cells[c], location);
-      if (column.role == CsvRole::Confidence) {
-        confidences.emplace_back(column.keypoint, value);
-      } else {
-        sequence.point(f, column.keypoint)[static_cast<int>(column.role) - static_cast<int>(CsvRole::X)] =
-            value;
+  void read(int begin, int end, KeypointSequence* sequence) const override {
+    if (has_confidence_) sequence->confidence.assign(static_cast<size_t>(end - begin) * keypoints_, 1.0);
+    const std::vector<Line> lines = file_.lines(1 + begin, 1 + end);
+    for (int f = 0; f < end - begin; ++f) {
+      const Line& line = lines[f];
+      const std::string location = where(path_, line.number);
+      const std::vector<std::string> cells = splitCsvRow(line.text);
+      if (cells.size() != columns_.size())
+        throw Error(location + ": expected " + std::to_string(columns_.size()) +
+                    " cells as in the header, found " + std::to_string(cells.size()));
+      std::vector<std::pair<int, double>> confidences;
+      for (size_t c = 0; c < cells.size(); ++c) {
+        const CsvColumn& column = columns_[c];
+        if (column.role == CsvRole::Ignored) continue;
+        const double value = parseNumber(cells[c], location);
+        if (column.role == CsvRole::Confidence) {
+          confidences.emplace_back(column.keypoint, value);
+        } else {
+          sequence->point(f, column.keypoint)[static_cast<int>(column.role) - static_cast<int>(CsvRole::X)] = value;
+        }
       }
+      // After the coordinates, so a NaN confidence can still mark its keypoint missing.
+      for (const auto& [keypoint, value] : confidences) setConfidence(*sequence, f, keypoint, value, location);
     }
-    // After the coordinates, so a NaN confidence can still mark its keypoint missing.
-    for (const auto& [keypoint, value] : confidences) setConfidence(sequence, f, keypoint, value, location);
   }
-  return sequence;
-}
 
-// The non-blank lines of a TRC file, with tabs kept: an empty cell between two tabs is a missing
-// value, so a row must not be trimmed before it is split.
-std::vector<Line> trcLines(const std::string& path) {
-  std::string bytes = readWholeFile(path);
-  if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
-  std::vector<Line> lines;
-  size_t start = 0;
-  for (size_t number = 1; start <= bytes.size(); ++number) {
-    size_t end = bytes.find('\n', start);
-    if (end == std::string::npos) end = bytes.size();
-    std::string text = bytes.substr(start, end - start);
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (!trim(text).empty()) lines.push_back({number, text});
-    start = end + 1;
+ private:
+  static LineFile checkedNames(const std::string& path, const KeypointReadOptions& options) {
+    if (!options.names.empty() && options.names.size() != static_cast<size_t>(options.keypoints))
+      throw Error(path + ": the layout has " + std::to_string(options.names.size()) + " names for " +
+                  std::to_string(options.keypoints) + " keypoints");
+    return textLines(path);
   }
-  return lines;
-}
+
+  std::string path_;
+  int keypoints_;
+  LineFile file_;
+  std::vector<CsvColumn> columns_;
+  bool has_confidence_ = false;
+};
 
 // Tab-separated cells, trimmed; a row without any tab is split at whitespace instead (some tools
 // write spaces), where no cell can be empty.
@@ -451,140 +552,165 @@ std::string joined(const std::vector<std::string>& items) {
   return text;
 }
 
-KeypointSequence readTrc(const std::string& path, const KeypointReadOptions& options) {
-  if (options.names.size() != static_cast<size_t>(options.keypoints))
-    throw Error(path + ": reading a TRC file needs the layout's " + std::to_string(options.keypoints) +
-                " keypoint names to match its markers; " + std::to_string(options.names.size()) + " given");
-  const std::vector<Line> lines = trcLines(path);
-  if (lines.empty() || lowercase(trim(lines[0].text)).compare(0, 12, "pathfiletype") != 0)
-    throw Error(where(path, lines.empty() ? 1 : lines[0].number) +
-                ": expected a TRC header starting with PathFileType");
-  if (lines.size() < 4)
-    throw Error(path + ": the TRC header is incomplete; expected the PathFileType row, a row of keys (DataRate "
-                       "... NumMarkers Units ...), a row of values and the Frame# Time marker-name row");
+// OpenSim / Pose2Sim markers: header rows, then one row per frame.
+class TrcSource : public KeypointFile::Source {
+ public:
+  TrcSource(const std::string& path, const KeypointReadOptions& options)
+      : path_(path), file_(checkedNames(path, options)) {
+    const std::vector<Line> lines = file_.lines(0, std::min<size_t>(5, file_.count()));
+    if (lines.empty() || lowercase(trim(lines[0].text)).compare(0, 12, "pathfiletype") != 0)
+      throw Error(where(path, lines.empty() ? 1 : lines[0].number) +
+                  ": expected a TRC header starting with PathFileType");
+    if (lines.size() < 4)
+      throw Error(path + ": the TRC header is incomplete; expected the PathFileType row, a row of keys (DataRate "
+                         "... NumMarkers Units ...), a row of values and the Frame# Time marker-name row");
 
-  // Header keys and values, matched by position.
-  const Line& key_line = lines[1];
-  const Line& value_line = lines[2];
-  const std::vector<std::string> keys = splitTrcRow(key_line.text);
-  const std::vector<std::string> values = splitTrcRow(value_line.text);
-  std::map<std::string, std::string> header;
-  for (size_t i = 0; i < keys.size(); ++i) {
-    if (!keys[i].empty()) header[lowercase(keys[i])] = i < values.size() ? values[i] : "";
-  }
-  if (!header.count("nummarkers") && !header.count("datarate"))
-    throw Error(where(path, key_line.number) + ": expected the TRC header keys DataRate CameraRate NumFrames "
-                "NumMarkers Units ..., found " + quoted(trim(key_line.text)));
-  const std::string value_location = where(path, value_line.number);
-  const auto value = [&](const std::string& key) {
-    const auto it = header.find(key);
-    return it == header.end() ? std::string() : it->second;
-  };
-  double data_rate = 0;
-  if (!value("datarate").empty()) {
-    data_rate = parseNumber(value("datarate"), value_location);
-    if (!(data_rate > 0))
-      throw Error(value_location + ": DataRate " + quoted(value("datarate")) + " is not a positive frame rate");
-  }
-  long long declared_frames = -1, declared_markers = -1;
-  for (const auto& [key, target] : {std::make_pair("numframes", &declared_frames),
-                                    std::make_pair("nummarkers", &declared_markers)}) {
-    if (value(key).empty()) continue;
-    *target = parseCount(value(key));
-    if (*target < 0)
-      throw Error(value_location + ": " + (target == &declared_frames ? "NumFrames " : "NumMarkers ") +
-                  quoted(value(key)) + " is not a whole number");
-  }
-  const std::string units = lowercase(value("units"));
-  if (!units.empty() && units != "m" && units != "cm" && units != "mm")
-    throw Error(value_location + ": TRC units " + quoted(value("units")) + " are not supported; expected m, cm or mm");
-
-  // Marker names: one cell each, followed by two empty cells under which Y and Z sit.
-  const Line& marker_line = lines[3];
-  const std::vector<std::string> marker_cells = splitTrcRow(marker_line.text);
-  if (marker_cells.size() < 2 || lowercase(marker_cells[0]).compare(0, 5, "frame") != 0)
-    throw Error(where(path, marker_line.number) + ": expected the TRC marker row 'Frame# Time <marker names>', found " +
-                quoted(trim(marker_line.text)));
-  const std::vector<std::string> markers = [&] {
-    std::vector<std::string> names;
-    for (size_t i = 2; i < marker_cells.size(); ++i) {
-      if (!marker_cells[i].empty()) names.push_back(marker_cells[i]);
+    // Header keys and values, matched by position.
+    const Line& key_line = lines[1];
+    const Line& value_line = lines[2];
+    const std::vector<std::string> keys = splitTrcRow(key_line.text);
+    const std::vector<std::string> values = splitTrcRow(value_line.text);
+    std::map<std::string, std::string> header;
+    for (size_t i = 0; i < keys.size(); ++i) {
+      if (!keys[i].empty()) header[lowercase(keys[i])] = i < values.size() ? values[i] : "";
     }
-    return names;
-  }();
-  if (markers.empty()) throw Error(where(path, marker_line.number) + ": the TRC marker row names no markers");
-  if (declared_markers >= 0 && static_cast<size_t>(declared_markers) != markers.size())
-    throw Error(where(path, marker_line.number) + ": the marker row names " + std::to_string(markers.size()) +
-                " markers but the header says NumMarkers " + std::to_string(declared_markers) + " (line " +
-                std::to_string(value_line.number) + ")");
-  size_t first_data = 4;
-  if (lines.size() > 4) {
-    std::vector<std::string> labels;
-    for (const std::string& cell : splitTrcRow(lines[4].text)) {
-      if (!cell.empty()) labels.push_back(cell);
+    if (!header.count("nummarkers") && !header.count("datarate"))
+      throw Error(where(path, key_line.number) + ": expected the TRC header keys DataRate CameraRate NumFrames "
+                  "NumMarkers Units ..., found " + quoted(trim(key_line.text)));
+    const std::string value_location = where(path, value_line.number);
+    const auto value = [&](const std::string& key) {
+      const auto it = header.find(key);
+      return it == header.end() ? std::string() : it->second;
+    };
+    double data_rate = 0;
+    if (!value("datarate").empty()) {
+      data_rate = parseNumber(value("datarate"), value_location);
+      if (!(data_rate > 0))
+        throw Error(value_location + ": DataRate " + quoted(value("datarate")) + " is not a positive frame rate");
     }
-    if (!labels.empty() && lowercase(labels[0]) == "x1") {
-      if (labels.size() != 3 * markers.size())
-        throw Error(where(path, lines[4].number) + ": " + std::to_string(labels.size()) +
-                    " coordinate labels (X1 Y1 Z1 ...) for " + std::to_string(markers.size()) +
-                    " markers; expected " + std::to_string(3 * markers.size()));
-      first_data = 5;
+    long long declared_frames = -1, declared_markers = -1;
+    for (const auto& [key, target] : {std::make_pair("numframes", &declared_frames),
+                                      std::make_pair("nummarkers", &declared_markers)}) {
+      if (value(key).empty()) continue;
+      *target = parseCount(value(key));
+      if (*target < 0)
+        throw Error(value_location + ": " + (target == &declared_frames ? "NumFrames " : "NumMarkers ") +
+                    quoted(value(key)) + " is not a whole number");
     }
-  }
+    units_ = lowercase(value("units"));
+    const std::string& units = units_;
+    if (!units.empty() && units != "m" && units != "cm" && units != "mm")
+      throw Error(value_location + ": TRC units " + quoted(value("units")) + " are not supported; expected m, cm or mm");
 
-  const std::map<std::string, int> lookup = nameLookup(options);
-  std::vector<int> marker_keypoint(markers.size(), -1);
-  std::vector<int> keypoint_marker(options.keypoints, -1);
-  for (size_t m = 0; m < markers.size(); ++m) {
-    const auto it = lookup.find(lowercase(markers[m]));
-    if (it == lookup.end()) continue;  // markers the layout does not use
-    if (keypoint_marker[it->second] >= 0)
-      throw Error(where(path, marker_line.number) + ": markers " + quoted(markers[keypoint_marker[it->second]]) +
-                  " and " + quoted(markers[m]) + " both name layout keypoint " + options.names[it->second]);
-    keypoint_marker[it->second] = static_cast<int>(m);
-    marker_keypoint[m] = it->second;
-  }
-  std::vector<std::string> absent;
-  for (int k = 0; k < options.keypoints; ++k) {
-    if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
-  }
-  if (!absent.empty())
-    throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
-                "; its markers are: " + joined(markers));
+    // Marker names: one cell each, followed by two empty cells under which Y and Z sit.
+    const Line& marker_line = lines[3];
+    const std::vector<std::string> marker_cells = splitTrcRow(marker_line.text);
+    if (marker_cells.size() < 2 || lowercase(marker_cells[0]).compare(0, 5, "frame") != 0)
+      throw Error(where(path, marker_line.number) + ": expected the TRC marker row 'Frame# Time <marker names>', found " +
+                  quoted(trim(marker_line.text)));
+    const std::vector<std::string> markers = [&] {
+      std::vector<std::string> names;
+      for (size_t i = 2; i < marker_cells.size(); ++i) {
+        if (!marker_cells[i].empty()) names.push_back(marker_cells[i]);
+      }
+      return names;
+    }();
+    if (markers.empty()) throw Error(where(path, marker_line.number) + ": the TRC marker row names no markers");
+    if (declared_markers >= 0 && static_cast<size_t>(declared_markers) != markers.size())
+      throw Error(where(path, marker_line.number) + ": the marker row names " + std::to_string(markers.size()) +
+                  " markers but the header says NumMarkers " + std::to_string(declared_markers) + " (line " +
+                  std::to_string(value_line.number) + ")");
+    first_data_ = 4;
+    size_t& first_data = first_data_;
+    if (lines.size() > 4) {
+      std::vector<std::string> labels;
+      for (const std::string& cell : splitTrcRow(lines[4].text)) {
+        if (!cell.empty()) labels.push_back(cell);
+      }
+      if (!labels.empty() && lowercase(labels[0]) == "x1") {
+        if (labels.size() != 3 * markers.size())
+          throw Error(where(path, lines[4].number) + ": " + std::to_string(labels.size()) +
+                      " coordinate labels (X1 Y1 Z1 ...) for " + std::to_string(markers.size()) +
+                      " markers; expected " + std::to_string(3 * markers.size()));
+        first_data = 5;
+      }
+    }
 
-  const size_t frames = lines.size() - first_data;
-  if (frames == 0) throw Error(path + ": the TRC file has a header but no data rows");
-  if (declared_frames >= 0 && static_cast<size_t>(declared_frames) != frames)
-    throw Error(value_location + ": the header says NumFrames " + std::to_string(declared_frames) +
-                " but the file has " + std::to_string(frames) + " data rows (truncated, or edited?)");
-  if (frames > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
-
-  KeypointSequence sequence = emptySequence(path, options, static_cast<int>(frames));
-  const size_t expected = 2 + 3 * markers.size();
-  for (size_t f = 0; f < frames; ++f) {
-    const Line& line = lines[first_data + f];
-    const std::string location = where(path, line.number);
-    std::vector<std::string> cells = splitTrcRow(line.text);
-    // Writers differ in whether a row ends with a tab.
-    while (cells.size() > expected && cells.back().empty()) cells.pop_back();
-    if (cells.size() != expected)
-      throw Error(location + ": expected " + std::to_string(expected) + " values (Frame#, Time, then X Y Z of " +
-                  std::to_string(markers.size()) + " markers), found " + std::to_string(cells.size()));
-    parseNumber(cells[0], location);
-    parseNumber(cells[1], location);
+    const std::map<std::string, int> lookup = nameLookup(options);
+    marker_keypoint_.assign(markers.size(), -1);
+    std::vector<int>& marker_keypoint = marker_keypoint_;
+    std::vector<int> keypoint_marker(options.keypoints, -1);
     for (size_t m = 0; m < markers.size(); ++m) {
-      if (marker_keypoint[m] < 0) continue;
-      auto point = sequence.point(static_cast<int>(f), marker_keypoint[m]);
-      for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
+      const auto it = lookup.find(lowercase(markers[m]));
+      if (it == lookup.end()) continue;  // markers the layout does not use
+      if (keypoint_marker[it->second] >= 0)
+        throw Error(where(path, marker_line.number) + ": markers " + quoted(markers[keypoint_marker[it->second]]) +
+                    " and " + quoted(markers[m]) + " both name layout keypoint " + options.names[it->second]);
+      keypoint_marker[it->second] = static_cast<int>(m);
+      marker_keypoint[m] = it->second;
+    }
+    std::vector<std::string> absent;
+    for (int k = 0; k < options.keypoints; ++k) {
+      if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
+    }
+    if (!absent.empty())
+      throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
+                  "; its markers are: " + joined(markers));
+
+    const size_t count = file_.count() - first_data;
+    if (count == 0) throw Error(path + ": the TRC file has a header but no data rows");
+    if (declared_frames >= 0 && static_cast<size_t>(declared_frames) != count)
+      throw Error(value_location + ": the header says NumFrames " + std::to_string(declared_frames) +
+                  " but the file has " + std::to_string(count) + " data rows (truncated, or edited?)");
+    if (count > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
+    frames = static_cast<int>(count);
+    data_rate_ = data_rate;
+    markers_ = markers.size();
+  }
+
+  static LineFile checkedNames(const std::string& path, const KeypointReadOptions& options) {
+    if (options.names.size() != static_cast<size_t>(options.keypoints))
+      throw Error(path + ": reading a TRC file needs the layout's " + std::to_string(options.keypoints) +
+                  " keypoint names to match its markers; " + std::to_string(options.names.size()) + " given");
+    return LineFile(path, trcContent);
+  }
+
+  void read(int begin, int end, KeypointSequence* sequence) const override {
+    const std::vector<Line> lines = file_.lines(first_data_ + begin, first_data_ + end);
+    const size_t expected = 2 + 3 * markers_;
+    for (int f = 0; f < end - begin; ++f) {
+      const Line& line = lines[f];
+      const std::string location = where(path_, line.number);
+      std::vector<std::string> cells = splitTrcRow(line.text);
+      // Writers differ in whether a row ends with a tab.
+      while (cells.size() > expected && cells.back().empty()) cells.pop_back();
+      if (cells.size() != expected)
+        throw Error(location + ": expected " + std::to_string(expected) + " values (Frame#, Time, then X Y Z of " +
+                    std::to_string(markers_) + " markers), found " + std::to_string(cells.size()));
+      parseNumber(cells[0], location);
+      parseNumber(cells[1], location);
+      for (size_t m = 0; m < markers_; ++m) {
+        if (marker_keypoint_[m] < 0) continue;
+        auto point = sequence->point(f, marker_keypoint_[m]);
+        for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
+      }
+    }
+    sequence->units = units_;
+    if (data_rate_ > 0) {
+      sequence->fps = data_rate_;
+      sequence->fps_from_file = true;
     }
   }
-  sequence.units = units;
-  if (data_rate > 0) {
-    sequence.fps = data_rate;
-    sequence.fps_from_file = true;
-  }
-  return sequence;
-}
+
+ private:
+  std::string path_;
+  LineFile file_;
+  size_t first_data_ = 4;
+  size_t markers_ = 0;
+  std::vector<int> marker_keypoint_;
+  std::string units_;
+  double data_rate_ = 0;
+};
 
 KeypointFormat formatFromExtension(const std::string& path) {
   const std::string extension = lowercase(fs::path(path).extension().string());
@@ -621,7 +747,8 @@ KeypointReadOptions keypointReadOptions(const Layout& layout) {
   return options;
 }
 
-KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options) {
+KeypointFile::KeypointFile(const std::string& path, const KeypointReadOptions& options)
+    : path_(path), options_(options) {
   if (options.keypoints <= 0)
     throw Error(path + ": cannot read keypoints: the layout's keypoint count is " +
                 std::to_string(options.keypoints) + "; expected a positive number");
@@ -636,14 +763,36 @@ KeypointSequence readKeypoints(const std::string& path, const KeypointReadOption
   requireRegularFile(path);
   switch (format) {
     case KeypointFormat::Npy:
-      return readNpyKeypoints(path, options);
+      source_ = std::make_unique<NpySource>(path, options);
+      break;
     case KeypointFormat::Csv:
-      return readCsv(path, options);
+      source_ = std::make_unique<CsvSource>(path, options);
+      break;
     case KeypointFormat::Trc:
-      return readTrc(path, options);
+      source_ = std::make_unique<TrcSource>(path, options);
+      break;
     default:
-      return readText(path, options);
+      source_ = std::make_unique<TextSource>(path, options);
   }
+}
+
+KeypointFile::~KeypointFile() = default;
+
+int KeypointFile::frames() const { return source_->frames; }
+
+KeypointSequence KeypointFile::read(int begin, int end) const {
+  if (begin < 0 || end > frames() || begin >= end)
+    throw Error(path_ + ": frames " + std::to_string(begin) + ":" + std::to_string(end) + " are not within its " +
+                std::to_string(frames()) + " frames");
+  KeypointSequence sequence = emptySequence(path_, options_, end - begin);
+  source_->read(begin, end, &sequence);
+  sequence.first_frame = begin;
+  return sequence;
+}
+
+KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options) {
+  const KeypointFile file(path, options);
+  return file.read(0, file.frames());
 }
 
 double metresPerUnit(const std::string& units) {
@@ -693,26 +842,31 @@ int dropLowConfidence(KeypointSequence& sequence, double threshold) {
   return dropped;
 }
 
+std::pair<int, int> frameBounds(const FrameRange& range, int frames, const std::string& source) {
+  if (!range.begin && !range.end) return {0, frames};
+  const std::string& text = range.text;
+  long long start = range.begin.value_or(0), stop = range.end.value_or(frames);
+  if (start < 0) start += frames;
+  if (stop < 0) stop += frames;
+  if (start < 0 || start >= frames || stop < 0 || stop > frames)
+    throw Error("frames " + text + " is outside the " + std::to_string(frames) + " frames of " + source +
+                " (0-based, end excluded: 0:" + std::to_string(frames) + " is all of them)");
+  if (start >= stop)
+    throw Error("frames " + text + " selects no frame of " + source + " (frame " + std::to_string(start) +
+                " up to, not including, " + std::to_string(stop) + ")");
+  return {static_cast<int>(start), static_cast<int>(stop)};
+}
+
 void selectFrames(KeypointSequence& sequence, const FrameRange& range) {
   if (!range.begin && !range.end) return;
-  const std::string& text = range.text;
-  long long start = range.begin.value_or(0), stop = range.end.value_or(sequence.frames);
-  if (start < 0) start += sequence.frames;
-  if (stop < 0) stop += sequence.frames;
-  if (start < 0 || start >= sequence.frames || stop < 0 || stop > sequence.frames)
-    throw Error("frames " + text + " is outside the " + std::to_string(sequence.frames) + " frames of " +
-                sequence.source + " (0-based, end excluded: 0:" + std::to_string(sequence.frames) +
-                " is all of them)");
-  if (start >= stop)
-    throw Error("frames " + text + " selects no frame of " + sequence.source + " (frame " + std::to_string(start) +
-                " up to, not including, " + std::to_string(stop) + ")");
+  const auto [start, stop] = frameBounds(range, sequence.frames, sequence.source);
   const size_t j = static_cast<size_t>(sequence.keypoints);
   sequence.xyz = std::vector<double>(sequence.xyz.begin() + start * j * 3, sequence.xyz.begin() + stop * j * 3);
   if (!sequence.confidence.empty())
     sequence.confidence =
         std::vector<double>(sequence.confidence.begin() + start * j, sequence.confidence.begin() + stop * j);
-  sequence.frames = static_cast<int>(stop - start);
-  sequence.first_frame += static_cast<int>(start);
+  sequence.frames = stop - start;
+  sequence.first_frame += start;
 }
 
 }  // namespace kinefit::internal

@@ -2,7 +2,9 @@
 // world frame (metres, z up); choosing frames and dropping low-confidence keypoints.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinefit/keypoints.hpp"
@@ -46,6 +48,30 @@ KeypointReadOptions keypointReadOptions(const Layout& layout);
 // a negative one is an error. Throws kinefit::Error naming file and line.
 KeypointSequence readKeypoints(const std::string& path, const KeypointReadOptions& options);
 
+
+// A keypoint file opened to be read a range of frames at a time, so that a file longer than
+// memory allows can be fitted in chunks: opening it reads the header and finds where each frame's
+// rows are (text formats: one pass over the file), read() parses only the frames asked for, with
+// the same values and messages as readKeypoints. Throws kinefit::Error as readKeypoints does.
+class KeypointFile {
+ public:
+  KeypointFile(const std::string& path, const KeypointReadOptions& options);
+  ~KeypointFile();
+  KeypointFile(const KeypointFile&) = delete;
+  KeypointFile& operator=(const KeypointFile&) = delete;
+
+  int frames() const;  // in the file
+  // Frames [begin, end) of the file (0 <= begin < end <= frames()), first_frame = begin.
+  KeypointSequence read(int begin, int end) const;
+
+  class Source;
+
+ private:
+  std::string path_;
+  KeypointReadOptions options_;
+  std::unique_ptr<Source> source_;
+};
+
 // Makes every present keypoint whose confidence is below threshold missing (NaN); returns how
 // many it dropped. A sequence without confidences is left as it is (returns 0). Throws
 // kinefit::Error for a negative or non-finite threshold.
@@ -55,6 +81,10 @@ int dropLowConfidence(KeypointSequence& sequence, double threshold);
 // missing end runs to the end). A range reaching outside the sequence or selecting no frame is an
 // error ("frames 300:400 is outside the 277 frames of FILE"). Adds begin to sequence.first_frame.
 void selectFrames(KeypointSequence& sequence, const FrameRange& range);
+
+// The frames [first, second) that range selects from a sequence of `frames` frames read from
+// source, by selectFrames's rules and with its messages.
+std::pair<int, int> frameBounds(const FrameRange& range, int frames, const std::string& source);
 
 // Metres per unit of a file's declared units (KeypointSequence::units: m, cm, mm).
 double metresPerUnit(const std::string& units);

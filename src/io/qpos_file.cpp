@@ -243,21 +243,30 @@ QposFile readQposFile(const std::string& path, const Model& model) {
               "'; expected .csv (as kinefit writes qpos.csv) or .npy (frames x nq)");
 }
 
-std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps) {
+std::string qposCsvHeader(const Model& model) {
   std::string text = "frame,time";
   for (const std::string& name : model.qposNames()) text += "," + name;
-  text += "\n";
+  return text + "\n";
+}
+
+std::string qposCsvRows(const QposTrajectory& qpos, long long first_frame, double fps) {
+  std::string text;
   char number[40];
-  for (Eigen::Index f = 0; f < qpos.rows(); ++f) {
-    std::snprintf(number, sizeof number, "%lld,%.6f", static_cast<long long>(f), f / fps);
+  for (Eigen::Index r = 0; r < qpos.rows(); ++r) {
+    const long long f = first_frame + r;
+    std::snprintf(number, sizeof number, "%lld,%.6f", f, f / fps);
     text += number;
     for (Eigen::Index k = 0; k < qpos.cols(); ++k) {
-      std::snprintf(number, sizeof number, ",%.17g", qpos(f, k));
+      std::snprintf(number, sizeof number, ",%.17g", qpos(r, k));
       text += number;
     }
     text += "\n";
   }
   return text;
+}
+
+std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps) {
+  return qposCsvHeader(model) + qposCsvRows(qpos, 0, fps);
 }
 
 }  // namespace kinefit::internal

@@ -27,4 +27,9 @@ QposFile readQposFile(const std::string& path, const Model& model);
 // one row per frame, time = frame / fps, values with 17 significant digits.
 std::string qposCsv(const Model& model, const QposTrajectory& qpos, double fps);
 
+// qpos.csv in pieces, for writing it as a long fit goes: the header line, and the rows of a block
+// of frames whose first is first_frame (qposCsv is the header and the rows from frame 0).
+std::string qposCsvHeader(const Model& model);
+std::string qposCsvRows(const QposTrajectory& qpos, long long first_frame, double fps);
+
 }  // namespace kinefit::internal

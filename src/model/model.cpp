@@ -207,9 +207,14 @@ std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> m
 }
 
 std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layout& layout) {
+  return modelWithLayout(loadMjcf(mjcf_path), mjcf_path, layout);
+}
+
+std::shared_ptr<const Model> modelWithLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path,
+                                             const Layout& layout) {
   auto model = std::make_shared<Model>();
   model->mjcf_path = mjcf_path;
-  model->mj = loadMjcf(mjcf_path);
+  model->mj = std::move(mj);
   const mjModel* m = model->mj.get();
   model->name = m->names ? std::string(m->names) : std::string();
   findRootJoint(m, mjcf_path, *model);

@@ -90,6 +90,10 @@ struct Model {
 // message listing the model's sites when the layout names sites the model lacks.
 std::shared_ptr<const Model> loadModel(const std::string& mjcf_path, const Layout& layout);
 
+// The same for a loaded MJCF (mjcf_path is for messages): resolves layout onto mj.
+std::shared_ptr<const Model> modelWithLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path,
+                                             const Layout& layout);
+
 // Loads a model and a layout as the commands take them: a path or shipped file name for the MJCF
 // (resolveDataPath), a shipped layout name or an XML path (findLayout).
 std::shared_ptr<const Model> loadModelAndLayout(const std::string& model_path, const std::string& layout_name);

@@ -184,8 +184,7 @@ std::vector<FootKeypoint> footKeypoints(const Model& model, double max_share) {
   return feet;
 }
 
-GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoints, double scale,
-                              const GroundOptions& options) {
+std::vector<double> keypointSoles(const Model& model, const KeypointSequence& keypoints, double scale) {
   if (!(scale > 0)) throw Error("ground estimate: the root scale must be positive, got " + std::to_string(scale));
   const std::vector<FootKeypoint> feet = footKeypoints(model);
   if (feet.empty()) {
@@ -193,15 +192,21 @@ GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoi
                 " near the soles at rest (ankle, heel or toe sites); give --ground HEIGHT or none");
   }
   // Per frame, where the sole under the lowest foot keypoint would be, in the model's frame.
-  std::vector<double> soles;
-  soles.reserve(keypoints.frames);
+  std::vector<double> soles(keypoints.frames, kInfinity);
   for (int f = 0; f < keypoints.frames; ++f) {
-    double lowest = kInfinity;
     for (const FootKeypoint& foot : feet) {
       if (foot.keypoint >= keypoints.keypoints || !keypoints.present(f, foot.keypoint)) continue;
-      lowest = std::min(lowest, scale * keypoints.point(f, foot.keypoint).z() - foot.sole_offset);
+      soles[f] = std::min(soles[f], scale * keypoints.point(f, foot.keypoint).z() - foot.sole_offset);
     }
-    if (std::isfinite(lowest)) soles.push_back(lowest);
+  }
+  return soles;
+}
+
+GroundEstimate groundFromSoles(const std::vector<double>& per_frame, const GroundOptions& options) {
+  std::vector<double> soles;
+  soles.reserve(per_frame.size());
+  for (double s : per_frame) {
+    if (std::isfinite(s)) soles.push_back(s);
   }
   GroundEstimate estimate;
   estimate.foot_frames = static_cast<int>(soles.size());
@@ -229,6 +234,11 @@ GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoi
                 formatMetres(estimate.spread).c_str(), formatMetres(options.max_spread).c_str());
   estimate.reason = std::string(estimate.reliable ? "reliable: " : "not reliable: ") + text;
   return estimate;
+}
+
+GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoints, double scale,
+                              const GroundOptions& options) {
+  return groundFromSoles(keypointSoles(model, keypoints, scale), options);
 }
 
 }  // namespace kinefit::internal

@@ -70,4 +70,10 @@ struct GroundOptions {
 GroundEstimate estimateGround(const Model& model, const KeypointSequence& keypoints, double scale,
                               const GroundOptions& options = {});
 
+// estimateGround in two steps, for a sequence read in chunks: the lowest sole per frame (+inf for
+// a frame without a foot keypoint; throws as estimateGround does), and the statistics over the
+// finite ones of any number of frames.
+std::vector<double> keypointSoles(const Model& model, const KeypointSequence& keypoints, double scale);
+GroundEstimate groundFromSoles(const std::vector<double>& soles, const GroundOptions& options = {});
+
 }  // namespace kinefit::internal
