@@ -75,6 +75,32 @@ std::string makeTempDir() {
   return buffer.data();
 }
 
+std::map<std::string, std::vector<std::string>> readCsvColumns(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    size_t start = 0;
+    while (true) {
+      const size_t comma = line.find(',', start);
+      cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) return cells;
+      start = comma + 1;
+    }
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> names = split(line);
+  std::map<std::string, std::vector<std::string>> columns;
+  for (const std::string& name : names) columns[name];
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    EXPECT_EQ(cells.size(), names.size()) << path << ": " << line;
+    for (size_t c = 0; c < names.size() && c < cells.size(); ++c) columns[names[c]].push_back(cells[c]);
+  }
+  return columns;
+}
+
 int runCommand(const std::string& command, std::string* output) {
   std::string full = command + " 2>&1";
   FILE* pipe = popen(full.c_str(), "r");

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
@@ -24,6 +26,9 @@ std::string makeTempDir();
 
 // Runs a shell command, returns its exit status and fills output with stdout+stderr.
 int runCommand(const std::string& command, std::string* output);
+
+// A CSV file with a header row (frames.csv, qpos.csv) as columns: name -> one cell per row.
+std::map<std::string, std::vector<std::string>> readCsvColumns(const std::string& path);
 
 // Path of the built kinefit executable.
 std::string cliPath();

@@ -123,9 +123,12 @@ struct FitResult {
   GroundPlacement ground;
   std::vector<CheckSummary> checks;  // the physical checks; empty when FitOptions::checks is off
   std::string check_floor;           // the floor the checks used, e.g. "plane geom 'floor', ..."
-  // fit.json: everything above with per-frame detail, the options, the scaling, the contact
-  // stage and the checks' per-frame values (README "fit.json").
+  // fit.json: the totals, the options, the scaling, the floor, the contact stage and the checks'
+  // summaries (README "fit.json"); no per-frame detail, so that it stays small for any length.
   nlohmann::json report;
+  // frames.csv: one row per frame with the fit's and the checks' per-frame values (README
+  // "Output files").
+  std::string frame_table;
 };
 
 // Fits keypoints (prepared for model: readKeypoints or prepareKeypoints) with options. Progress

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "util/median.hpp"
@@ -21,55 +22,76 @@ double degrees(double radians) { return radians * 180.0 / M_PI; }
 
 }  // namespace
 
+void FitTotals::addFrame(const FrameReport& r) {
+  ++frames;
+  evaluations += r.fit.evaluations;
+  if (r.fit.status != "empty") {
+    angles_deg.push_back(degrees(r.fit.mean_angle));
+    loss_sum += r.fit.loss;
+  }
+}
+
+void FitTotals::addFrames(const SequenceFit& fit, int begin, int end, int offset) {
+  for (int f = begin; f < end; ++f) addFrame(fit.frames[f]);
+  for (int f : fit.empty_frames) {
+    if (f >= begin && f < end) empty_frames.push_back(f + offset);
+  }
+  for (Spike spike : fit.spikes) {
+    if (spike.frame < begin || spike.frame >= end) continue;
+    spike.frame += offset;
+    spikes.push_back(spike);
+  }
+}
+
+FitTotals fitTotals(const SequenceFit& fit) {
+  FitTotals totals;
+  totals.addFrames(fit, 0, static_cast<int>(fit.frames.size()), 0);
+  totals.seconds = fit.seconds;
+  totals.scale = fit.scale;
+  totals.lambda = fit.lambda;
+  totals.temporal_huber = fit.temporal_huber;
+  totals.temporal_acceleration = fit.temporal_acceleration;
+  totals.unsteady_link_weight = fit.unsteady_link_weight;
+  totals.limb_restarts = fit.limb_restarts;
+  return totals;
+}
+
 nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const SequenceFit& fit,
                          const nlohmann::json& options, const nlohmann::json& sections) {
-  nlohmann::json frames = nlohmann::json::array();
-  std::vector<double> angles;
-  double loss_sum = 0;
-  long evaluations = 0;
-  for (size_t f = 0; f < fit.frames.size(); ++f) {
-    const FrameReport& r = fit.frames[f];
-    frames.push_back({{"frame", f},
-                      {"loss", r.fit.loss},
-                      {"mean_link_angle_deg", degrees(r.fit.mean_angle)},
-                      {"links", r.links},
-                      {"evaluations", r.fit.evaluations},
-                      {"status", r.fit.status}});
-    evaluations += r.fit.evaluations;
-    if (r.fit.status != "empty") {
-      angles.push_back(degrees(r.fit.mean_angle));
-      loss_sum += r.fit.loss;
-    }
-  }
+  return fitReport(model, keypoints, fitTotals(fit), options, sections);
+}
+
+nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, const FitTotals& t,
+                         const nlohmann::json& options, const nlohmann::json& sections) {
+  const std::vector<double>& angles = t.angles_deg;
   double mean_angle = 0;
   for (double a : angles) mean_angle += a;
   if (!angles.empty()) mean_angle /= angles.size();
-  const int n = static_cast<int>(fit.frames.size());
   nlohmann::json totals = {
-      {"frames", n},
+      {"frames", t.frames},
       {"fitted_frames", angles.size()},
-      {"empty_frames", fit.empty_frames},
+      {"empty_frames", t.empty_frames},
       {"mean_link_angle_deg", mean_angle},
       {"median_link_angle_deg", upperMedian(angles)},
       {"max_link_angle_deg", angles.empty() ? 0.0 : *std::max_element(angles.begin(), angles.end())},
-      {"mean_loss", angles.empty() ? 0.0 : loss_sum / angles.size()},
-      {"evaluations", evaluations},
-      {"seconds", fit.seconds},
-      {"frames_per_second", fit.seconds > 0 ? n / fit.seconds : 0.0},
-      {"root_scale", fit.scale},
-      {"limb_restarts", fit.limb_restarts},
+      {"mean_loss", angles.empty() ? 0.0 : t.loss_sum / angles.size()},
+      {"evaluations", t.evaluations},
+      {"seconds", t.seconds},
+      {"frames_per_second", t.seconds > 0 ? t.frames / t.seconds : 0.0},
+      {"root_scale", t.scale},
+      {"limb_restarts", t.limb_restarts},
       // The temporal terms the fit used (2_M: --lambda per turn; sequence: autoTemporalTerms,
       // per squared radian), 0 when there was none.
-      {"temporal_lambda", fit.lambda},
-      {"temporal_huber_rad", fit.temporal_huber},
-      {"temporal_acceleration", fit.temporal_acceleration},
+      {"temporal_lambda", t.lambda},
+      {"temporal_huber_rad", t.temporal_huber},
+      {"temporal_acceleration", t.temporal_acceleration},
       // frame and sequence: the weight of the links that are not bones (unsteadyLinkWeight).
-      {"unsteady_link_weight", fit.unsteady_link_weight},
+      {"unsteady_link_weight", t.unsteady_link_weight},
       // frame and sequence: keypoints dropped as single-frame spikes (spike_filter.hpp).
-      {"spikes_dropped", fit.spikes.size()},
+      {"spikes_dropped", t.spikes.size()},
   };
   nlohmann::json spikes = nlohmann::json::array();
-  for (const Spike& spike : fit.spikes) {
+  for (const Spike& spike : t.spikes) {
     spikes.push_back({{"frame", spike.frame},
                       {"keypoint", model.layout.keypoints[spike.keypoint]},
                       {"off_track", spike.distance}});
@@ -84,11 +106,100 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
           {"options", options},
           {"totals", totals},
           {"spikes", spikes},
-          {"frames", frames}};
+          {"frame_table", "frames.csv"}};
   if (sections.is_object()) {
     for (auto it = sections.begin(); it != sections.end(); ++it) report[it.key()] = it.value();
   }
   return report;
+}
+
+namespace {
+
+// A CSV cell for a number: empty when not measured.
+void appendNumber(std::string* row, double value, const char* format = "%.9g") {
+  *row += ',';
+  if (!std::isfinite(value)) return;
+  char text[40];
+  std::snprintf(text, sizeof text, format, value);
+  *row += text;
+}
+
+// A CSV cell for a name: empty for -1; quoted when it holds a comma or a quote.
+void appendName(std::string* row, const std::string& name) {
+  *row += ',';
+  if (name.find_first_of(",\"\n") == std::string::npos) {
+    *row += name;
+    return;
+  }
+  *row += '"';
+  for (char c : name) *row += c == '"' ? std::string("\"\"") : std::string(1, c);
+  *row += '"';
+}
+
+std::string objectName(const mjModel* m, mjtObj type, int id) {
+  if (id < 0) return "";
+  const char* name = mj_id2name(m, type, id);
+  return name ? std::string(name) : std::to_string(id);
+}
+
+}  // namespace
+
+std::string frameTableHeader(const PhysicsModel* physics, bool contacts) {
+  std::string header = "frame,time,status,links,evaluations,loss,mean_link_angle_deg";
+  if (physics) {
+    if (physics->has_floor) header += ",floor_penetration_m,floor_geom,float_m,lowest_geom,foot_contacts,skating_m_per_frame";
+    header += ",self_penetration_m,self_pair,jitter_m_s2,joint_margin,margin_joint,link_angle_rad";
+  }
+  if (contacts) header += ",contact_iterations";
+  return header + "\n";
+}
+
+void appendFrameRow(std::string* table, long long frame, double fps, const FrameReport& fit,
+                    const PhysicsModel* physics, const FrameChecks* c, const char* foot_contact,
+                    int contact_iterations) {
+  char start[64];
+  std::snprintf(start, sizeof start, "%lld,%.6f,", frame, frame / fps);
+  std::string row = start + fit.fit.status + "," + std::to_string(fit.links) + "," + std::to_string(fit.fit.evaluations);
+  appendNumber(&row, fit.fit.loss);
+  appendNumber(&row, degrees(fit.fit.mean_angle));
+  if (physics && c) {
+    const mjModel* m = physics->model->mj.get();
+    if (physics->has_floor) {
+      appendNumber(&row, c->floor_penetration);
+      appendName(&row, objectName(m, mjOBJ_GEOM, c->floor_geom));
+      appendNumber(&row, c->float_height);
+      appendName(&row, objectName(m, mjOBJ_GEOM, c->lowest_geom));
+      std::string feet;
+      for (size_t i = 0; i < physics->foot_geoms.size(); ++i) {
+        if (foot_contact && foot_contact[i]) feet += (feet.empty() ? "" : ";") + objectName(m, mjOBJ_GEOM, physics->foot_geoms[i]);
+      }
+      appendName(&row, feet);
+      appendNumber(&row, c->skating);
+    }
+    appendNumber(&row, c->self_penetration);
+    appendName(&row, c->self_body1 < 0 ? std::string()
+                                       : objectName(m, mjOBJ_BODY, c->self_body1) + ";" + objectName(m, mjOBJ_BODY, c->self_body2));
+    appendNumber(&row, c->jitter);
+    appendNumber(&row, c->joint_margin);
+    appendName(&row, objectName(m, mjOBJ_JOINT, c->margin_joint));
+    appendNumber(&row, c->link_angle);
+  }
+  if (contact_iterations >= 0) row += "," + std::to_string(contact_iterations);
+  *table += row + "\n";
+}
+
+std::string frameTable(const SequenceFit& fit, double fps, const FitChecks* checks,
+                       const std::vector<int>* contact_iterations) {
+  const PhysicsModel* physics = checks ? checks->model : nullptr;
+  std::string table = frameTableHeader(physics, contact_iterations != nullptr);
+  const size_t feet = physics ? physics->foot_geoms.size() : 0;
+  for (size_t f = 0; f < fit.frames.size(); ++f) {
+    const FrameChecks* c = checks ? &checks->series.frames[f] : nullptr;
+    const char* contact = checks && feet ? &checks->series.foot_contact[f * feet] : nullptr;
+    const int iterations = contact_iterations && f < contact_iterations->size() ? (*contact_iterations)[f] : -1;
+    appendFrameRow(&table, static_cast<long long>(f), fps, fit.frames[f], physics, c, contact, iterations);
+  }
+  return table;
 }
 
 nlohmann::json groundJson(const GroundPlacement& p) {
@@ -180,20 +291,28 @@ nlohmann::json checkThresholdsJson(const CheckThresholds& t) {
           {"max_mean_link_angle_rad", t.max_mean_link_angle}};
 }
 
-nlohmann::json physicsJson(const FitChecks& checks) {
-  nlohmann::json summaries = nlohmann::json::array();
-  for (const CheckSummary& s : checks.summaries) summaries.push_back(checkSummaryJson(s));
+nlohmann::json physicsJson(const PhysicsModel& model, const CheckThresholds& thresholds,
+                           const std::vector<CheckSummary>& summaries, double fps, double seconds) {
+  nlohmann::json checks = nlohmann::json::array();
+  bool pass = true;
+  for (const CheckSummary& s : summaries) {
+    checks.push_back(checkSummaryJson(s));
+    pass = pass && s.pass;
+  }
   nlohmann::json feet = nlohmann::json::array();
-  for (int g : checks.model->foot_geoms) feet.push_back(nameOrNull(checks.model->model->mj.get(), mjOBJ_GEOM, g));
-  return {{"floor", describeCheckFloor(*checks.model)},
-          {"fps", checks.series.fps},
-          {"foot_contact_tolerance_m", checks.model->foot_contact_tolerance},
-          {"thresholds", checkThresholdsJson(checks.thresholds)},
-          {"pass", checks.failed() == 0},
-          {"checks", summaries},
+  for (int g : model.foot_geoms) feet.push_back(nameOrNull(model.model->mj.get(), mjOBJ_GEOM, g));
+  return {{"floor", describeCheckFloor(model)},
+          {"fps", fps},
+          {"foot_contact_tolerance_m", model.foot_contact_tolerance},
+          {"thresholds", checkThresholdsJson(thresholds)},
+          {"pass", pass},
+          {"checks", checks},
           {"foot_geoms", feet},
-          {"seconds", checks.seconds},
-          {"per_frame", checkFramesJson(*checks.model, checks.series)}};
+          {"seconds", seconds}};
+}
+
+nlohmann::json physicsJson(const FitChecks& checks) {
+  return physicsJson(*checks.model, checks.thresholds, checks.summaries, checks.series.fps, checks.seconds);
 }
 
 nlohmann::json contactReportJson(const ContactModel& model, const ContactFitReport& report) {
@@ -214,7 +333,6 @@ nlohmann::json contactReportJson(const ContactModel& model, const ContactFitRepo
           {"frames_with_self_terms", report.frames_with_self_terms},
           {"frames_with_stance", report.frames_with_stance},
           {"iterations", report.iterations},
-          {"per_frame_iterations", report.frame_iterations},
           {"seconds", report.seconds}};
 }
 

@@ -1,4 +1,5 @@
-// fit.json's content as fitReport builds it: per-frame fields, totals, the options given, sections.
+// fit.json's content as fitReport builds it (totals, the options given, sections) and the
+// per-frame table beside it.
 #include <sstream>
 
 #include "kinefit/error.hpp"
@@ -30,18 +31,32 @@ class FitReportTest : public test::MujocoFixture {
   SequenceFit fit;
 };
 
-TEST_F(FitReportTest, TheReportHasEveryFrameTheOptionsAndTheTotals) {
+TEST_F(FitReportTest, TheReportHasTheOptionsAndTheTotalsAndNoPerFrameDetail) {
   const nlohmann::json json = fitReport(*model, motion.keypoints, fit, {{"given", "value"}});
-  EXPECT_EQ(json["frames"].size(), 6u);
+  EXPECT_FALSE(json.contains("frames"));
+  EXPECT_EQ(json["frame_table"], "frames.csv");
   EXPECT_EQ(json["options"]["given"], "value");
   EXPECT_EQ(json["kinefit_version"], kinefit::version());
   EXPECT_EQ(json["fps"], 50);
   EXPECT_EQ(json["totals"]["fitted_frames"], 6);
   EXPECT_LT(json["totals"]["mean_link_angle_deg"].get<double>(), 0.2);
-  for (const auto& frame : json["frames"]) {
-    EXPECT_TRUE(frame.contains("loss") && frame.contains("mean_link_angle_deg") && frame.contains("evaluations") &&
-                frame.contains("status"));
+  EXPECT_EQ(json["totals"]["frames"], 6);
+}
+
+TEST_F(FitReportTest, TheFrameTableHasOneRowPerFrame) {
+  const std::string table = frameTable(fit, motion.keypoints.fps, nullptr, nullptr);
+  std::istringstream lines(table);
+  std::string header, row;
+  std::getline(lines, header);
+  EXPECT_EQ(header, "frame,time,status,links,evaluations,loss,mean_link_angle_deg");
+  int rows = 0;
+  while (std::getline(lines, row)) {
+    EXPECT_EQ(row.rfind(std::to_string(rows) + ",", 0), 0u) << row;
+    ++rows;
   }
+  EXPECT_EQ(rows, 6);
+  // 50 fps: frame 1 at 0.02 s.
+  EXPECT_NE(table.find("\n1,0.020000,"), std::string::npos) << table;
 }
 
 TEST_F(FitReportTest, SectionsBecomeTopLevelFields) {
@@ -51,7 +66,7 @@ TEST_F(FitReportTest, SectionsBecomeTopLevelFields) {
   ASSERT_TRUE(report.contains("physics"));
   EXPECT_TRUE(report["physics"].is_null());
   EXPECT_EQ(report["options"]["given"], "value");
-  EXPECT_EQ(report["frames"].size(), 6u);  // a section does not replace the report's own fields
+  EXPECT_EQ(report["totals"]["frames"], 6);  // a section does not replace the report's own fields
 }
 
 }  // namespace

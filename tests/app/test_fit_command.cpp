@@ -92,7 +92,8 @@ TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
   EXPECT_NE(fit.output.find("frame 2: no link vector"), std::string::npos) << fit.output;
   const auto json = nlohmann::json::parse(std::ifstream(dir + "/fit/fit.json"));
   EXPECT_EQ(json["totals"]["empty_frames"], nlohmann::json::array({2}));
-  EXPECT_EQ(json["frames"][2]["status"], "empty");
+  EXPECT_FALSE(json.contains("frames")) << "per-frame detail is in frames.csv";
+  EXPECT_EQ(test::readCsvColumns(dir + "/fit/frames.csv")["status"][2], "empty");
   // The default sequence fit reports the temporal terms it used: this input is too short for
   // autoTemporalTerms to measure the motion (no 5-frame stretch with every link), so the
   // fallbacks: lambda 1e-3, a quadratic term and no second differences; and with no bone length
@@ -229,13 +230,13 @@ std::string liftedSequence(const std::string& dir, double lift, int frames = 20)
 nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
 
 // Per frame, the height of the fitted body's lowest geom above the floor (negative: below it),
-// from fit.json's physics per-frame values.
-std::vector<double> lowestHeights(const nlohmann::json& fit) {
-  const auto& per_frame = fit.at("physics").at("per_frame");
+// from the per-frame table beside fit.json.
+std::vector<double> lowestHeights(const std::string& fit_dir) {
+  auto table = test::readCsvColumns(fit_dir + "/frames.csv");
   std::vector<double> heights;
-  for (size_t f = 0; f < per_frame.at("float_m").size(); ++f) {
-    const auto& above = per_frame["float_m"][f];
-    heights.push_back(above.is_null() ? -per_frame["floor_penetration_m"][f].get<double>() : above.get<double>());
+  for (size_t f = 0; f < table.at("float_m").size(); ++f) {
+    const std::string& above = table["float_m"][f];
+    heights.push_back(above.empty() ? -std::stod(table["floor_penetration_m"][f]) : std::stod(above));
   }
   return heights;
 }
@@ -252,7 +253,9 @@ TEST(CommandsTest, GroundAutoPutsLiftedFeetOnTheFloorAndNoneLeavesThemUp) {
   EXPECT_TRUE(fit["ground"]["applied"].get<bool>());
   EXPECT_TRUE(fit["ground"]["reliable"].get<bool>());
   EXPECT_LT(fit["ground"]["shift_m"].get<double>(), -0.9);
-  for (double h : lowestHeights(fit)) EXPECT_NEAR(h, 0.0, 0.01);
+  const std::vector<double> heights = lowestHeights(dir + "/auto");
+  EXPECT_EQ(heights.size(), 20u);
+  for (double h : heights) EXPECT_NEAR(h, 0.0, 0.01);
   std::vector<std::string> names;
   for (const auto& check : fit["physics"]["checks"]) {
     names.push_back(check["name"]);
@@ -260,7 +263,8 @@ TEST(CommandsTest, GroundAutoPutsLiftedFeetOnTheFloorAndNoneLeavesThemUp) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"floor_penetration", "float", "self_penetration", "skating", "jitter",
                                               "joint_range", "link_angle"}));
-  EXPECT_EQ(fit["physics"]["per_frame"]["link_angle_rad"].size(), 20u);
+  EXPECT_FALSE(fit["physics"].contains("per_frame")) << "per-frame values are in frames.csv";
+  EXPECT_EQ(test::readCsvColumns(dir + "/auto/frames.csv")["link_angle_rad"].size(), 20u);
 
   const CliRun up = kinefit("fit " + q(lifted) + " --out " + q(dir + "/none") + " --ground none --quiet");
   ASSERT_EQ(up.status, 0) << up.output;
@@ -268,7 +272,7 @@ TEST(CommandsTest, GroundAutoPutsLiftedFeetOnTheFloorAndNoneLeavesThemUp) {
   EXPECT_NE(up.output.find("physics: 1 of 7 checks FAIL"), std::string::npos) << up.output;  // float
   const auto raised = readJson(dir + "/none/fit.json");
   EXPECT_FALSE(raised["ground"]["applied"].get<bool>());
-  for (double h : lowestHeights(raised)) EXPECT_GT(h, 0.9);
+  for (double h : lowestHeights(dir + "/none")) EXPECT_GT(h, 0.9);
 }
 
 TEST(CommandsTest, GroundHeightIsInTheKeypointsFrame) {
@@ -281,9 +285,10 @@ TEST(CommandsTest, GroundHeightIsInTheKeypointsFrame) {
   const auto height = readJson(dir + "/height/fit.json");
   const double scale = height["totals"]["root_scale"];
   EXPECT_NEAR(height["ground"]["shift_m"].get<double>(), -scale, 1e-12);
-  const std::vector<double> none = lowestHeights(readJson(dir + "/none/fit.json"));
-  const std::vector<double> given = lowestHeights(height);
-  for (size_t f = 0; f < none.size(); ++f) EXPECT_NEAR(given[f], none[f] - scale, 1e-9);
+  const std::vector<double> none = lowestHeights(dir + "/none");
+  const std::vector<double> given = lowestHeights(dir + "/height");
+  // frames.csv has 9 significant digits.
+  for (size_t f = 0; f < none.size(); ++f) EXPECT_NEAR(given[f], none[f] - scale, 1e-8);
 }
 
 // Worst per-frame value of a check in fit.json's physics section.
@@ -323,7 +328,7 @@ TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
   // The summary describes the output, not the fit before the stage.
   EXPECT_NEAR(after["totals"]["mean_link_angle_deg"].get<double>(), meanOf(after, "link_angle") * 180 / M_PI, 1e-9);
   EXPECT_GT(after["contacts"]["frames_refined"].get<int>(), 0);
-  EXPECT_EQ(after["contacts"]["per_frame_iterations"].size(), 277u);
+  EXPECT_EQ(test::readCsvColumns(dir + "/contacts/frames.csv")["contact_iterations"].size(), 277u);
   EXPECT_TRUE(after["options"]["contacts"].get<bool>());
 }
 
