@@ -1,16 +1,17 @@
 #include "fit_batch.hpp"
 
 #include <algorithm>
-#include <functional>
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
-
-#include <atomic>
 #include <thread>
 
+#include "fit_request.hpp"
 #include "kinefit/error.hpp"
+#include "kinefit/interrupt.hpp"
 
 namespace kinefit::cli {
 namespace fs = std::filesystem;
@@ -37,16 +38,107 @@ void runJobs(int count, int threads, const std::function<void(int)>& job) {
   for (std::thread& helper : helpers) helper.join();
 }
 
+enum class Outcome { NotStarted, Written, Skipped, Failed, Stopped };
+
+struct Job {
+  std::ostringstream out, err;
+  int status = 0;
+  std::string error;  // empty unless the fit failed
+  Outcome outcome = Outcome::NotStarted;
+  bool printed = false;
+};
+
+// Up to five names of the inputs with an outcome, "a, b, c and 4 more".
+std::string someInputs(const std::vector<std::string>& inputs, const std::vector<Job>& jobs, Outcome outcome) {
+  std::string text;
+  int listed = 0, more = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    if (jobs[i].outcome != outcome) continue;
+    if (listed++ < 5) {
+      text += (text.empty() ? "" : ", ") + inputs[i];
+    } else {
+      ++more;
+    }
+  }
+  return more ? text + " and " + std::to_string(more) + " more" : text;
+}
+
+// The message of a stopped batch: what was finished and what was not.
+std::string stopReport(const std::vector<std::string>& inputs, const std::vector<Job>& jobs, const std::string& out) {
+  std::map<Outcome, int> counts;
+  for (const Job& job : jobs) ++counts[job.outcome];
+  std::string text = "finished " + std::to_string(counts[Outcome::Written] + counts[Outcome::Skipped] + counts[Outcome::Failed]) +
+                     " of " + std::to_string(inputs.size()) + " inputs";
+  if (counts[Outcome::Written]) text += "; written to " + out + ": " + someInputs(inputs, jobs, Outcome::Written);
+  if (counts[Outcome::Skipped]) text += "; complete before: " + someInputs(inputs, jobs, Outcome::Skipped);
+  if (counts[Outcome::Failed]) text += "; failed: " + someInputs(inputs, jobs, Outcome::Failed);
+  if (counts[Outcome::Stopped]) text += "; stopped, nothing written: " + someInputs(inputs, jobs, Outcome::Stopped);
+  if (counts[Outcome::NotStarted]) text += "; not started: " + someInputs(inputs, jobs, Outcome::NotStarted);
+  if (counts[Outcome::Stopped] + counts[Outcome::NotStarted]) text += " (--resume fits only these)";
+  return text;
+}
+
+// One input into its own folder: runFit, or nothing when --resume finds it complete.
+void runOne(const FitCommand& command, bool resume, Job* job) {
+  try {
+    if (resume) {
+      const std::string reason = incompleteReason(command.out, fitRequest(command));
+      if (reason.empty()) {
+        job->err << "skipped " << command.keypoints << ": " << command.out
+                 << " is complete for this input and these options (--resume)\n";
+        job->outcome = Outcome::Skipped;
+        return;
+      }
+      if (!command.quiet) job->err << "fitting " << command.keypoints << " (--resume: " << reason << ")\n";
+    }
+    job->status = runFit(command, job->out, job->err);
+    job->outcome = Outcome::Written;
+  } catch (const Interrupted&) {
+    job->outcome = Outcome::Stopped;
+  } catch (const Error& e) {  // one bad file must not cost the others their results
+    job->error = e.what();
+    job->status = 2;
+    job->outcome = Outcome::Failed;
+  } catch (const std::exception& e) {
+    job->error = std::string("internal error: ") + e.what();
+    job->status = 3;
+    job->outcome = Outcome::Failed;
+  }
+}
+
+void printJob(const std::string& input, Job& job, std::ostream& out, std::ostream& err) {
+  out << job.out.str() << std::flush;
+  err << job.err.str();
+  if (!job.error.empty()) err << "kinefit: error: " << input << ": " << job.error << "\n";
+  err << std::flush;
+  job.printed = true;
+}
+
 }  // namespace
 
-int runFitBatch(const FitCommand& command, const std::vector<std::string>& inputs, int threads, std::ostream& out,
-                std::ostream& err) {
-  if (threads < 1) throw Error("fit: --threads must be at least 1, got " + std::to_string(threads));
+int runFitBatch(const FitCommand& command, const std::vector<std::string>& inputs, const BatchOptions& options,
+                std::ostream& out, std::ostream& err) {
+  if (options.threads < 1) throw Error("fit: --threads must be at least 1, got " + std::to_string(options.threads));
   if (inputs.empty()) throw Error("fit: no keypoint file given");
-  if (inputs.size() == 1) {
+  if (inputs.size() == 1 && !options.folder_per_input) {
     FitCommand single = command;
     single.keypoints = inputs.front();
-    return runFit(single, out, err);
+    if (options.resume && incompleteReason(single.out, fitRequest(single)).empty()) {
+      err << "skipped " << single.keypoints << ": " << single.out
+          << " is complete for this input and these options (--resume)\n";
+      return 0;
+    }
+    int status = 0;
+    try {
+      status = runFit(single, out, err);
+    } catch (const Interrupted& e) {
+      throw Interrupted(e.signal(), "stopped during the fit of " + single.keypoints + "; nothing was written to " +
+                                        single.out);
+    }
+    if (const int signal = stopRequested()) {
+      throw Interrupted(signal, "the fit of " + single.keypoints + " had finished and was written to " + single.out);
+    }
+    return status;
   }
   if (command.out.empty()) throw Error("fit: --out DIR is required");
   std::map<std::string, std::string> stems;
@@ -60,23 +152,13 @@ int runFitBatch(const FitCommand& command, const std::vector<std::string>& input
   }
 
   const int count = static_cast<int>(inputs.size());
-  struct Job {
-    std::ostringstream out, err;
-    int status = 0;
-    std::string error;  // empty when the fit succeeded
-    bool done = false;
-  };
   std::vector<Job> jobs(count);
   std::mutex print_mutex;
   int next_to_print = 0;
   // Called with print_mutex held: prints every finished job that no unfinished one precedes.
   auto printReady = [&]() {
-    while (next_to_print < count && jobs[next_to_print].done) {
-      Job& job = jobs[next_to_print];
-      out << job.out.str() << std::flush;
-      err << job.err.str();
-      if (!job.error.empty()) err << "kinefit: error: " << inputs[next_to_print] << ": " << job.error << "\n";
-      err << std::flush;
+    while (next_to_print < count && jobs[next_to_print].outcome != Outcome::NotStarted) {
+      printJob(inputs[next_to_print], jobs[next_to_print], out, err);
       ++next_to_print;
     }
   };
@@ -88,26 +170,33 @@ int runFitBatch(const FitCommand& command, const std::vector<std::string>& input
     if (!ec) sizes[i] = size;
   }
   const std::vector<int> order = largestFirst(sizes);
-  runJobs(count, threads, [&](int k) {
+  runJobs(count, options.threads, [&](int k) {
+    if (stopRequested()) return;  // after a stop no fit starts
     const int i = order[k];
-    Job& job = jobs[i];
     FitCommand one = command;
     one.keypoints = inputs[i];
     one.out = (fs::path(command.out) / fs::path(inputs[i]).stem()).string();
-    try {
-      job.status = runFit(one, job.out, job.err);
-    } catch (const Error& e) {  // one bad file must not cost the others their results
-      job.error = e.what();
-      job.status = 2;
-    } catch (const std::exception& e) {
-      job.error = std::string("internal error: ") + e.what();
-      job.status = 3;
-    }
+    Job result;
+    runOne(one, options.resume, &result);
     std::lock_guard<std::mutex> lock(print_mutex);
-    job.done = true;
-    printReady();
+    Job& job = jobs[i];
+    job.out << result.out.str();
+    job.err << result.err.str();
+    job.status = result.status;
+    job.error = result.error;
+    job.outcome = result.outcome;
+    if (!stopRequested()) printReady();
   });
 
+  if (const int signal = stopRequested()) {
+    // The finished fits are printed even when one before them in input order was stopped.
+    for (int i = 0; i < count; ++i) {
+      if (!jobs[i].printed && jobs[i].outcome != Outcome::NotStarted && jobs[i].outcome != Outcome::Stopped) {
+        printJob(inputs[i], jobs[i], out, err);
+      }
+    }
+    throw Interrupted(signal, stopReport(inputs, jobs, command.out));
+  }
   int failed = 0, status = 0;
   std::string first_error;
   for (int i = 0; i < count; ++i) {

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "check_table.hpp"
+#include "fit_request.hpp"
+#include "kinefit/fit_file.hpp"
 #include "kinefit/kinefit.hpp"
 
 namespace kinefit::cli {
@@ -42,6 +44,9 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   if (command.out.empty()) throw Error("fit: --out DIR is required");
   if (command.fps < 0) throw Error("fit: --fps must be positive");
   if (!(command.lambda >= 0)) throw Error("fit: --lambda must be zero or positive");
+  if (command.chunk_frames != 0 && command.chunk_frames < 1000) {
+    throw Error("fit: --chunk-frames must be 0 (fit whole) or at least 1000, got " + std::to_string(command.chunk_frames));
+  }
   FitOptions options;
   parseAlgorithm(command.algorithm, &options);
   const ExportOptions exports = parsedForFit([&] { return parseExports(command.exports, command.keyframe); });
@@ -61,18 +66,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   input_options.min_confidence = command.min_confidence;
   input_options.frames = parseFrameRange(command.frames);
   const Model model = Model::load(command.model, command.layout);
-
-  const KeypointInput input = readKeypoints(model, command.keypoints, input_options);
-  const KeypointSequence& keypoints = input.keypoints;
-  if (command.smooth_window > keypoints.frames) {
-    throw Error("fit: --smooth-window " + std::to_string(command.smooth_window) + " is longer than the " +
-                std::to_string(keypoints.frames) + " frames fitted of " + command.keypoints);
-  }
-  if (command.keyframe >= keypoints.frames) {
-    throw Error("fit: --keyframe " + std::to_string(command.keyframe) + " is outside the " +
-                std::to_string(keypoints.frames) + " frames fitted (0.." + std::to_string(keypoints.frames - 1) +
-                ") of " + command.keypoints);
-  }
+  const nlohmann::json request = fitRequest(command);
   if (!command.init.empty()) options.initial_qpos = readInitialPose(model, command.init);
   options.lambda = command.lambda;
   options.smooth_window = command.smooth_window;
@@ -82,22 +76,28 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.neutral_weight = command.neutral_weight;
   options.max_evaluations = command.max_evaluations;
   options.keep_spikes = command.keep_spikes;
-  // fit.json records the flags as they were typed.
+  // fit.json records the flags as they were typed (fitFile adds the units it used).
   options.record = {{"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},
                     {"layout", command.layout},       {"format", command.format}, {"up", command.up},
-                    {"units", command.units},         {"units_used", input.units},
-                    {"min_confidence", command.min_confidence}, {"frames", command.frames},
-                    {"init", command.init},           {"scale", command.scale},   {"exports", command.exports},
-                    {"keyframe", command.keyframe},   {"ground", command.ground}};
-  FitResult result = fit(model, keypoints, options, command.quiet ? nullptr : &err);
+                    {"units", command.units},         {"min_confidence", command.min_confidence},
+                    {"frames", command.frames},       {"init", command.init},     {"scale", command.scale},
+                    {"exports", command.exports},     {"keyframe", command.keyframe}, {"ground", command.ground}};
+  FileFitOptions file_options;
+  file_options.chunk_frames = command.chunk_frames;
+  file_options.input = input_options;
+  file_options.fit = options;
+  file_options.exports = exports;
+  file_options.sections = {{"request", request}};  // what --resume compares
+  const FileFit done = fitFile(model, command.keypoints, command.out, file_options, command.quiet ? nullptr : &err);
+  const FitResult& result = done.result;
 
   if (!command.quiet) {
     for (int f : result.empty_frames) {
       err << "frame " << f << ": no link vector to fit (keypoints missing); kept the previous pose\n";
     }
     if (!result.spikes.empty()) printSpikes(result, err);
-    if (input.dropped_low_confidence > 0) {
-      err << "dropped " << input.dropped_low_confidence << " keypoints below confidence " << command.min_confidence
+    if (done.dropped_low_confidence > 0) {
+      err << "dropped " << done.dropped_low_confidence << " keypoints below confidence " << command.min_confidence
           << "\n";
     }
     if (options.ground.mode != GroundSpec::Mode::None) {
@@ -106,8 +106,6 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
       err << "ground: " << result.ground.reason << shift << "\n";
     }
   }
-
-  writeFitOutputs(command.out, result, exports);
 
   const auto& totals = result.report["totals"];
   char line[512];
@@ -133,8 +131,9 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
                    : "all " + std::to_string(total) + " checks pass")
         << " (fit.json \"physics\")\n";
   }
-  out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, fit.json"
-      << (result.scaled_mjcf.empty() ? "" : ", model_scaled.xml") << "\n";
+  out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, frames.csv, fit.json"
+      << (result.scaled_mjcf.empty() ? "" : ", model_scaled.xml")
+      << (done.chunks > 1 ? " (fitted in " + std::to_string(done.chunks) + " chunks)" : std::string()) << "\n";
   return 0;
 }
 

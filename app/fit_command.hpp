@@ -37,6 +37,7 @@ struct FitCommand {
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them
+  int chunk_frames = 20000;               // a longer sequence is fitted a chunk at a time (0: whole)
   bool quiet = false;
 };
 

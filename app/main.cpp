@@ -2,13 +2,33 @@
 // (fit_command.hpp, validate_command.hpp, kinefit/evaluation.hpp).
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdint>
 #include <iostream>
 
 #include "fit_batch.hpp"
 #include "fit_command.hpp"
+#include "kinefit/interrupt.hpp"
 #include "kinefit/kinefit.hpp"
+#include "shards.hpp"
+#include "summary_command.hpp"
 #include "validate_command.hpp"
+
+namespace {
+
+void onStopSignal(int signal) { kinefit::requestStop(signal); }
+
+// SIGINT (Ctrl-C) and SIGTERM (kill, a scheduler's time limit) ask a fit to stop at its next
+// frame, so that it can remove its temporary files and say what it finished.
+void stopOnSignals() {
+  struct sigaction action = {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"kinefit: fit 3D keypoint sequences to MJCF humanoids (KinePose-style temporal IK on MuJoCo)"};
@@ -19,10 +39,19 @@ int main(int argc, char** argv) {
   CLI::App* fit_app = app.add_subcommand("fit", "Fit a keypoint sequence and write qpos.csv, qpos.npy, fit.json");
   std::vector<std::string> fit_inputs;
   int fit_threads = kinefit::defaultThreadCount();
+  std::string fit_list, fit_shard;
+  kinefit::cli::BatchOptions fit_batch;
   fit_app->add_option("keypoints", fit_inputs,
                       "Keypoint file(s): .txt (F*J rows of x y z), .npy (F x J x 3|4), .csv, .trc; with several, "
-                      "each is fitted into OUT/<file stem>/")
-      ->required();
+                      "each is fitted into OUT/<file stem>/");
+  fit_app->add_option("--inputs", fit_list,
+                      "A file listing keypoint files, one per line (# comments); each is fitted into OUT/<file stem>/");
+  fit_app->add_option("--shard", fit_shard,
+                      "With --inputs: fit only shard I/N of the list (input k belongs to shard k mod N, 0-based), or "
+                      "'slurm' for this task's share of a Slurm job array");
+  fit_app->add_flag("--resume", fit_batch.resume,
+                    "Skip inputs whose folder already holds complete outputs for the same input and options "
+                    "(fit.json \"request\"); fit the rest");
   fit_app->add_option("--threads", fit_threads, "Threads for several inputs (one fit per thread; results do not "
                       "depend on it)")->capture_default_str();
   fit_app->add_option("--out", fit.out, "Output folder")->required();
@@ -68,7 +97,18 @@ int main(int argc, char** argv) {
   fit_app->add_flag("--keep-spikes", fit.keep_spikes,
                     "frame and sequence: fit keypoints that leap off their track for one frame instead of "
                     "dropping them (fit.json \"spikes\" lists what was dropped)");
+  fit_app->add_option("--chunk-frames", fit.chunk_frames,
+                      "A longer sequence is read, fitted, checked and written this many frames at a time, so that "
+                      "memory does not grow with its length (0: fit every sequence whole)")
+      ->capture_default_str();
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
+
+  kinefit::cli::SummaryCommand summary;
+  CLI::App* summary_app =
+      app.add_subcommand("summary", "Gather the per-input results of a batch (DIR/<stem>/fit.json) into one CSV");
+  summary_app->add_option("dir", summary.dir, "The --out folder of the fits")->required();
+  summary_app->add_option("--inputs", summary.inputs, "The --inputs list: one row per listed input, missing ones too");
+  summary_app->add_option("--out", summary.out, "The CSV to write (default DIR/summary.csv)");
 
   std::string inspect_model = "mjcf/humanoid.xml", inspect_layout;
   CLI::App* inspect_app = app.add_subcommand("inspect", "Show a model's bodies, joints, sites and a layout check");
@@ -170,7 +210,25 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*fit_app) return kinefit::cli::runFitBatch(fit, fit_inputs, fit_threads, std::cout, std::cerr);
+    if (*fit_app) {
+      if (!fit_list.empty()) {
+        if (!fit_inputs.empty()) throw kinefit::Error("fit: give keypoint files or --inputs LIST, not both");
+        fit_inputs = kinefit::cli::readInputList(fit_list);
+        fit_batch.folder_per_input = true;
+        if (!fit_shard.empty()) fit_inputs = kinefit::cli::shardInputs(fit_inputs, kinefit::cli::parseShard(fit_shard));
+      } else if (!fit_shard.empty()) {
+        throw kinefit::Error("fit: --shard needs --inputs LIST (the whole list, which every shard reads)");
+      }
+      if (fit_inputs.empty() && fit_list.empty()) throw kinefit::Error("fit: no keypoint file given (KEYPOINTS... or --inputs LIST)");
+      if (fit_inputs.empty()) {
+        std::cout << "fit: shard " << fit_shard << " of " << fit_list << " holds no input\n";
+        return 0;
+      }
+      fit_batch.threads = fit_threads;
+      stopOnSignals();
+      return kinefit::cli::runFitBatch(fit, fit_inputs, fit_batch, std::cout, std::cerr);
+    }
+    if (*summary_app) return kinefit::cli::runSummary(summary, std::cout, std::cerr);
     if (*inspect_app) {
       std::cout << kinefit::describeModel(inspect_model, inspect_layout);
       return 0;
@@ -197,6 +255,10 @@ int main(int argc, char** argv) {
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";
     return 2;
+  } catch (const kinefit::Interrupted& e) {
+    // 128 + the signal, as a shell reports a process the signal ended: 130 SIGINT, 143 SIGTERM.
+    std::cerr << "kinefit: interrupted by " << kinefit::signalName(e.signal()) << ": " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "kinefit: internal error: " << e.what() << "\n";
     return 3;
