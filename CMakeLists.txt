@@ -93,3 +93,9 @@ endif()
 if(KINEFIT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets of every reader; tools/fuzz.sh configures a clang build with this on.
+option(KINEFIT_FUZZ "Build the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
+if(KINEFIT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

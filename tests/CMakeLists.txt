@@ -78,10 +78,18 @@ kinefit_test(solve/test_spike_filter)
 kinefit_test(solve/test_temporal_term)
 kinefit_test(util/test_atomic_file)
 kinefit_test(util/test_child_process)
+kinefit_test(util/test_interrupt)
 kinefit_test(util/test_npy)
 kinefit_test(util/test_parallel)
 kinefit_test(util/test_paths)
 kinefit_test(util/test_progress)
+
+# The fuzz targets' harnesses, replayed over their corpora (tools/fuzz.sh runs them under libFuzzer).
+add_library(kinefit_fuzz_harnesses STATIC fuzz/harnesses.cpp)
+target_include_directories(kinefit_fuzz_harnesses PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(kinefit_fuzz_harnesses PUBLIC kinefit_lib)
+kinefit_test(fuzz/test_corpus)
+target_link_libraries(fuzz_test_corpus PRIVATE kinefit_fuzz_harnesses)
 
 # An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
 add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli
