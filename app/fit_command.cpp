@@ -8,6 +8,7 @@
 #include "fit_request.hpp"
 #include "kinefit/fit_file.hpp"
 #include "kinefit/kinefit.hpp"
+#include "kinefit/report.hpp"
 
 namespace kinefit::cli {
 namespace fs = std::filesystem;
@@ -39,6 +40,25 @@ void printSpikes(const FitResult& result, std::ostream& err) {
 
 }  // namespace
 
+std::string layoutFor(const std::string& keypoints, const std::string& model, const std::string& layout,
+                      KeypointFormat format, bool quiet, std::ostream& err) {
+  if (layout != "auto") return layout;
+  const LayoutChoice choice = chooseLayout(keypoints, model, format);
+  if (!quiet) err << "layout auto: " << choice.reason << "\n";
+  return choice.layout;
+}
+
+void printDerived(const std::string& source, const std::vector<std::string>& derived, std::ostream& err) {
+  for (const std::string& text : derived) {
+    const std::string name = text.substr(0, text.find(' '));
+    err << "keypoints: " << source << " has no " << name << "; derived it as " << text << "\n";
+  }
+}
+
+void printDerived(const KeypointSequence& keypoints, std::ostream& err) {
+  printDerived(keypoints.source, keypoints.derived, err);
+}
+
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   // Every option is checked before any work, so that a typo costs no fitting time.
   if (command.out.empty()) throw Error("fit: --out DIR is required");
@@ -65,7 +85,9 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   input_options.fps = command.fps;
   input_options.min_confidence = command.min_confidence;
   input_options.frames = parseFrameRange(command.frames);
-  const Model model = Model::load(command.model, command.layout);
+  const std::string layout = layoutFor(command.keypoints, command.model, command.layout, input_options.format,
+                                       command.quiet, err);
+  const Model model = Model::load(command.model, layout);
   const nlohmann::json request = fitRequest(command);
   if (!command.init.empty()) options.initial_qpos = readInitialPose(model, command.init);
   options.lambda = command.lambda;
@@ -78,7 +100,8 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.keep_spikes = command.keep_spikes;
   // fit.json records the flags as they were typed (fitFile adds the units it used).
   options.record = {{"keypoints", command.keypoints}, {"out", command.out},       {"model", command.model},
-                    {"layout", command.layout},       {"format", command.format}, {"up", command.up},
+                    {"layout", command.layout},       {"layout_used", layout},
+                    {"format", command.format},       {"up", command.up},
                     {"units", command.units},         {"min_confidence", command.min_confidence},
                     {"frames", command.frames},       {"init", command.init},     {"scale", command.scale},
                     {"exports", command.exports},     {"keyframe", command.keyframe}, {"ground", command.ground}};
@@ -90,6 +113,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   file_options.sections = {{"request", request}};  // what --resume compares
   const FileFit done = fitFile(model, command.keypoints, command.out, file_options, command.quiet ? nullptr : &err);
   const FitResult& result = done.result;
+  if (!command.quiet) printDerived(command.keypoints, done.derived, err);
 
   if (!command.quiet) {
     for (int f : result.empty_frames) {
@@ -134,6 +158,11 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   out << "wrote " << (fs::path(command.out) / "qpos.csv").string() << ", qpos.npy, frames.csv, fit.json"
       << (result.scaled_mjcf.empty() ? "" : ", model_scaled.xml")
       << (done.chunks > 1 ? " (fitted in " + std::to_string(done.chunks) + " chunks)" : std::string()) << "\n";
+  if (command.report) {
+    ReportOptions report;
+    report.quiet = command.quiet;
+    out << "wrote " << writeFitReport(command.out, report, &err).path << "\n";
+  }
   return 0;
 }
 

@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include "kinefit/keypoints.hpp"
 
 namespace kinefit::cli {
 
@@ -38,6 +41,7 @@ struct FitCommand {
   int max_evaluations = 400;
   bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them
   int chunk_frames = 20000;               // a longer sequence is fitted a chunk at a time (0: whole)
+  bool report = false;                    // also write OUT/report.html (kinefit report)
   bool quiet = false;
 };
 
@@ -45,5 +49,14 @@ struct FitCommand {
 // prints the messages, the summary line and the check table, and writes the outputs. Returns 0
 // when the fit succeeded, whether or not the checks pass.
 int runFit(const FitCommand& command, std::ostream& out, std::ostream& err);
+
+// The layout to load: layout itself, or for "auto" the one chooseLayout picks for the file
+// (saying which on err unless quiet).
+std::string layoutFor(const std::string& keypoints, const std::string& model, const std::string& layout,
+                      KeypointFormat format, bool quiet, std::ostream& err);
+
+// One line per keypoint the file lacks and the layout derived ("keypoints: F has no pelvis; ...").
+void printDerived(const KeypointSequence& keypoints, std::ostream& err);
+void printDerived(const std::string& source, const std::vector<std::string>& derived, std::ostream& err);
 
 }  // namespace kinefit::cli

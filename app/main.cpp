@@ -1,3 +1,6 @@
+// app/: the kinefit command line, a shell over the library. Includes only the public headers
+// include/kinefit/ and its own files, never src/.
+//
 // kinefit command line: parses arguments into the commands' option structs and runs them
 // (fit_command.hpp, validate_command.hpp, kinefit/evaluation.hpp).
 #include <CLI/CLI.hpp>
@@ -12,6 +15,8 @@
 #include "kinefit/kinefit.hpp"
 #include "shards.hpp"
 #include "summary_command.hpp"
+#include "render_command.hpp"
+#include "report_command.hpp"
 #include "validate_command.hpp"
 
 namespace {
@@ -56,7 +61,9 @@ int main(int argc, char** argv) {
                       "depend on it)")->capture_default_str();
   fit_app->add_option("--out", fit.out, "Output folder")->required();
   fit_app->add_option("--model", fit.model, "MJCF model")->capture_default_str();
-  fit_app->add_option("--layout", fit.layout, "Keypoint layout name (models/NAME.xml) or XML path")->capture_default_str();
+  fit_app->add_option("--layout", fit.layout,
+                      "Keypoint layout name (models/NAME.xml), XML path, or auto (chosen from a TRC's or CSV's names)")
+      ->capture_default_str();
   fit_app->add_option("--format", fit.format, "Input format: auto, txt, npy, csv, trc")->capture_default_str();
   fit_app->add_option("--up", fit.up, "The input's up axis: x, y, z, -x, -y, -z (MotionBERT camera output: -y)")
       ->capture_default_str();
@@ -101,6 +108,8 @@ int main(int argc, char** argv) {
                       "A longer sequence is read, fitted, checked and written this many frames at a time, so that "
                       "memory does not grow with its length (0: fit every sequence whole)")
       ->capture_default_str();
+  fit_app->add_flag("--report", fit.report,
+                    "Also write OUT/report.html (summary, checks, plots and rendered frames; kinefit report)");
   fit_app->add_flag("--quiet", fit.quiet, "No progress on stderr, no check table (only its verdict line)");
 
   kinefit::cli::SummaryCommand summary;
@@ -141,6 +150,7 @@ int main(int argc, char** argv) {
   score_app->add_option("--joints", score.joints, "rotating, all, or a comma list of bodies")->capture_default_str();
   score_app->add_option("--frames", score.frames, "Score frames A:B only");
   score_app->add_option("--json", score.json_out, "Also write the score as JSON");
+  score_app->add_option("--plot", score.plot_out, "Also write per-joint MPJAS bars as SVG (the paper's Figure 6)");
 
   kinefit::cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(
@@ -148,7 +158,7 @@ int main(int argc, char** argv) {
   validate_app->add_option("--model", validate.model, "MJCF model or scene")->capture_default_str();
   validate_app->add_option("--qpos", validate.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
   validate_app->add_option("--keypoints", validate.keypoints, "Keypoints to add the link-direction check");
-  validate_app->add_option("--layout", validate.layout, "Keypoint layout")->capture_default_str();
+  validate_app->add_option("--layout", validate.layout, "Keypoint layout (or auto, as for fit)")->capture_default_str();
   validate_app->add_option("--format", validate.format, "Keypoint format")->capture_default_str();
   validate_app->add_option("--up", validate.up, "The keypoints' up axis")->capture_default_str();
   validate_app->add_option("--out", validate.out, "Folder (or .json file) for validation.json");
@@ -170,12 +180,41 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   validate_app->add_flag("--quiet", validate.quiet, "Only the verdict line");
 
+  kinefit::cli::RenderCommand render;
+  CLI::App* render_app = app.add_subcommand(
+      "render", "Draw a qpos trajectory offscreen (MuJoCo on the CPU): an .mp4, one .png (--frame) or a folder of .png");
+  render_app->add_option("--model", render.model, "MJCF model or scene")->capture_default_str();
+  render_app->add_option("--qpos", render.qpos, "qpos.csv or qpos.npy (frames x nq)")->required();
+  render_app->add_option("--keypoints", render.keypoints, "Keypoints to draw (spheres and link lines), same frames as the qpos");
+  render_app->add_option("--layout", render.layout, "Keypoint layout")->capture_default_str();
+  render_app->add_option("--format", render.format, "Keypoint format")->capture_default_str();
+  render_app->add_option("--up", render.up, "The keypoints' up axis")->capture_default_str();
+  render_app->add_option("--units", render.units, "The keypoints' units: m, cm, mm, auto")->capture_default_str();
+  render_app->add_option("--frames", render.frames, "Frames A:B of the qpos (an .mp4 or a folder)");
+  render_app->add_option("--frame", render.frame, "The frame of a .png (0-based; negative counts from the end)")
+      ->capture_default_str();
+  render_app->add_option("--size", render.size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  render_app->add_option("--camera", render.camera, "track (follows the root), fixed, or a <camera> name of the model")
+      ->capture_default_str();
+  render_app->add_option("--fps", render.fps, "Frame rate of the video (default: qpos.csv's time column, else 30)");
+  render_app->add_option("--out", render.out, "OUT.mp4, OUT.png or a folder of frame_NNNNN.png")->required();
+  render_app->add_flag("--quiet", render.quiet, "No progress on stderr");
+
+  kinefit::cli::ReportCommand report;
+  CLI::App* report_app = app.add_subcommand(
+      "report", "Write FIT_DIR/report.html: summary, checks, plots, rendered frames (and the video), all inline");
+  report_app->add_option("fit_dir", report.fit_dir, "A kinefit fit --out folder")->required();
+  report_app->add_option("--out", report.out, "The page to write (default FIT_DIR/report.html)");
+  report_app->add_flag("--video", report.video, "Render FIT_DIR/render.mp4 (640x480) first and inline it");
+  report_app->add_flag("--no-frames", report.no_frames, "No contact sheet of rendered frames (needs no OpenGL)");
+  report_app->add_flag("--quiet", report.quiet, "No progress on stderr");
+
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
       app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
   bench_app->add_option("--suite", bench.suite,
                         "Benchmark suite: protocol (the paper's tables), speed (frames/s, threads, memory), "
-                        "robustness (noise, missing keypoints, bone lengths), all, or a comma list")
+                        "robustness (noise, missing keypoints, bone lengths), render (frames/s to .mp4), all, or a comma list")
       ->capture_default_str();
   bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
       ->capture_default_str();
@@ -251,6 +290,8 @@ int main(int argc, char** argv) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;
       return kinefit::runBench(bench, std::cout, std::cerr);
     }
+    if (*report_app) return kinefit::cli::runReport(report, std::cout, std::cerr);
+    if (*render_app) return kinefit::cli::runRender(render, std::cout, std::cerr);
     if (*validate_app) return kinefit::cli::runValidate(validate, std::cout, std::cerr);
   } catch (const kinefit::Error& e) {
     std::cerr << "kinefit: error: " << e.what() << "\n";

@@ -5,7 +5,7 @@ include(GoogleTest)
 add_library(kinefit_test_support STATIC test_support.cpp)
 # Tests reach the internal headers too (src/), and know where the sources are.
 target_include_directories(kinefit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(kinefit_test_support PUBLIC kinefit_cli GTest::gtest)
+target_link_libraries(kinefit_test_support PUBLIC kinefit_cli GTest::gtest PNG::PNG)
 target_compile_definitions(kinefit_test_support PUBLIC
   KINEFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KINEFIT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
@@ -31,6 +31,7 @@ kinefit_test(app/test_fit_command)
 kinefit_test(app/test_fit_request)
 kinefit_test(app/test_shards)
 kinefit_test(app/test_summary_command)
+kinefit_test(app/test_render_command)
 kinefit_test(app/test_validate_command)
 kinefit_test(eval/test_bench)
 kinefit_test(eval/test_bench_robustness)
@@ -61,6 +62,13 @@ kinefit_test(options/test_option_text)
 kinefit_test(physics/test_contact_fit)
 kinefit_test(physics/test_ground)
 kinefit_test(physics/test_physics_checks)
+kinefit_test(render/test_frame_draw)
+kinefit_test(render/test_png_write)
+kinefit_test(render/test_render_output)
+kinefit_test(render/test_render_scene)
+kinefit_test(render/test_video_pipe)
+kinefit_test(report/test_report_page)
+kinefit_test(report/test_svg_plot)
 kinefit_test(solve/test_block_pentadiagonal)
 kinefit_test(solve/test_block_tridiagonal)
 kinefit_test(solve/test_fast_fit)
@@ -94,3 +102,11 @@ target_link_libraries(fuzz_test_corpus PRIVATE kinefit_fuzz_harnesses)
 # An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
 add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR})
+
+# The layers of src/ (README "Architecture"): no include reaches a higher layer.
+add_test(NAME Architecture.NoIncludeReachesAHigherLayer COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_layers.sh)
+
+# report.html in Debian's headless Chromium: screenshot not blank, plots and frames present, the
+# video decoded, no console message (tools/test.sh installs chromium).
+add_test(NAME BrowserReport.ChromiumShowsTheReportsPlotsFramesAndVideoWithoutConsoleMessages
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/browser_test.sh ${CMAKE_BINARY_DIR})

@@ -8,6 +8,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
@@ -41,6 +42,7 @@ struct FileFit {
   int chunks = 1;                  // 1: fitted whole
   int dropped_low_confidence = 0;  // keypoints below --min-confidence
   std::string units;               // the input's units as used ("m", "cm", "mm")
+  std::vector<std::string> derived;  // keypoints the file lacks, made from their fallbacks (KeypointSequence::derived)
 };
 
 // Reads keypoints (a file of any length) for model with options.input, fits it with options.fit

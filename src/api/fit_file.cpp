@@ -75,6 +75,7 @@ FileFit fitWhole(const Model& model, const std::string& path, const std::string&
   done.frames = input.keypoints.frames;
   done.dropped_low_confidence = input.dropped_low_confidence;
   done.units = input.units;
+  done.derived = input.keypoints.derived;
   return done;
 }
 
@@ -248,6 +249,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   KeypointInput first = prepare(0);
   chunk_input.metres_per_unit = first.metres_per_unit;
   const double fps = first.keypoints.fps;
+  const std::vector<std::string> derived = first.keypoints.derived;
+  const std::string units = first.units;
   internal::checkFitOptions(given_model, first.keypoints, options.fit);
 
   FileFit done{FitResult(given)};
@@ -395,7 +398,7 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   described.fps = fps;
   described.first_frame = c.first;
   FitOptions recorded = options.fit;
-  recorded.record["units_used"] = first.units;
+  recorded.record["units_used"] = units;
   nlohmann::json sections = {{"ground", internal::groundJson(result.ground)}, {"contacts", nullptr}};
   if (accumulator) {
     result.checks = accumulator->summaries();
@@ -404,6 +407,7 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   } else {
     sections["physics"] = nullptr;
   }
+  sections["derived_keypoints"] = derived;
   sections["initial_qpos"] = internal::initialQposJson(sequence);
   sections["chunks"] = {{"chunks", c.chunks}, {"chunk_frames", c.size}, {"overlap_frames", c.overlap}};
   result.report = internal::fitReport(*model, described, totals,
@@ -419,7 +423,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   done.frames = c.frames;
   done.chunks = c.chunks;
   done.dropped_low_confidence = dropped;
-  done.units = first.units;
+  done.units = units;
+  done.derived = derived;
   return done;
 }
 

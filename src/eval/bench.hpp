@@ -1,3 +1,7 @@
+// Layer eval/: synthetic motion, the paper's protocol, keypoint corruptions, scoring and the
+// benchmarks. May include every layer of src/ (util/, model/, io/, solve/, physics/, api/,
+// options/) and include/kinefit/, never app/.
+//
 // `kinefit bench --protocol kinepose`: runs the paper's algorithms on its synthetic protocol
 // (protocol.hpp), scores MPJAS against the hidden truth and prints the paper's Table 1, Table 2,
 // the per-joint errors of its Figure 6 (and supplementary Fig. 4) and the two boundary cases of
@@ -16,7 +20,7 @@
 namespace kinefit::internal {
 
 
-// The suites a command runs, in the order protocol, speed, robustness, from its comma list
+// The suites a command runs, in the order protocol, speed, robustness, render, from its comma list
 // ("all" = every one). Throws kinefit::Error naming an unknown suite and the valid ones.
 std::vector<std::string> benchSuites(const BenchCommand& command);
 

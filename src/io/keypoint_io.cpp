@@ -226,6 +226,31 @@ void setConfidence(KeypointSequence& sequence, int frame, int keypoint, double v
   sequence.confidence[index] = value;
 }
 
+// A keypoint a named file may lack because its fallback's keypoints stand in for it.
+bool canDerive(const KeypointReadOptions& options, int keypoint, const std::vector<bool>& found) {
+  if (options.fallback.empty() || options.fallback[keypoint].empty()) return false;
+  for (int source : options.fallback[keypoint]) {
+    if (!found[source]) return false;
+  }
+  return true;
+}
+
+// Fills each keypoint of derive (absent from the file) with the mean of its fallback's keypoints,
+// NaN in a frame where one of them is missing, and notes it in sequence.derived.
+void deriveFallbacks(KeypointSequence& sequence, const KeypointReadOptions& options, const std::vector<int>& derive) {
+  for (int k : derive) {
+    const std::vector<int>& sources = options.fallback[k];
+    std::string text = options.names[k] + " = mean(";
+    for (size_t i = 0; i < sources.size(); ++i) text += (i ? ", " : "") + options.names[sources[i]];
+    sequence.derived.push_back(text + ")");
+    for (int f = 0; f < sequence.frames; ++f) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int source : sources) sum += sequence.point(f, source);  // NaN propagates
+      sequence.point(f, k) = sum / static_cast<double>(sources.size());
+    }
+  }
+}
+
 bool isOptional(const KeypointReadOptions& options, int keypoint) {
   return !options.optional.empty() && options.optional[keypoint];
 }
@@ -389,7 +414,7 @@ const char* roleSuffix(CsvRole role) {
 // Maps header cells to roles by name; returns false when no cell names a layout keypoint, so the
 // caller falls back to positional columns.
 bool mapNamedHeader(const std::string& path, const Line& header, const std::vector<std::string>& cells,
-                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns) {
+                    const KeypointReadOptions& options, std::vector<CsvColumn>* columns, std::vector<int>* derive) {
   const std::map<std::string, int> names = nameLookup(options);
   std::vector<std::string> unmatched;
   bool any = false;
@@ -417,8 +442,16 @@ bool mapNamedHeader(const std::string& path, const Line& header, const std::vect
                   std::to_string(c + 1) + ")");
   }
   std::string missing;
+  std::vector<bool> complete(options.keypoints);
+  for (int k = 0; k < options.keypoints; ++k) {
+    complete[k] = seen.count({k, CsvRole::X}) && seen.count({k, CsvRole::Y}) && seen.count({k, CsvRole::Z});
+  }
   for (int k = 0; k < options.keypoints; ++k) {
     const bool any_column = seen.count({k, CsvRole::X}) || seen.count({k, CsvRole::Y}) || seen.count({k, CsvRole::Z});
+    if (!any_column && canDerive(options, k, complete)) {
+      derive->push_back(k);
+      continue;
+    }
     if (isOptional(options, k) && !any_column) continue;
     for (CsvRole role : {CsvRole::X, CsvRole::Y, CsvRole::Z}) {
       if (!seen.count({k, role}))
@@ -463,11 +496,11 @@ void mapPositionalHeader(const std::string& path, const Line& header, const std:
 class CsvSource : public KeypointFile::Source {
  public:
   CsvSource(const std::string& path, const KeypointReadOptions& options)
-      : path_(path), keypoints_(options.keypoints), file_(checkedNames(path, options)) {
+      : path_(path), options_(options), file_(checkedNames(path, options)) {
     if (file_.count() == 0) throw Error(path + ": no CSV header found, only blank lines and comments");
     const Line header_line = file_.lines(0, 1).front();
     const std::vector<std::string> header = splitCsvRow(header_line.text);
-    if (!mapNamedHeader(path, header_line, header, options, &columns_))
+    if (!mapNamedHeader(path, header_line, header, options, &columns_, &derive_))
       mapPositionalHeader(path, header_line, header, options, &columns_);
     if (file_.count() == 1) throw Error(path + ": CSV has a header but no data rows");
     if (file_.count() - 1 > static_cast<size_t>(std::numeric_limits<int>::max())) throw Error(path + ": too many rows");
@@ -477,7 +510,7 @@ class CsvSource : public KeypointFile::Source {
   }
 
   void read(int begin, int end, KeypointSequence* sequence) const override {
-    if (has_confidence_) sequence->confidence.assign(static_cast<size_t>(end - begin) * keypoints_, 1.0);
+    if (has_confidence_) sequence->confidence.assign(static_cast<size_t>(end - begin) * options_.keypoints, 1.0);
     const std::vector<Line> lines = file_.lines(1 + begin, 1 + end);
     for (int f = 0; f < end - begin; ++f) {
       const Line& line = lines[f];
@@ -500,6 +533,7 @@ class CsvSource : public KeypointFile::Source {
       // After the coordinates, so a NaN confidence can still mark its keypoint missing.
       for (const auto& [keypoint, value] : confidences) setConfidence(*sequence, f, keypoint, value, location);
     }
+    deriveFallbacks(*sequence, options_, derive_);
   }
 
  private:
@@ -511,9 +545,10 @@ class CsvSource : public KeypointFile::Source {
   }
 
   std::string path_;
-  int keypoints_;
+  KeypointReadOptions options_;
   LineFile file_;
   std::vector<CsvColumn> columns_;
+  std::vector<int> derive_;  // keypoints the file lacks, made from their fallbacks
   bool has_confidence_ = false;
 };
 
@@ -556,7 +591,7 @@ std::string joined(const std::vector<std::string>& items) {
 class TrcSource : public KeypointFile::Source {
  public:
   TrcSource(const std::string& path, const KeypointReadOptions& options)
-      : path_(path), file_(checkedNames(path, options)) {
+      : path_(path), options_(options), file_(checkedNames(path, options)) {
     const std::vector<Line> lines = file_.lines(0, std::min<size_t>(5, file_.count()));
     if (lines.empty() || lowercase(trim(lines[0].text)).compare(0, 12, "pathfiletype") != 0)
       throw Error(where(path, lines.empty() ? 1 : lines[0].number) +
@@ -649,9 +684,16 @@ class TrcSource : public KeypointFile::Source {
       keypoint_marker[it->second] = static_cast<int>(m);
       marker_keypoint[m] = it->second;
     }
+    std::vector<bool> found(options.keypoints);
+    for (int k = 0; k < options.keypoints; ++k) found[k] = keypoint_marker[k] >= 0;
     std::vector<std::string> absent;
     for (int k = 0; k < options.keypoints; ++k) {
-      if (keypoint_marker[k] < 0 && !isOptional(options, k)) absent.push_back(nameWithAliases(options, k));
+      if (found[k]) continue;
+      if (canDerive(options, k, found)) {
+        derive_.push_back(k);
+      } else if (!isOptional(options, k)) {
+        absent.push_back(nameWithAliases(options, k));
+      }
     }
     if (!absent.empty())
       throw Error(where(path, marker_line.number) + ": TRC has no marker for layout keypoints: " + joined(absent) +
@@ -695,6 +737,7 @@ class TrcSource : public KeypointFile::Source {
         for (int axis = 0; axis < 3; ++axis) point[axis] = parseNumber(cells[2 + 3 * m + axis], location);
       }
     }
+    deriveFallbacks(*sequence, options_, derive_);
     sequence->units = units_;
     if (data_rate_ > 0) {
       sequence->fps = data_rate_;
@@ -704,7 +747,9 @@ class TrcSource : public KeypointFile::Source {
 
  private:
   std::string path_;
+  KeypointReadOptions options_;
   LineFile file_;
+  std::vector<int> derive_;  // keypoints the file lacks, made from their fallbacks
   size_t first_data_ = 4;
   size_t markers_ = 0;
   std::vector<int> marker_keypoint_;
@@ -738,12 +783,61 @@ AxisMap worldAxisMap(int up_axis, int up_sign) {
 
 }  // namespace
 
+std::vector<std::string> keypointNamesInFile(const std::string& path, KeypointFormat format) {
+  if (format == KeypointFormat::Auto) format = formatFromExtension(path);
+  std::vector<std::string> names;
+  if (format == KeypointFormat::Trc) {
+    requireRegularFile(path);
+    const LineFile file(path, trcContent);
+    if (file.count() < 4) throw Error(path + ": the TRC header is incomplete; expected its marker-name row");
+    const std::vector<std::string> cells = splitTrcRow(file.lines(3, 4).front().text);
+    for (size_t i = 2; i < cells.size(); ++i) {
+      if (!cells[i].empty()) names.push_back(cells[i]);
+    }
+  } else if (format == KeypointFormat::Csv) {
+    requireRegularFile(path);
+    const LineFile file = textLines(path);
+    if (file.count() == 0) throw Error(path + ": no CSV header found, only blank lines and comments");
+    for (const std::string& cell : splitCsvRow(file.lines(0, 1).front().text)) {
+      const std::string lower = lowercase(cell);
+      if (lower.size() > 2 && lower.compare(lower.size() - 2, 2, "_x") == 0) names.push_back(cell.substr(0, cell.size() - 2));
+    }
+  }
+  if (names.empty()) {
+    throw Error(path + ": the file names no keypoints (a TRC's markers or a CSV's <name>_x columns); it holds them "
+                       "by position, so give the layout (--layout h36m17, coco17, body25 or a layout file)");
+  }
+  return names;
+}
+
+LayoutMatch matchLayout(const Layout& layout, const std::vector<std::string>& names) {
+  const KeypointReadOptions options = keypointReadOptions(layout);
+  const std::map<std::string, int> lookup = nameLookup(options);
+  std::vector<bool> found(options.keypoints);
+  for (const std::string& name : names) {
+    const auto it = lookup.find(lowercase(name));
+    if (it != lookup.end()) found[it->second] = true;
+  }
+  LayoutMatch match;
+  for (int k = 0; k < options.keypoints; ++k) {
+    if (found[k]) {
+      ++match.present;
+    } else if (canDerive(options, k, found)) {
+      ++match.derived;
+    } else if (!isOptional(options, k)) {
+      match.missing.push_back(options.names[k]);
+    }
+  }
+  return match;
+}
+
 KeypointReadOptions keypointReadOptions(const Layout& layout) {
   KeypointReadOptions options;
   options.keypoints = layout.input_keypoints;
   options.names = layout.inputNames();
   options.aliases = layout.aliases;
   options.optional = layout.optional;
+  options.fallback = layout.fallback;
   return options;
 }
 
