@@ -200,18 +200,8 @@ GroundPlacement placeAuto(const internal::Model& model, const internal::FitPhysi
                        "; give --ground HEIGHT or none";
     return placement;
   }
-  placement.keypoint_estimate = internal::groundFromSoles(keypoint_soles);
-  placement.keypoint_estimated = true;
-  placement.estimate = internal::groundFromSoles(fitted_lowest);
-  placement.estimated = true;
-  placement.floor_before = placement.estimate.height;
-  placement.applied = placement.estimate.reliable;
-  placement.reason = placement.estimate.reason + " (lowest foot geom of the fitted body)";
-  if (!placement.applied) {
-    placement.reason += "; the height is left as fitted";
-    return placement;
-  }
-  placement.shift = placement.target - placement.floor_before;
+  internal::decideAutoGround(internal::groundFromSoles(fitted_lowest), internal::groundFromSoles(keypoint_soles),
+                             &placement);
   return placement;
 }
 
@@ -241,10 +231,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   KeypointOptions chunk_input = options.input;
   chunk_input.frames = FrameRange();
   auto prepare = [&](int k) {
-    KeypointInput input = internal::prepareKeypoints(
-        given_model, file.read(c.first + c.fitBegin(k), c.first + c.fitEnd(k)), chunk_input);
-    input.keypoints.first_frame -= c.first;  // frames count from the selection's first, as a whole fit's do
-    return input;
+    return internal::prepareKeypoints(given_model, file.read(c.first + c.fitBegin(k), c.first + c.fitEnd(k)),
+                                      chunk_input);
   };
   KeypointInput first = prepare(0);
   chunk_input.metres_per_unit = first.metres_per_unit;

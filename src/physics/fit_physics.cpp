@@ -66,6 +66,21 @@ KeypointSequence fittedSoles(const KeypointSequence& keypoints, const std::vecto
 
 }  // namespace
 
+void decideAutoGround(const GroundEstimate& fitted, const GroundEstimate& keypoints, GroundPlacement* placement) {
+  placement->keypoint_estimate = keypoints;
+  placement->keypoint_estimated = true;
+  placement->estimate = fitted;
+  placement->estimated = true;
+  placement->floor_before = fitted.height;
+  placement->applied = fitted.reliable;
+  placement->reason = fitted.reason + " (lowest foot geom of the fitted body)";
+  if (placement->applied) {
+    placement->shift = placement->target - placement->floor_before;
+  } else {
+    placement->reason += "; the height is left as fitted";
+  }
+}
+
 GroundPlacement placeOnGround(const Model& model, FitPhysics* physics, const KeypointSequence& keypoints,
                               const GroundSpec& spec, SequenceFit* fit) {
   GroundPlacement placement;
@@ -93,19 +108,11 @@ GroundPlacement placeOnGround(const Model& model, FitPhysics* physics, const Key
                            "; give --ground HEIGHT or none";
         return placement;
       }
-      placement.keypoint_estimate = estimateGround(model, keypoints, fit->scale);
-      placement.keypoint_estimated = true;
       const KeypointSequence soles =
           fittedSoles(keypoints, lowestFootPoints(*physics, fit->qpos), fit->scale, feet);
-      placement.estimate = estimateGround(model, soles, fit->scale);
-      placement.estimated = true;
-      placement.floor_before = placement.estimate.height;
-      placement.applied = placement.estimate.reliable;
-      placement.reason = placement.estimate.reason + " (lowest foot geom of the fitted body)";
-      if (!placement.applied) {
-        placement.reason += "; the height is left as fitted";
-        return placement;
-      }
+      decideAutoGround(estimateGround(model, soles, fit->scale), estimateGround(model, keypoints, fit->scale),
+                       &placement);
+      if (!placement.applied) return placement;
       break;
     }
   }

@@ -46,6 +46,12 @@ std::vector<double> lowestFootPoints(FitPhysics& physics, const QposTrajectory& 
 GroundPlacement placeOnGround(const Model& model, FitPhysics* physics, const KeypointSequence& keypoints,
                               const GroundSpec& spec, SequenceFit* fit);
 
+// --ground auto's decision from the estimate over the fitted body's lowest foot points and the
+// one over the foot keypoints (for comparison): placement's estimates, floor_before, applied,
+// reason and, when applied, shift (to placement->target). placeOnGround and a chunked fit, which
+// gathers the estimates' per-frame values a chunk at a time, share it.
+void decideAutoGround(const GroundEstimate& fitted, const GroundEstimate& keypoints, GroundPlacement* placement);
+
 // The physical checks of a fitted trajectory, as `kinefit validate` runs them.
 struct FitChecks {
   const PhysicsModel* model = nullptr;  // FitPhysics::checks
