@@ -29,6 +29,7 @@
 #include "physics/fit_physics.hpp"
 #include "physics/ground.hpp"
 #include "physics/physics_checks.hpp"
+#include "solve/link_loss.hpp"
 #include "solve/sequence_fit.hpp"
 #include "util/atomic_file.hpp"
 #include "util/npy.hpp"
@@ -205,6 +206,33 @@ GroundPlacement placeAuto(const internal::Model& model, const internal::FitPhysi
   return placement;
 }
 
+// True when some frame of keypoints has a link vector to fit.
+bool anyFrameToFit(const internal::Model& model, const KeypointSequence& keypoints) {
+  internal::FrameTargets targets;
+  for (int f = 0; f < keypoints.frames; ++f) {
+    internal::observedTargets(model, keypoints, f, &targets);
+    if (!targets.empty()) return true;
+  }
+  return false;
+}
+
+// A chunk in which no frame can be fitted (the person out of view for minutes): every frame
+// keeps the pose before it, as the empty frames of a fit do; fitSequence would refuse it.
+internal::SequenceFit emptyChunk(const internal::Model& model, const KeypointSequence& keypoints,
+                                 const Eigen::VectorXd& before, double scale) {
+  internal::SequenceFit fit;
+  const Eigen::VectorXd pose =
+      before.size() ? before : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(model.mj->qpos0, model.mj->nq));
+  fit.qpos = pose.transpose().replicate(keypoints.frames, 1);
+  fit.frames.resize(keypoints.frames);
+  for (int f = 0; f < keypoints.frames; ++f) {
+    fit.frames[f].fit.status = "empty";
+    fit.empty_frames.push_back(f);
+  }
+  fit.scale = scale;
+  return fit;
+}
+
 FileFit fitInChunks(const Model& given, const std::string& path, const std::string& dir,
                     const FileFitOptions& options, const internal::KeypointFile& file, const Chunking& c,
                     std::ostream* progress) {
@@ -277,7 +305,9 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     // The paper's 1a starts every frame from the initial pose; every other mode continues from
     // the pose the chunk before fitted at this chunk's first frame.
     if (k > 0 && options.fit.algorithm != Algorithm::FromInitialPose) sequence.initial_qpos = carried;
-    const internal::SequenceFit fit = internal::fitSequence(*model, keypoints, sequence, silent);
+    const internal::SequenceFit fit = anyFrameToFit(*model, keypoints)
+                                          ? internal::fitSequence(*model, keypoints, sequence, silent)
+                                          : emptyChunk(*model, keypoints, carried, sequence.scale);
     sequence.initial_qpos = given_start;
     const int offset = c.fitBegin(k);
     const int own_begin = c.begin(k) - offset, own_end = c.end(k) - offset;

@@ -3,6 +3,7 @@
 // fit, seams included; the checks, the floor and the tables as for the whole trajectory); bad
 // input and stops leave nothing behind.
 #include <csignal>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -192,6 +193,28 @@ TEST_F(FitFileTest, ABadRowInTheLastChunkFailsBeforeAnyFittingAndWritesNothing) 
   EXPECT_TRUE(contains(message, *dir_ + "/broken.csv:1151: expected ")) << message;
   EXPECT_FALSE(contains(progress.str(), "fit:")) << "no chunk was fitted: " << progress.str();
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(FitFileTest, AChunkWithoutAnyFrameToFitKeepsThePoseBefore) {
+  // Frames 340-859 without keypoints: the second chunk (fitted over 340-859) has nothing to fit.
+  std::ifstream in(*dir_ + "/long.csv");
+  std::string text, line;
+  for (int row = -1; std::getline(in, line); ++row) {
+    if (row >= 340 && row < 860) {
+      const size_t commas = std::count(line.begin(), line.end(), ',');
+      line = line.substr(0, line.find(',')) + std::string(commas, ',');
+    }
+    text += line + "\n";
+  }
+  std::ofstream(*dir_ + "/gap.csv") << text;
+  const FileFit done = fitFile(model_, *dir_ + "/gap.csv", *dir_ + "/gap", chunked());
+  EXPECT_EQ(done.chunks, 3);
+  ASSERT_EQ(done.result.empty_frames.size(), 520u);
+  EXPECT_EQ(done.result.empty_frames.front(), 340);
+  EXPECT_EQ(done.result.empty_frames.back(), 859);
+  const QposTrajectory qpos = readQpos(model_, *dir_ + "/gap/qpos.npy").qpos;
+  EXPECT_EQ(qpos.row(340), qpos.row(700)) << "the empty chunk keeps the pose the chunk before had at its start";
+  EXPECT_EQ(readCsvColumns(*dir_ + "/gap/frames.csv")["status"][600], "empty");
 }
 
 // A stream that asks for a stop as soon as anything is written to it: the first progress line.
