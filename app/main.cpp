@@ -28,6 +28,7 @@ void onStopSignal(int signal) { kinefit::requestStop(signal); }
 void stopOnSignals() {
   struct sigaction action = {};
   action.sa_handler = onStopSignal;
+  action.sa_flags = SA_RESTART;  // reads and writes carry on; the fit stops at its next frame
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
