@@ -150,13 +150,6 @@ using cli::FitCommand;
 using cli::runFitBatch;
 namespace fs = std::filesystem;
 
-std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 // fit.json without what depends on the machine's speed (seconds, frames_per_second).
 nlohmann::json withoutTimes(nlohmann::json json) {
   if (json.is_object()) {
@@ -217,10 +210,10 @@ TEST_F(ShardResumeTest, ShardsTogetherWriteWhatOneRunWritesByteForByte) {
   for (int i = 0; i < 4; ++i) {
     const std::string stem = "/take" + std::to_string(i);
     for (const char* file : {"/qpos.csv", "/qpos.npy"}) {
-      EXPECT_TRUE(fileBytes(out + stem + file) == fileBytes(*dir_ + "/whole" + stem + file)) << stem << file;
+      EXPECT_TRUE(readBytes(out + stem + file) == readBytes(*dir_ + "/whole" + stem + file)) << stem << file;
     }
-    const nlohmann::json sharded = nlohmann::json::parse(fileBytes(out + stem + "/fit.json"));
-    const nlohmann::json whole = nlohmann::json::parse(fileBytes(*dir_ + "/whole" + stem + "/fit.json"));
+    const nlohmann::json sharded = nlohmann::json::parse(readBytes(out + stem + "/fit.json"));
+    const nlohmann::json whole = nlohmann::json::parse(readBytes(*dir_ + "/whole" + stem + "/fit.json"));
     EXPECT_EQ(withoutTimes(sharded).dump(1), withoutTimes(whole).dump(1)) << stem;
   }
 }
@@ -260,14 +253,14 @@ TEST_F(ShardResumeTest, ResumeFitsOnlyWhatIsNotCompleteForTheseOptions) {
   const std::vector<std::string> all = {*dir_ + "/take0.csv", *dir_ + "/take1.csv", *dir_ + "/take2.csv"};
   std::ostringstream out, err;
   ASSERT_EQ(runFitBatch(command, {all[0], all[1]}, {2, true}, out, err), 0);
-  const std::string before = fileBytes(command.out + "/take0/fit.json");
+  const std::string before = readBytes(command.out + "/take0/fit.json");
   std::ostringstream out2, err2;
   ASSERT_EQ(runFitBatch(command, all, {2, true, true}, out2, err2), 0);
   EXPECT_TRUE(contains(err2.str(), "skipped " + all[0] + ": " + command.out + "/take0 is complete")) << err2.str();
   EXPECT_TRUE(contains(err2.str(), "skipped " + all[1])) << err2.str();
   EXPECT_FALSE(contains(err2.str(), "skipped " + all[2])) << err2.str();
   EXPECT_TRUE(fs::exists(command.out + "/take2/qpos.npy"));
-  EXPECT_EQ(fileBytes(command.out + "/take0/fit.json"), before) << "a skipped input's files are left alone";
+  EXPECT_EQ(readBytes(command.out + "/take0/fit.json"), before) << "a skipped input's files are left alone";
   // Other options make every folder stale.
   command.scale = "1.05";
   std::ostringstream out3, err3;
@@ -328,8 +321,8 @@ class Child {
     waited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  std::string err() const { return fileBytes(log_ + ".err"); }
-  std::string out() const { return fileBytes(log_ + ".out"); }
+  std::string err() const { return readBytes(log_ + ".err"); }
+  std::string out() const { return readBytes(log_ + ".out"); }
 
  private:
   std::string log_;
@@ -389,19 +382,19 @@ TEST_F(StopTest, SigintDuringABatchKeepsWhatFinishedRemovesTemporariesAndResumeF
   EXPECT_TRUE(temporaryFiles(out).empty()) << temporaryFiles(out).front();
   EXPECT_FALSE(fs::exists(out + "/long2")) << "a stopped fit writes nothing";
   EXPECT_TRUE(noTemporaryFilesOf(child.pid())) << "the scaled model's temporary file is removed";
-  const std::string short_json = fileBytes(out + "/short/fit.json");
+  const std::string short_json = readBytes(out + "/short/fit.json");
 
   Child resumed("fit " + inputs + " --out " + out + options + " --resume", *dir_ + "/resumed");
   EXPECT_EQ(resumed.wait(), 0) << resumed.err();
   std::cout << "[ resume test ] " << resumed.err();
   EXPECT_EQ(resumed.err(), "skipped " + *dir_ + "/long1.csv: " + out + "/long1 is complete for this input and these options (--resume)\n"
                           "skipped " + *dir_ + "/short.csv: " + out + "/short is complete for this input and these options (--resume)\n");
-  EXPECT_EQ(fileBytes(out + "/short/fit.json"), short_json);
+  EXPECT_EQ(readBytes(out + "/short/fit.json"), short_json);
   // The resumed batch writes what an uninterrupted one writes.
   Child whole("fit " + inputs + " --out " + *dir_ + "/whole" + options, *dir_ + "/whole");
   EXPECT_EQ(whole.wait(), 0) << whole.err();
   for (const char* name : {"/long1", "/long2", "/short"}) {
-    EXPECT_TRUE(fileBytes(out + name + "/qpos.npy") == fileBytes(*dir_ + "/whole" + name + "/qpos.npy")) << name;
+    EXPECT_TRUE(readBytes(out + name + "/qpos.npy") == readBytes(*dir_ + "/whole" + name + "/qpos.npy")) << name;
   }
 }
 
@@ -446,7 +439,7 @@ TEST_F(StopTest, AFullDiskIsOneClearErrorAndTheEarlierOutputsStayIntact) {
   Child first(base, *dir_ + "/disk_first");
   ASSERT_EQ(first.wait(), 0) << first.err();
   std::map<std::string, std::string> before;
-  for (const auto& entry : fs::directory_iterator(out)) before[entry.path().string()] = fileBytes(entry.path());
+  for (const auto& entry : fs::directory_iterator(out)) before[entry.path().string()] = readBytes(entry.path());
   // The long take's files do not fit in what is left.
   Child second("fit " + *dir_ + "/long1.csv --out " + out + " --model " + test::repoPath("mjcf/humanoid.xml") + " --quiet",
                *dir_ + "/disk_second");
@@ -457,7 +450,7 @@ TEST_F(StopTest, AFullDiskIsOneClearErrorAndTheEarlierOutputsStayIntact) {
   EXPECT_TRUE(contains(message, ": write failed: no space left on the device (disk full)\n")) << message;
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   std::map<std::string, std::string> after;
-  for (const auto& entry : fs::directory_iterator(out)) after[entry.path().string()] = fileBytes(entry.path());
+  for (const auto& entry : fs::directory_iterator(out)) after[entry.path().string()] = readBytes(entry.path());
   EXPECT_TRUE(after == before) << "the earlier fit's files are as they were, and no temporary file is left";
 }
 
