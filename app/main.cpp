@@ -235,6 +235,12 @@ int main(int argc, char** argv) {
   bench_app->add_option("--repeats", bench.repeats, "speed: runs per case (medians reported)")->capture_default_str();
   bench_app->add_option("--long-frames", bench.long_frames, "speed: frames of the long sequence-mode run (short: 1/10)")
       ->capture_default_str();
+  bench_app->add_option("--file-frames", bench.file_frames,
+                        "speed: lengths of the long-file runs (kinefit fit FILE, checks included), comma list")
+      ->delimiter(',')
+      ->capture_default_str();
+  bench_app->add_option("--file-chunk-frames", bench.file_chunk_frames, "speed: the long-file runs' --chunk-frames")
+      ->capture_default_str();
   bench_app->add_option("--validate-frames", bench.validate_frames, "speed: frames for kinefit validate")
       ->capture_default_str();
   bench_app->add_option("--batch-scale", bench.batch_scale, "speed: multiplies the batches' frame counts")

@@ -68,6 +68,10 @@ struct BenchCommand {
   int repeats = 3;                     // speed: runs per case (medians are reported)
   int long_frames = 100000;            // speed: sequence-mode frames of the long run (short: / 10)
   int validate_frames = 10000;         // speed: trajectory length for `kinefit validate`
+  // speed: lengths of the long-file runs (`kinefit fit FILE`, checks included, chunked past
+  // file_chunk_frames); the ratio compares the two largest.
+  std::vector<int> file_frames = {10000, 100000, 1000000};
+  int file_chunk_frames = 20000;       // speed: the long-file runs' --chunk-frames
   double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
 };
 

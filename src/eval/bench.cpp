@@ -178,6 +178,9 @@ void validateBenchCommand(const BenchCommand& command) {
   if (command.long_frames < 20) {
     throw Error("bench: --long-frames must be at least 20, got " + std::to_string(command.long_frames));
   }
+  for (int frames : command.file_frames) {
+    if (frames < 100) throw Error("bench: --file-frames must each be at least 100, got " + std::to_string(frames));
+  }
   if (command.validate_frames < 3) {
     throw Error("bench: --validate-frames must be at least 3, got " + std::to_string(command.validate_frames));
   }

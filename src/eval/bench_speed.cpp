@@ -4,6 +4,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +16,7 @@
 #include <thread>
 
 #include "eval/bench_text.hpp"
+#include "util/atomic_file.hpp"
 #include "util/child_process.hpp"
 #include "physics/contact_fit.hpp"
 #include "kinefit/error.hpp"
@@ -294,6 +298,90 @@ int runSpeedCase(const SpeedCase& c, std::ostream& out) {
   return 0;
 }
 
+void writeTiledKeypoints(const std::string& path, const KeypointSequence& base, int input_keypoints, int frames) {
+  const size_t j = static_cast<size_t>(input_keypoints);
+  FileWriter file(path, path);
+  file.write(npyHeader({static_cast<size_t>(frames), j, 3}));
+  std::vector<double> block;
+  for (int written = 0, pass = 0; written < frames; ++pass) {
+    const int count = std::min(base.frames, frames - written);
+    block.clear();
+    for (int i = 0; i < count; ++i) {
+      const int f = pass % 2 == 0 ? i : base.frames - 1 - i;
+      for (size_t k = 0; k < j; ++k) {
+        for (int axis = 0; axis < 3; ++axis) block.push_back(base.point(f, static_cast<int>(k))[axis]);
+      }
+    }
+    file.write(npyData(block.data(), block.size()));
+    written += count;
+  }
+  file.close();
+}
+
+namespace {
+
+// The long-file runs: the smaller lengths --repeats times each, then the largest bracketed by
+// the second largest (second, largest, second, ...), --repeats times.
+void measureFiles(const BenchCommand& command, const std::string& executable, const fs::path& scratch,
+                  SpeedResult* result, std::ostream& err) {
+  if (command.file_frames.empty()) return;
+  const auto model = loadModelAndLayout(kModels[0], command.layout);
+  SyntheticOptions synthetic;
+  synthetic.frames = std::min(10000, *std::max_element(command.file_frames.begin(), command.file_frames.end()));
+  synthetic.seed = command.seed;
+  const KeypointSequence base = synthesizeMotion(*model, synthetic).keypoints;
+  for (int frames : command.file_frames) {
+    FileRow row;
+    row.frames = frames;
+    result->files.push_back(row);
+  }
+  auto runOnce = [&](size_t index) {
+    FileRow& row = result->files[index];
+    const std::string input = (scratch / ("file_" + std::to_string(row.frames) + ".npy")).string();
+    if (!fs::exists(input)) writeTiledKeypoints(input, base, model->layout.input_keypoints, row.frames);
+    const std::string out = (scratch / ("file_" + std::to_string(row.frames))).string();
+    const ChildRun run = runChild(executable, {"fit", input, "--out", out, "--model", kModels[0], "--layout",
+                                               command.layout, "--chunk-frames",
+                                               std::to_string(command.file_chunk_frames), "--threads", "1", "--quiet"});
+    if (run.status != 0) {
+      throw Error("bench: kinefit fit on " + std::to_string(row.frames) + " frames failed with status " +
+                  std::to_string(run.status));
+    }
+    row.seconds.push_back(run.seconds);
+    row.peak_rss_kb = std::max(row.peak_rss_kb, run.peak_rss_kb);
+    row.fit_json_bytes = static_cast<long>(fs::file_size(fs::path(out) / "fit.json"));
+    const nlohmann::json fit = nlohmann::json::parse(readBytes((fs::path(out) / "fit.json").string()));
+    row.chunks = fit.contains("chunks") ? fit["chunks"].value("chunks", 1) : 1;
+    if (!command.quiet) {
+      err << "bench speed: kinefit fit, " << row.frames << " frames: " << fixedText(run.seconds, 2) << " s, "
+          << megabytes(run.peak_rss_kb) << " MB\n";
+    }
+  };
+  // By length: the two largest compared, the others measured alone.
+  std::vector<size_t> order(result->files.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return result->files[a].frames < result->files[b].frames; });
+  const size_t largest = order.back();
+  const bool compared = order.size() >= 2;
+  const size_t second = compared ? order[order.size() - 2] : largest;
+  for (size_t i : order) {
+    if (i == largest || (compared && i == second)) continue;
+    for (int r = 0; r < command.repeats; ++r) runOnce(i);
+  }
+  for (int r = 0; r < command.repeats; ++r) {
+    if (compared) runOnce(second);
+    runOnce(largest);
+  }
+  if (compared) runOnce(second);
+  for (FileRow& row : result->files) row.median_seconds = median(row.seconds);
+  if (compared) {
+    result->file_ratios = bracketedRatios(result->files[second].seconds, result->files[largest].seconds);
+    result->file_ratio = median(result->file_ratios);
+  }
+}
+
+}  // namespace
+
 SpeedResult runSpeedBench(const BenchCommand& command, const std::string& executable, std::ostream& err) {
   validateBenchCommand(command);
   const auto started = std::chrono::steady_clock::now();
@@ -424,6 +512,7 @@ SpeedResult runSpeedBench(const BenchCommand& command, const std::string& execut
     }
     result.validate.push_back(row);
   }
+  measureFiles(command, executable, scratch, &result, err);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
@@ -519,6 +608,42 @@ std::string speedBenchMarkdown(const BenchCommand& command, const SpeedResult& r
   md << "| **ratio** | " << fixedText(result.length_ratio, 2) << " (each long run: " << each << "; target <= 12: "
      << (result.length_ratio <= 12 ? "yes" : "**no**") << ") | | peak " << megabytes(result.long_run.peak_rss_kb)
      << " MB (target < 300: " << (result.long_run.peak_rss_kb < 300 * 1024 ? "yes" : "**no**") << ") | |\n\n";
+
+  if (!result.files.empty()) {
+    int longest = 0;
+    for (const FileRow& row : result.files) longest = std::max(longest, row.frames);
+    md << "## Long file: `kinefit fit FILE` with checks, " << longest << " frames and fewer\n\n";
+    md << "The whole command as a user runs it (process start, model load, reading the .npy, the default "
+          "sequence fit, the floor, every physical check, writing qpos.csv, qpos.npy, frames.csv and fit.json) on a "
+          "synthetic file: a motion of at most 10,000 frames tiled forwards and backwards. Past --chunk-frames "
+       << command.file_chunk_frames << " the file is read, fitted, checked and written a chunk at a time (README "
+          "\"Long sequences\"). The largest length runs between runs of the second largest (second, largest, "
+          "second, ...); the ratio is each of its runs against the mean of the two on either side, median over "
+          "the runs. Targets: peak RSS < 300 MB at every length, time ratio <= 11 for 10x the frames, fit.json "
+          "the same size at every length.\n\n";
+    md << "| frames | chunks | wall time [s] | frames/s | peak RSS [MB] | < 300 MB | fit.json [bytes] |\n";
+    md << "|---|---|---|---|---|---|---|\n";
+    for (const FileRow& row : result.files) {
+      md << "| " << row.frames << " | " << row.chunks << " | " << fixedText(row.median_seconds, 2) << " | "
+         << fixedText(row.frames / row.median_seconds, 0) << " | " << megabytes(row.peak_rss_kb) << " | "
+         << (row.peak_rss_kb < 300 * 1024 ? "yes" : "**no**") << " | " << row.fit_json_bytes << " |\n";
+    }
+    if (!result.file_ratios.empty()) {
+      std::string each;
+      for (double ratio : result.file_ratios) each += (each.empty() ? "" : ", ") + fixedText(ratio, 2);
+      const auto sorted = [&] {
+        std::vector<int> frames;
+        for (const FileRow& row : result.files) frames.push_back(row.frames);
+        std::sort(frames.begin(), frames.end());
+        return frames;
+      }();
+      const double scale = static_cast<double>(sorted.back()) / sorted[sorted.size() - 2];
+      md << "| **ratio** " << sorted.back() << " / " << sorted[sorted.size() - 2] << " | | "
+         << fixedText(result.file_ratio, 2) << " (each run: " << each << "; target <= " << fixedText(1.1 * scale, 1)
+         << ": " << (result.file_ratio <= 1.1 * scale ? "yes" : "**no**") << ") | | | | |\n";
+    }
+    md << "\n";
+  }
 
   md << "## kinefit validate on " << command.validate_frames << " frames\n\n";
   md << "The whole command as a user runs it (process start, model load, reading qpos.npy, every physical check, "

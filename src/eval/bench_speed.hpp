@@ -64,6 +64,22 @@ struct ValidateRow {
   long peak_rss_kb = 0;
 };
 
+// `kinefit fit FILE --out DIR --threads 1 --quiet` (the default fit, checks included) on one
+// synthetic file of `frames` frames: a 10,000-frame motion tiled forwards and backwards.
+struct FileRow {
+  int frames = 0;
+  int chunks = 1;                // fit.json "chunks", 1 for a whole fit
+  std::vector<double> seconds;   // the whole process, per run [s]
+  double median_seconds = 0;
+  long peak_rss_kb = 0;          // largest over the runs [KiB]
+  long fit_json_bytes = 0;
+};
+
+// Writes F x J x 3 float64 keypoints (J = base.keypoints, the layout's input keypoints) to an
+// .npy at path: base's frames forwards, then backwards, then forwards ..., so that the motion
+// stays continuous for any length; written a block at a time (a million frames are 400 MB).
+void writeTiledKeypoints(const std::string& path, const KeypointSequence& base, int input_keypoints, int frames);
+
 struct SpeedResult {
   int cores = 1;                 // std::thread::hardware_concurrency
   double load_average = 0;       // 1-minute load average when the suite started
@@ -80,6 +96,11 @@ struct SpeedResult {
   std::vector<double> length_ratios;
   double length_ratio = 0;       // median of length_ratios
   std::vector<ValidateRow> validate;
+  std::vector<FileRow> files;    // one per command.file_frames, in its order
+  // The largest file against the second largest: each of its runs against the mean of the runs
+  // of the other on either side of it (bracketedRatios), then the median; 0 with fewer lengths.
+  std::vector<double> file_ratios;
+  double file_ratio = 0;
   double seconds = 0;            // the whole suite [s]
 };
 

@@ -6,6 +6,7 @@
 
 #include "eval/bench_speed.hpp"
 #include "model/model.hpp"
+#include "util/npy.hpp"
 #include "test_support.hpp"
 
 namespace kinefit::internal {
@@ -84,6 +85,8 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   command.long_frames = 40;
   command.validate_frames = 20;
   command.batch_scale = 0.02;
+  command.file_frames = {300, 2400, 1200};  // the largest is chunked: --file-chunk-frames 1000
+  command.file_chunk_frames = 1000;
   command.quiet = true;
   std::ostringstream err;
   const SpeedResult result = runSpeedBench(command, test::cliPath(), err);
@@ -114,11 +117,27 @@ TEST_F(BenchSpeedTest, TinyRunFillsEveryTable) {
   }
   ASSERT_EQ(result.validate.size(), 2u);
   EXPECT_EQ(result.validate[0].model_path, "mjcf/scene.xml");
+  // The long-file rows, in the order given: the smallest alone (2 repeats), the largest (2400, in
+  // 3 chunks) bracketed by the second (1200, 2 chunks): 1200, 2400, 1200, 2400, 1200.
+  ASSERT_EQ(result.files.size(), 3u);
+  EXPECT_EQ(result.files[0].seconds.size(), 2u);
+  EXPECT_EQ(result.files[1].seconds.size(), 2u);
+  EXPECT_EQ(result.files[2].seconds.size(), 3u);
+  EXPECT_EQ(result.files[0].chunks, 1);
+  EXPECT_EQ(result.files[1].chunks, 3);
+  EXPECT_EQ(result.files[2].chunks, 2);
+  ASSERT_EQ(result.file_ratios.size(), 2u);
+  for (const FileRow& row : result.files) {
+    EXPECT_GT(row.peak_rss_kb, 1000);
+    EXPECT_GT(row.fit_json_bytes, 1000);
+  }
   const std::string md = speedBenchMarkdown(command, result);
   for (const char* part : {"## Frames per second per mode", "## Threads: 2 threads vs 1", "## Length: sequence mode, 4 vs 40",
                            "## kinefit validate on 20 frames", "wall clock", "runs alternate short, long, ..., short (2 long, 3 short",
                            "machine ceiling (2 processes / 1)", "cores (std::thread::hardware_concurrency)",
-                           "| kinefit_humanoid | frame | 16 x 20 |", "| kinepose_imvip22 | frame |"}) {
+                           "| kinefit_humanoid | frame | 16 x 20 |", "| kinepose_imvip22 | frame |",
+                           "## Long file: `kinefit fit FILE` with checks, 2400 frames and fewer", "| 2400 | 3 |",
+                           "| **ratio** 2400 / 1200 |"}) {
     EXPECT_TRUE(contains(md, part)) << part << "\n" << md;
   }
   EXPECT_EQ(err.str(), "");
@@ -132,6 +151,22 @@ TEST(BenchSpeed, PairedSpeedupComparesRunsOfTheSameTurn) {
   two.seconds = {1, 2, 2};
   EXPECT_DOUBLE_EQ(pairedSpeedup(one, two), 2);
   EXPECT_EQ(pairedSpeedup(one, SpeedRow()), 0);
+}
+
+TEST(BenchSpeed, TiledKeypointsRunForwardsThenBackwards) {
+  KeypointSequence base;
+  base.frames = 3;
+  base.keypoints = 2;
+  for (int f = 0; f < 3; ++f) {
+    for (int k = 0; k < 2; ++k) base.xyz.insert(base.xyz.end(), {10.0 * f + k, 0.5, -1.0});
+  }
+  const std::string path = test::makeTempDir() + "/tiled.npy";
+  writeTiledKeypoints(path, base, 1, 8);  // the first keypoint only
+  const NpyArray array = readNpy(path);
+  ASSERT_EQ(array.shape, (std::vector<size_t>{8, 1, 3}));
+  std::vector<double> first;
+  for (size_t f = 0; f < 8; ++f) first.push_back(array.data[3 * f]);
+  EXPECT_EQ(first, (std::vector<double>{0, 10, 20, 20, 10, 0, 0, 10}));
 }
 
 TEST(BenchSpeed, BracketedRatiosCancelADrift) {
