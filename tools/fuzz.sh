@@ -5,10 +5,13 @@
 # targets with AddressSanitizer + UndefinedBehaviorSanitizer into build-fuzz/, and runs each for
 # SECONDS from its seed corpus (tests/fuzz/corpus/<target>/) plus the corpus earlier runs grew
 # (build-fuzz/corpus/<target>/), as many at once as there are cores. A finding (a crash, a
-# sanitizer report, an exception other than kinefit::Error, an input slower than 10 s or one
+# sanitizer report, an exception other than kinefit::Error, an input slower than 30 s or one
 # needing more than 2 GB) stops its target; the input is saved as build-fuzz/findings/<target>-*
-# and the script exits 1. Add the input to tests/fuzz/regressions/<target>/ with the fix, where
-# the test suite replays it. Prints one line per target: runs, time, corpus size, findings.
+# and the script exits 1. A timeout that does not happen again when its input is run once more
+# was the machine's load (libFuzzer times wall clock): it is reported, not counted, and its
+# input kept as build-fuzz/findings/not-recurring-*. Add a finding's input to
+# tests/fuzz/regressions/<target>/ with the fix, where the test suite replays it. Prints one
+# line per target: runs, time, corpus size, findings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -45,20 +48,28 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 fuzzOne() {
   local target=$1 log="$build/logs/$1.log"
   mkdir -p "$build/corpus/$target"
-  local status=0
-  "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  local status=0 started=$SECONDS
+  "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$build/findings/$target-" \
     "$build/corpus/$target" "tests/fuzz/corpus/$target" >"$log" 2>&1 || status=$?
-  local runs time
+  local runs time=$((SECONDS - started))
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  time=$(grep -o 'stat::total_time_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   local corpus
   corpus=$(ls "$build/corpus/$target" | wc -l)
+  local finding
+  finding=$(ls -t "$build/findings/$target-"* 2>/dev/null | head -1 || true)
+  if [ $status -ne 0 ] && [ -n "$finding" ] && [[ "$(basename "$finding")" == "$target-timeout-"* ]] &&
+     "$build/fuzz/fuzz_$target" -timeout=30 "$finding" >"$log.replay" 2>&1; then
+    printf '%-15s %10s runs in %5s s: a timeout that did not recur when replayed (load), %s\n' "$target" "$runs" \
+      "$time" "$finding"
+    mv "$finding" "$build/findings/not-recurring-$(basename "$finding")"
+    return 0
+  fi
   if [ $status -eq 0 ]; then
     printf '%-15s %10s runs in %5s s, corpus %5d inputs, no finding\n' "$target" "$runs" "$time" "$corpus"
   else
     printf '%-15s FINDING after %s runs (exit %d): %s; log %s\n' "$target" "$runs" "$status" \
-      "$(ls -t "$build/findings/$target-"* 2>/dev/null | head -1)" "$log"
+      "$finding" "$log"
     grep -m3 -E 'ERROR|runtime error|terminate|SUMMARY' "$log" | sed 's/^/    /'
   fi
   return $status

@@ -5,6 +5,11 @@
 
 #include "harnesses.hpp"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  kinefit::fuzz::prepareTargets();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const kinefit::fuzz::Target* target = [] {
     const kinefit::fuzz::Target* found = kinefit::fuzz::findTarget(KINEFIT_FUZZ_TARGET);

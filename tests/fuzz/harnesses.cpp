@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -29,6 +30,10 @@ const std::string& scratchDir() {
     const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
     const fs::path path = base / ("kinefit_fuzz_" + std::to_string(getpid()));
     fs::create_directories(path);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(scratchDir(), ec);
+    });
     return path.string();
   }();
   return dir;
@@ -138,6 +143,11 @@ const std::vector<Target>& targets() {
       {"frames_spec", framesSpec},
   };
   return all;
+}
+
+void prepareTargets() {
+  humanoid();
+  scratchDir();
 }
 
 const Target* findTarget(const std::string& name) {

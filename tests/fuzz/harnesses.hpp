@@ -27,4 +27,8 @@ const std::vector<Target>& targets();
 // The target called name, or null.
 const Target* findTarget(const std::string& name);
 
+// Loads what the targets share (the humanoid with h36m17) now rather than in the first input,
+// whose time limit it would otherwise count against.
+void prepareTargets();
+
 }  // namespace kinefit::fuzz
