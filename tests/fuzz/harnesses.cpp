@@ -24,19 +24,26 @@ namespace {
 namespace fs = std::filesystem;
 using internal::Model;
 
-// A folder of this process for the input files (memory-backed when /dev/shm exists).
+// A folder of its own that is removed when the object is destroyed (at exit for a static).
+struct ScratchFolder {
+  std::string path;
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// A folder of this process for the input files (memory-backed when /dev/shm exists), removed at
+// exit by its own destructor: an exit handler registered while it is made would run after the
+// path's destructor (fuzz.sh found that use after free in every target's exit).
 const std::string& scratchDir() {
-  static const std::string dir = [] {
+  static const ScratchFolder folder{[] {
     const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
     const fs::path path = base / ("kinefit_fuzz_" + std::to_string(getpid()));
     fs::create_directories(path);
-    std::atexit([] {
-      std::error_code ec;
-      fs::remove_all(scratchDir(), ec);
-    });
     return path.string();
-  }();
-  return dir;
+  }()};
+  return folder.path;
 }
 
 // Writes the input as a file named name in the scratch folder; returns its path.
