@@ -22,6 +22,16 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
+# AddressSanitizer (leaks included) and UndefinedBehaviorSanitizer for tools/test_sanitized.sh;
+# any report ends the process with an error. kinefit's own code (library, CLI, Python module)
+# is instrumented; tests/ takes the options off again for the tests' own files (see there).
+option(KINEFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tools/test_sanitized.sh)" OFF)
+set(KINEFIT_SANITIZE_OPTIONS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+if(KINEFIT_SANITIZE)
+  add_compile_options(${KINEFIT_SANITIZE_OPTIONS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the installed executable looks for the shipped models when none are next to it.
 set(KINEFIT_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/kinefit")
 

@@ -15,6 +15,14 @@ install(FILES kinefit/__init__.py DESTINATION ${KINEFIT_PYTHON_INSTALL_DIR})
 if(KINEFIT_BUILD_TESTS)
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KINEFIT_CLI=$<TARGET_FILE:kinefit>;KINEFIT_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
+  set(KINEFIT_PYTEST_ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KINEFIT_CLI=$<TARGET_FILE:kinefit>;KINEFIT_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
+  if(KINEFIT_SANITIZE)
+    # The interpreter is not instrumented: AddressSanitizer's runtime must be loaded first, and
+    # CPython keeps memory until exit by design, so leaks are not checked in this one test.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE KINEFIT_LIBASAN
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND KINEFIT_PYTEST_ENVIRONMENT "LD_PRELOAD=${KINEFIT_LIBASAN}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${KINEFIT_PYTEST_ENVIRONMENT}")
 endif()

@@ -1,6 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# With KINEFIT_SANITIZE the tests' own files are not instrumented: the library they call is, and
+# the runtime (linked into every test) still checks leaks process-wide. Instrumenting GoogleTest
+# code triples its compile time (33 s vs 10 s of CPU a file), which CI cannot afford.
+# Eigen allocates on its own 16-byte offset when AddressSanitizer is on (Memory.h checks
+# __SANITIZE_ADDRESS__), so the tests must make the same choice, or a matrix the library made
+# is freed at the wrong address ("attempting free on address which was not malloc()-ed").
+if(KINEFIT_SANITIZE)
+  get_directory_property(KINEFIT_TEST_COMPILE_OPTIONS COMPILE_OPTIONS)
+  list(REMOVE_ITEM KINEFIT_TEST_COMPILE_OPTIONS ${KINEFIT_SANITIZE_OPTIONS})
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${KINEFIT_TEST_COMPILE_OPTIONS}")
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
+endif()
+
 # One test executable per source module; each links the library and the shared fixture.
 add_library(kinefit_test_support STATIC test_support.cpp)
 # Tests reach the internal headers too (src/), and know where the sources are.

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The whole test suite with kinefit built with AddressSanitizer and UndefinedBehaviorSanitizer,
+# leaks included, in build-sanitized/ (tools/test.sh runs it after the normal suite; CMake option
+# KINEFIT_SANITIZE: the library, the CLI and the Python module are instrumented, the tests' own
+# files are not). Any sanitizer report fails its test. Prints the time it took.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+started=$SECONDS
+build=build-sanitized
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DKINEFIT_SANITIZE=ON >/dev/null
+cmake --build "$build" -j"$(nproc)" >/dev/null
+built=$SECONDS
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The install test builds a project against this build's library: with the same instrumentation.
+export CXXFLAGS="-fsanitize=address,undefined" LDFLAGS="-fsanitize=address,undefined"
+status=0
+# The layer check (tools/check_layers.sh) reads the sources and runs no kinefit code: once, in
+# the normal suite, is enough.
+(cd "$build" && ctest --output-on-failure -j"$(nproc)" --timeout 1800 -E '^Architecture\.') || status=$?
+echo "sanitized suite: build $((built - started)) s, tests $((SECONDS - built)) s" >&2
+exit $status
