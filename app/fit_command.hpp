@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "kinefit/keypoints.hpp"
 
@@ -39,6 +40,7 @@ struct FitCommand {
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them
+  int chunk_frames = 20000;               // a longer sequence is fitted a chunk at a time (0: whole)
   bool report = false;                    // also write OUT/report.html (kinefit report)
   bool quiet = false;
 };
@@ -55,5 +57,6 @@ std::string layoutFor(const std::string& keypoints, const std::string& model, co
 
 // One line per keypoint the file lacks and the layout derived ("keypoints: F has no pelvis; ...").
 void printDerived(const KeypointSequence& keypoints, std::ostream& err);
+void printDerived(const std::string& source, const std::vector<std::string>& derived, std::ostream& err);
 
 }  // namespace kinefit::cli

@@ -1,6 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# With KINEFIT_SANITIZE the tests' own files are not instrumented: the library they call is, and
+# the runtime (linked into every test) still checks leaks process-wide. Instrumenting GoogleTest
+# code triples its compile time (33 s vs 10 s of CPU a file), which CI cannot afford.
+# Eigen allocates on its own 16-byte offset when AddressSanitizer is on (Memory.h checks
+# __SANITIZE_ADDRESS__), so the tests must make the same choice, or a matrix the library made
+# is freed at the wrong address ("attempting free on address which was not malloc()-ed").
+if(KINEFIT_SANITIZE)
+  get_directory_property(KINEFIT_TEST_COMPILE_OPTIONS COMPILE_OPTIONS)
+  list(REMOVE_ITEM KINEFIT_TEST_COMPILE_OPTIONS ${KINEFIT_SANITIZE_OPTIONS})
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${KINEFIT_TEST_COMPILE_OPTIONS}")
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
+endif()
+
 # One test executable per source module; each links the library and the shared fixture.
 add_library(kinefit_test_support STATIC test_support.cpp)
 # Tests reach the internal headers too (src/), and know where the sources are.
@@ -21,12 +34,16 @@ endfunction()
 
 # One line per test file (one file per source module), in folders by layer as src/ is.
 kinefit_test(api/test_fit)
+kinefit_test(api/test_fit_file)
 kinefit_test(api/test_keypoints)
 kinefit_test(api/test_model)
 kinefit_test(api/test_outputs)
 kinefit_test(api/test_reports)
 kinefit_test(app/test_fit_batch)
 kinefit_test(app/test_fit_command)
+kinefit_test(app/test_fit_request)
+kinefit_test(app/test_shards)
+kinefit_test(app/test_summary_command)
 kinefit_test(app/test_render_command)
 kinefit_test(app/test_validate_command)
 kinefit_test(eval/test_bench)
@@ -83,10 +100,18 @@ kinefit_test(solve/test_spike_filter)
 kinefit_test(solve/test_temporal_term)
 kinefit_test(util/test_atomic_file)
 kinefit_test(util/test_child_process)
+kinefit_test(util/test_interrupt)
 kinefit_test(util/test_npy)
 kinefit_test(util/test_parallel)
 kinefit_test(util/test_paths)
 kinefit_test(util/test_progress)
+
+# The fuzz targets' harnesses, replayed over their corpora (tools/fuzz.sh runs them under libFuzzer).
+add_library(kinefit_fuzz_harnesses STATIC fuzz/harnesses.cpp)
+target_include_directories(kinefit_fuzz_harnesses PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(kinefit_fuzz_harnesses PUBLIC kinefit_lib)
+kinefit_test(fuzz/test_corpus)
+target_link_libraries(fuzz_test_corpus PRIVATE kinefit_fuzz_harnesses)
 
 # An out-of-tree project built against `cmake --install` of this build (find_package(kinefit)).
 add_test(NAME InstalledPackage.AConsumerBuildsAgainstItAndFitsLikeTheCli

@@ -74,6 +74,10 @@ struct BenchCommand {
   std::string real_keypoints = "../shared/data/motionbert_baseball_277f_h36m17.npy";
   std::string real_up = "-y";          // its up axis (parseUpAxis)
   int real_frames = 5540;
+  // speed: lengths of the long-file runs (`kinefit fit FILE`, checks included, chunked past
+  // file_chunk_frames); the ratio compares the two largest.
+  std::vector<int> file_frames = {10000, 100000, 1000000};
+  int file_chunk_frames = 20000;       // speed: the long-file runs' --chunk-frames
   double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
 };
 

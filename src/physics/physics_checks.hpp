@@ -125,10 +125,40 @@ void checkFrame(const PhysicsModel& model, PhysicsWorkspace& ws, FrameChecks* ch
 // model's layout, z up), also the mean link-direction error per frame. Throws kinefit::Error on
 // mismatched sizes.
 CheckSeries checkTrajectory(const PhysicsModel& model, PhysicsWorkspace& ws, const QposTrajectory& qpos,
-                            double fps, const KeypointSequence* keypoints = nullptr);
+                            double fps, const KeypointSequence* keypoints = nullptr, double keypoint_scale = 0);
 
 // One summary per measured check (floor rows only with a floor, link_angle only with keypoints).
 std::vector<CheckSummary> summarizeChecks(const PhysicsModel& model, const CheckSeries& series,
                                           const CheckThresholds& thresholds);
+
+// The same summaries over frames that arrive a block at a time (a long fit's chunks), without
+// keeping them: summarizeChecks adds a whole series frame by frame.
+class CheckAccumulator {
+ public:
+  CheckAccumulator(const PhysicsModel& model, const CheckThresholds& thresholds, double fps);
+  // The checks of frame number frame; frames come in increasing order.
+  void add(const FrameChecks& checks, int frame);
+  std::vector<CheckSummary> summaries() const;
+
+ private:
+  // floor penetration, float, self-penetration, skating, jitter, joint margin, link angle, the
+  // mapped sites' jitter (with keypoints)
+  static constexpr int kStatistics = 8;
+  struct Statistic {
+    double sum = 0;
+    int count = 0;
+    double worst = kNotMeasured;
+    int worst_frame = -1;
+    FrameChecks at_worst;  // names the geom, pair or joint of the worst frame
+  };
+  const PhysicsModel* model_;
+  CheckThresholds thresholds_;
+  double skating_limit_;  // [m/frame]
+  Statistic statistics_[kStatistics];
+  int skating_frames_ = 0;
+  // With keypoints: the mapped sites' and the keypoints' jitter summed over the frames with both.
+  double site_jitter_sum_ = 0, keypoint_jitter_sum_ = 0;
+  int jitter_frames_ = 0;
+};
 
 }  // namespace kinefit::internal
