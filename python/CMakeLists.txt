@@ -19,10 +19,14 @@ if(KINEFIT_BUILD_TESTS)
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KINEFIT_CLI=$<TARGET_FILE:kinefit>;KINEFIT_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
   if(KINEFIT_SANITIZE)
     # The interpreter is not instrumented: AddressSanitizer's runtime must be loaded first, and
-    # CPython keeps memory until exit by design, so leaks are not checked in this one test.
+    # libstdc++ with it (else its __cxa_throw interceptor finds nothing to wrap and the first C++
+    # exception aborts the interpreter); CPython keeps memory until exit by design, so leaks
+    # are not checked in this one test.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE KINEFIT_LIBASAN
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND KINEFIT_PYTEST_ENVIRONMENT "LD_PRELOAD=${KINEFIT_LIBASAN}" "ASAN_OPTIONS=detect_leaks=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE KINEFIT_LIBSTDCXX
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND KINEFIT_PYTEST_ENVIRONMENT "LD_PRELOAD=${KINEFIT_LIBASAN}:${KINEFIT_LIBSTDCXX}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${KINEFIT_PYTEST_ENVIRONMENT}")
 endif()
