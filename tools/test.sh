@@ -20,8 +20,8 @@ t=$SECONDS
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 600)
 step "the test suite" "$t"
 # The suite under ASan + UBSan (tools/test_sanitized.sh) is opt-in, KINEFIT_TEST_SANITIZED=1,
-# until it has been seen to pass whole within CI's time; on a shared machine its build alone had
-# not finished after 20 minutes.
+# until it fits CI's time: on this 2-core machine, shared, it took 37 min (a 22 min build with
+# the library already built, 14 min of tests), which with the rest exceeds 45.
 if [ "${KINEFIT_TEST_SANITIZED:-0}" = 1 ]; then
   t=$SECONDS
   bash tools/test_sanitized.sh
