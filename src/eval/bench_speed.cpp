@@ -222,6 +222,11 @@ double marginalFps(const SpeedRow& short_run, const SpeedRow& long_run) {
           static_cast<double>(short_run.sequences) * short_run.frames) / extra;
 }
 
+int palindromeFrame(int i, int frames) {
+  const int k = i % (2 * frames);
+  return k < frames ? k : 2 * frames - 1 - k;
+}
+
 KeypointSequence palindromeTiling(const KeypointSequence& keypoints, int frames) {
   if (keypoints.frames < 1) throw Error("bench: " + keypoints.source + " has no frame to tile");
   KeypointSequence tiled = keypoints;
@@ -229,9 +234,8 @@ KeypointSequence palindromeTiling(const KeypointSequence& keypoints, int frames)
   const size_t per_frame = static_cast<size_t>(keypoints.keypoints);
   tiled.xyz.assign(static_cast<size_t>(frames) * per_frame * 3, 0.0);
   if (!keypoints.confidence.empty()) tiled.confidence.assign(static_cast<size_t>(frames) * per_frame, 1.0);
-  const int period = 2 * keypoints.frames;
   for (int i = 0; i < frames; ++i) {
-    const int k = i % period, source = k < keypoints.frames ? k : period - 1 - k;
+    const int source = palindromeFrame(i, keypoints.frames);
     std::copy_n(keypoints.xyz.begin() + source * per_frame * 3, per_frame * 3, tiled.xyz.begin() + i * per_frame * 3);
     if (!keypoints.confidence.empty()) {
       std::copy_n(keypoints.confidence.begin() + source * per_frame, per_frame,
@@ -340,11 +344,11 @@ void writeTiledKeypoints(const std::string& path, const KeypointSequence& base, 
   FileWriter file(path, path);
   file.write(npyHeader({static_cast<size_t>(frames), j, 3}));
   std::vector<double> block;
-  for (int written = 0, pass = 0; written < frames; ++pass) {
+  for (int written = 0; written < frames;) {
     const int count = std::min(base.frames, frames - written);
     block.clear();
     for (int i = 0; i < count; ++i) {
-      const int f = pass % 2 == 0 ? i : base.frames - 1 - i;
+      const int f = palindromeFrame(written + i, base.frames);
       for (size_t k = 0; k < j; ++k) {
         for (int axis = 0; axis < 3; ++axis) block.push_back(base.point(f, static_cast<int>(k))[axis]);
       }

@@ -32,8 +32,11 @@ struct SpeedCase {
   std::string up;
 };
 
-// keypoints played forwards, backwards, forwards, ... and cut at frames: frame i is source frame
-// k = i mod 2F if k < F, else 2F - 1 - k. The turns repeat a frame, so no jump is added.
+// Frame i of a sequence of `frames` frames played forwards, backwards, forwards, ...: k = i mod
+// 2F if k < F, else 2F - 1 - k. The turns repeat a frame, so no jump is added.
+int palindromeFrame(int i, int frames);
+
+// keypoints played so (palindromeFrame) and cut at frames.
 KeypointSequence palindromeTiling(const KeypointSequence& keypoints, int frames);
 
 // "ALGORITHM+contacts" is the algorithm followed by the floor placement and the contact stage of
