@@ -19,10 +19,10 @@ fi
 t=$SECONDS
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 600)
 step "the test suite" "$t"
-# The suite under ASan + UBSan (tools/test_sanitized.sh) is opt-in, KINEFIT_TEST_SANITIZED=1,
-# until it fits CI's time: on this 2-core machine, shared, it took 37 min (a 22 min build with
-# the library already built, 14 min of tests), which with the rest exceeds 45.
-if [ "${KINEFIT_TEST_SANITIZED:-0}" = 1 ]; then
+# The suite again under ASan + UBSan, leaks included (tools/test_sanitized.sh). On this 2-core
+# machine, quiet, it takes about 14 min (a 9 min build, 5 min of tests), which keeps the whole
+# run near 30 min. KINEFIT_TEST_SANITIZED=0 leaves it out.
+if [ "${KINEFIT_TEST_SANITIZED:-1}" = 1 ]; then
   t=$SECONDS
   bash tools/test_sanitized.sh
   step "the sanitized suite (build and run)" "$t"
