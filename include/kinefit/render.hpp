@@ -40,9 +40,10 @@ struct RenderOptions {
   RenderCamera camera;
   double fps = 30;                // the video's frame rate
   // Where the keypoints are drawn: scale * keypoint + offset in the model's frame, as the fit
-  // placed them (fit.json totals.root_scale, and ground.shift_m on z). keypoint_scale 0: estimated
-  // as the fit does (model link lengths over keypoint link lengths). Without keypoint_offset_given
-  // the offset is the median over frames of the root site minus the scaled root keypoint.
+  // placed them (fit.json totals.root_scale; totals.root_shift_m plus ground.shift_m on z).
+  // keypoint_scale 0: estimated as the fit does (model link lengths over keypoint link lengths).
+  // Without keypoint_offset_given the offset is the median over frames of the root site minus the
+  // scaled root keypoint (which includes the fit's root shift).
   double keypoint_scale = 0;
   bool keypoint_offset_given = false;
   Eigen::Vector3d keypoint_offset = Eigen::Vector3d::Zero();

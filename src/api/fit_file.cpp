@@ -318,6 +318,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     totals.limb_restarts += fit.limb_restarts;
     if (k == 0) {  // the automatic weights of the first chunk stand for all (each chunk has its own)
       totals.scale = fit.scale;
+      totals.root_shift = fit.root_shift;
+      sequence.root_shift = fit.root_shift;  // as the scale: one shift for every chunk
       totals.lambda = fit.lambda;
       totals.temporal_huber = fit.temporal_huber;
       totals.temporal_acceleration = fit.temporal_acceleration;

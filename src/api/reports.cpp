@@ -48,6 +48,7 @@ FitTotals fitTotals(const SequenceFit& fit) {
   totals.addFrames(fit, 0, static_cast<int>(fit.frames.size()), 0);
   totals.seconds = fit.seconds;
   totals.scale = fit.scale;
+  totals.root_shift = fit.root_shift;
   totals.lambda = fit.lambda;
   totals.temporal_huber = fit.temporal_huber;
   totals.temporal_acceleration = fit.temporal_acceleration;
@@ -79,6 +80,9 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"seconds", t.seconds},
       {"frames_per_second", t.seconds > 0 ? t.frames / t.seconds : 0.0},
       {"root_scale", t.scale},
+      // The shift of the whole trajectory that best places every site on its keypoint, after
+      // the root keypoint placed each frame (root_placement.hpp) [model m].
+      {"root_shift_m", {t.root_shift.x(), t.root_shift.y(), t.root_shift.z()}},
       {"limb_restarts", t.limb_restarts},
       // The temporal terms the fit used (2_M: --lambda per turn; sequence: autoTemporalTerms,
       // per squared radian), 0 when there was none.

@@ -33,6 +33,7 @@ struct FitTotals {
   std::vector<Spike> spikes;
   double seconds = 0;
   double scale = 1;
+  Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();
   double lambda = 0, temporal_huber = 0, temporal_acceleration = 0, unsteady_link_weight = 1;
   int limb_restarts = 0;
 

@@ -88,7 +88,7 @@ GroundPlacement placeOnGround(const Model& model, FitPhysics* physics, const Key
   placement.target = modelFloorHeight(model);
   switch (spec.mode) {
     case GroundSpec::Mode::None:
-      placement.reason = "--ground none: the height is as fitted (the root follows the root keypoint)";
+      placement.reason = "--ground none: the height is as fitted (the root follows the root keypoint, the whole trajectory shifted to fit every keypoint)";
       return placement;
     case GroundSpec::Mode::Height:
       placement.given_height = spec.height;

@@ -52,6 +52,10 @@ FitFolder readFitFolder(const std::string& dir) {
   const nlohmann::json& ground = folder.fit.value("ground", nlohmann::json::object());
   folder.fps = numberOr(folder.fit, "fps", 30);
   folder.keypoint_scale = numberOr(totals, "root_scale", 1);
+  const nlohmann::json shift = totals.value("root_shift_m", nlohmann::json::array());
+  if (shift.is_array() && shift.size() == 3 && shift[0].is_number() && shift[1].is_number() && shift[2].is_number()) {
+    folder.root_shift = {shift[0].get<double>(), shift[1].get<double>(), shift[2].get<double>()};
+  }
   folder.ground_shift = ground.is_object() && ground.value("applied", false) ? numberOr(ground, "shift_m", 0) : 0;
   const fs::path scaled = root / "model_scaled.xml";
   folder.model_path = fs::exists(scaled) ? scaled.string() : folder.fit["model"].get<std::string>();

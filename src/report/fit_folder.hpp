@@ -3,6 +3,7 @@
 // keypoints as the fit read them. Per-frame values come from kinefit::validate, not fit.json.
 #pragma once
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <optional>
@@ -26,6 +27,7 @@ struct FitFolder {
   std::optional<KeypointInput> keypoints;
   std::string keypoints_path;             // as fit.json names it
   double keypoint_scale = 1;              // totals.root_scale
+  Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();  // totals.root_shift_m (zero when absent)
   double ground_shift = 0;                // ground.shift_m
   Validation validation;                  // validate() of qpos (with the keypoints when there)
   std::vector<std::string> notes;         // what could not be read back, one line each

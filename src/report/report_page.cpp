@@ -175,7 +175,7 @@ RenderOptions renderOptionsFor(const FitFolder& folder, int width, int height) {
   options.fps = folder.fps;
   options.keypoint_scale = folder.keypoint_scale;
   options.keypoint_offset_given = true;
-  options.keypoint_offset = {0, 0, folder.ground_shift};
+  options.keypoint_offset = folder.root_shift + Eigen::Vector3d(0, 0, folder.ground_shift);
   return options;
 }
 

@@ -12,6 +12,7 @@
 #include "solve/patch_fit.hpp"
 #include "util/progress.hpp"
 #include "solve/root_alignment.hpp"
+#include "solve/root_placement.hpp"
 #include "solve/spike_filter.hpp"
 #include "model/observable_joints.hpp"
 #include "model/workspace.hpp"
@@ -51,13 +52,6 @@ double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSe
     model_sum += (b - a).norm();
   }
   return keypoint_sum > 0 ? model_sum / keypoint_sum : 1.0;
-}
-
-void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos) {
-  ws.qpos = *qpos;
-  updateKinematics(model, ws);
-  const Eigen::Map<const Eigen::Vector3d> site(ws.data->site_xpos + 3 * model.root_site);
-  qpos->segment<3>(model.root_qpos) += target - site;
 }
 
 namespace {
@@ -312,6 +306,9 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     }
     fit.qpos.row(f) = qpos.transpose();
   }
+  fit.root_shift = options.root_shift.allFinite() ? options.root_shift
+                                                  : keypointShift(model, ws, keypoints, fit.qpos, fit.scale);
+  fit.qpos.middleCols<3>(model.root_qpos).rowwise() += fit.root_shift.transpose();
   fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return fit;
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct SequenceFitOptions {
   FastFitOptions fast;           // kinefit's solver (frame and sequence)
   Eigen::VectorXd initial_qpos;  // (nq) starting pose of the first frame; empty = qpos0
   double scale = 0;              // model metres per keypoint metre for the root; 0 = estimate
+  // The shift of the whole trajectory after each frame's root site was put on the root keypoint
+  // (keypointShift, root_placement.hpp) [model m]; not finite: measured on this fit. A file fitted
+  // in chunks passes the first chunk's on, so that the body does not jump at the seams.
+  Eigen::Vector3d root_shift = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool quiet = false;            // no progress on stderr
   // Fit the first frame from several starts (bestFirstFrameStart) when starting from rest.
   bool multi_start = true;
@@ -56,6 +61,7 @@ struct SequenceFit {
   std::vector<FrameReport> frames;
   std::vector<int> empty_frames;    // frames with no link to fit: they keep the previous pose
   double scale = 1;                 // the root-translation scale used
+  Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();  // the shift of every root after placement [m]
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
   double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
   double temporal_acceleration = 0; // sequence: weight of the second differences, 0 if no window used them
@@ -84,17 +90,13 @@ inline const KeypointSequence& fittedKeypoints(const SequenceFit& fit, const Key
 }
 
 // Fits every frame with options.algorithm; the root translation then follows the root keypoint,
-// scaled. Progress goes to log unless options.quiet. Throws kinefit::Error when no frame has any
-// link vector to fit.
+// scaled, and the whole trajectory moves by options.root_shift (root_placement.hpp). Progress
+// goes to log unless options.quiet. Throws kinefit::Error when no frame has any link vector to fit.
 SequenceFit fitSequence(const Model& model, const KeypointSequence& keypoints,
                         const SequenceFitOptions& options, std::ostream& log);
 
 // Sets every fitted frame's loss and mean link angle from fit->qpos as it is now: after a stage
 // that changed the poses (smoothing, the contact stage), the report must describe the output.
 void remeasureFrames(const Model& model, const KeypointSequence& keypoints, SequenceFit* fit);
-
-// Moves the root translation of qpos so that the root keypoint's site lands on target
-// (runs kinematics in ws).
-void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos);
 
 }  // namespace kinefit::internal

@@ -132,6 +132,7 @@ TEST_F(FitFileTest, AChunkedFitIsCloseToTheWholeFitAndSmoothAcrossItsSeams) {
   EXPECT_EQ(json["chunks"]["chunks"], 3);
   EXPECT_EQ(json["chunks"]["chunk_frames"], 400);
   EXPECT_EQ(json["chunks"]["overlap_frames"], 60);
+  ASSERT_EQ(json["totals"]["root_shift_m"].size(), 3u) << "the first chunk's shift, used by every chunk";
   EXPECT_EQ(readCsvColumns(out + "/frames.csv")["frame"].size(), 1200u);
   EXPECT_TRUE(temporaryFiles(out).empty());
 }

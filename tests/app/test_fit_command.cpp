@@ -96,9 +96,9 @@ TEST(CommandsTest, APose2SimTrcFitsWithTheShippedBody25LayoutAndWithLayoutAuto) 
 // markers on the shoes, the ankle keypoints 119 mm up) the lowest body geom rests 0-20 mm above
 // the floor on average and never more than 10 mm below it, without --contacts: with --scale auto,
 // in the OpenSim workflow (scale on the static trial, fit again with the scaled model) and with
-// --ground auto. Unscaled, the body is placed by the root keypoint and its legs are the model's:
-// with --ground 0 alone it stands 5.1 mm into the floor (docs/decisions/2026-12-18-feet.md),
-// held here within 7.5 mm.
+// --ground auto, and unscaled with --ground 0 alone: there the legs are the model's, and the one
+// shift that fits every keypoint (root_placement.hpp) lifts the body 15 mm where placing it by
+// the root keypoint alone put it 5.1 mm into the floor (docs/decisions/2026-12-22-root-shift.md).
 TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
   KINEFIT_REQUIRE_SHARED("data/pose2sim_demo_participant1_static_12f_body25b.trc");
   const std::string trc = test::sharedPath("data/pose2sim_demo_participant1_static_12f_body25b.trc");
@@ -126,7 +126,7 @@ TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
     const double mean = sum / frames["float_m"].size();
     std::cout << name << ": lowest geom " << 1e3 * mean << " mm above the floor on average, " << 1e3 * lowest
               << " mm at the lowest; link error " << json["totals"]["mean_link_angle_deg"] << " deg\n";
-    EXPECT_GE(mean, name == "ground0" ? -0.0075 : 0.0) << name;
+    EXPECT_GE(mean, 0.0) << name;
     EXPECT_LE(mean, 0.020) << name;
     EXPECT_GE(lowest, -0.010) << name;
     if (name == "auto") EXPECT_TRUE(json["ground"]["reliable"].get<bool>()) << json["ground"].dump();

@@ -162,19 +162,33 @@ TEST_F(SequenceFitTest, ScaleIsModelSizeOverKeypointSize) {
   EXPECT_NEAR(estimateKeypointScale(*model, motion.keypoints), 2.0 * own, 1e-12);
 }
 
-TEST_F(SequenceFitTest, RootSiteFollowsTheScaledRootKeypoint) {
+TEST_F(SequenceFitTest, RootSiteFollowsTheScaledRootKeypointShiftedToFitEveryKeypoint) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
   SyntheticMotion motion = shortMotion(*model, 8, 5);
   for (double& v : motion.keypoints.xyz) v *= 0.8;  // a smaller subject, or other units
   const SequenceFit fit = quietFit(*model, motion.keypoints);
   EXPECT_NEAR(fit.scale, 1.25, 0.0125);
+  // The estimated scale is within 1% of the true one: the shift that fits every keypoint stays
+  // within a few millimetres, and it is one shift for every frame.
+  EXPECT_GT(fit.root_shift.norm(), 0.0);
+  EXPECT_LT(fit.root_shift.norm(), 0.005);
   Workspace ws(*model);
   for (int f = 0; f < 8; ++f) {
     ws.qpos = fit.qpos.row(f).transpose();
     updateKinematics(*model, ws);
     const Eigen::Map<const Eigen::Vector3d> site(ws.data->site_xpos + 3 * model->root_site);
-    EXPECT_LT((site - fit.scale * motion.keypoints.point(f, model->root_keypoint)).norm(), 1e-9) << "frame " << f;
+    const Eigen::Vector3d placed = fit.scale * motion.keypoints.point(f, model->root_keypoint) + fit.root_shift;
+    EXPECT_LT((site - placed).norm(), 1e-9) << "frame " << f;
   }
+  // A given shift is used as it is (a chunked file passes its first chunk's on).
+  SequenceFitOptions options;
+  options.quiet = true;
+  options.root_shift = Eigen::Vector3d(0.1, -0.2, 0.3);
+  std::ostringstream log;
+  const SequenceFit shifted = fitSequence(*model, motion.keypoints, options, log);
+  EXPECT_EQ(shifted.root_shift, options.root_shift);
+  const Eigen::Vector3d moved = (shifted.qpos.row(3) - fit.qpos.row(3)).segment<3>(model->root_qpos).transpose();
+  EXPECT_LT((moved - (options.root_shift - fit.root_shift)).norm(), 1e-9);
 }
 
 TEST_F(SequenceFitTest, MissingKeypointsDropOutAndTheFitCarriesOn) {
