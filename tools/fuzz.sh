@@ -4,7 +4,7 @@
 # Installs clang and its sanitizer runtimes from Debian's archive when missing, builds the
 # targets with AddressSanitizer + UndefinedBehaviorSanitizer into build-fuzz/, and runs each for
 # SECONDS from its seed corpus (tests/fuzz/corpus/<target>/) plus the corpus earlier runs grew
-# (build-fuzz/corpus/<target>/), as many at once as there are cores. A finding (a crash, a
+# (build-fuzz/corpus/<target>/), as many at once as there are cores (KINEFIT_FUZZ_JOBS=N: N). A finding (a crash, a
 # sanitizer report, an exception other than kinefit::Error, an input slower than 30 s or one
 # needing more than 2 GB) stops its target; the input is saved as build-fuzz/findings/<target>-*
 # and the script exits 1. A timeout that does not happen again when its input is run once more
@@ -75,13 +75,14 @@ fuzzOne() {
   return $status
 }
 
-echo "fuzz: ${#targets[@]} targets, ${seconds} s each, $(nproc) at a time" >&2
+jobs=${KINEFIT_FUZZ_JOBS:-$(nproc)}
+echo "fuzz: ${#targets[@]} targets, ${seconds} s each, ${jobs} at a time" >&2
 failed=0
 running=0
 for target in "${targets[@]}"; do
   fuzzOne "$target" &
   running=$((running + 1))
-  if [ $running -ge "$(nproc)" ]; then
+  if [ $running -ge "$jobs" ]; then
     wait -n || failed=1
     running=$((running - 1))
   fi
