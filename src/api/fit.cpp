@@ -68,6 +68,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   sections["derived_keypoints"] = keypoints.derived;
   sections["initial_qpos"] = internal::initialQposJson(sequence);
   result.report = internal::fitReport(*model, keypoints, fit, options_json, sections);
+  if (!result.scaled_mjcf.empty()) internal::nameScaledModel(given.impl().mjcf_path, &result.report);
   result.frame_table =
       internal::frameTable(fit, keypoints.fps, checks.get(), options.contacts ? &contact_iterations : nullptr);
 

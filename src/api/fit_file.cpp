@@ -436,7 +436,10 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   result.report = internal::fitReport(*model, described, totals,
                                       internal::optionsJson(described, recorded, sequence, scale_report), sections);
   addSections(options.sections, &result.report);
-  if (!result.scaled_mjcf.empty()) files.write("model_scaled.xml", result.scaled_mjcf);
+  if (!result.scaled_mjcf.empty()) {
+    internal::nameScaledModel(given_model.mjcf_path, &result.report);
+    files.write("model_scaled.xml", result.scaled_mjcf);
+  }
   files.write("fit.json", result.report.dump(1) + "\n");
   files.commit();
 

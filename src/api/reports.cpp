@@ -43,6 +43,11 @@ void FitTotals::addFrames(const SequenceFit& fit, int begin, int end, int offset
   }
 }
 
+void nameScaledModel(const std::string& given_mjcf, nlohmann::json* report) {
+  (*report)["model"] = "model_scaled.xml";
+  (*report)["model_given"] = given_mjcf;
+}
+
 FitTotals fitTotals(const SequenceFit& fit) {
   FitTotals totals;
   totals.addFrames(fit, 0, static_cast<int>(fit.frames.size()), 0);

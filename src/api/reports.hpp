@@ -45,6 +45,11 @@ struct FitTotals {
 // The totals of a whole fit: every frame, its empty frames, spikes and settings.
 FitTotals fitTotals(const SequenceFit& fit);
 
+// A fit onto a model scaled to the keypoints (--scale): fit.json's "model" names the
+// model_scaled.xml written beside it (the scaled MJCF was loaded from a temporary file that is
+// gone), "model_given" the model it was scaled from.
+void nameScaledModel(const std::string& given_mjcf, nlohmann::json* report);
+
 // fit.json content: totals, the spikes, the options (copied verbatim) and the kinefit version;
 // then every member of sections (an object, e.g. ground and physics) as a top-level field.
 // Per-frame detail goes to frames.csv (frameTable).

@@ -72,6 +72,9 @@ TEST_F(PublicOutputsTest, WritesTheFitsFilesWhoseContentIsTheResult) {
   EXPECT_EQ((csv.qpos - result->qpos).norm(), 0.0);
   EXPECT_EQ(nlohmann::json::parse(readText(dir + "/fit.json")), result->report);
   EXPECT_EQ(readText(dir + "/model_scaled.xml"), result->scaled_mjcf);
+  // The scaled model was loaded from a temporary file: fit.json names the one beside it.
+  EXPECT_EQ(result->report["model"], "model_scaled.xml");
+  EXPECT_EQ(result->report["model_given"], model.impl().mjcf_path);
   for (const char* name : {"joint_angles.mot", "keyframe_2.xml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/" + name)) << name;
   }
