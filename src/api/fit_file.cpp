@@ -318,12 +318,14 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     totals.limb_restarts += fit.limb_restarts;
     if (k == 0) {  // the automatic weights of the first chunk stand for all (each chunk has its own)
       totals.scale = fit.scale;
-      totals.root_shift = fit.root_shift;
-      sequence.root_shift = fit.root_shift;  // as the scale: one shift for every chunk
       totals.lambda = fit.lambda;
       totals.temporal_huber = fit.temporal_huber;
       totals.temporal_acceleration = fit.temporal_acceleration;
       totals.unsteady_link_weight = fit.unsteady_link_weight;
+    }
+    // As the scale: one root shift for every chunk, the first fitted chunk's.
+    if (!sequence.root_shift.allFinite() && fit.empty_frames.size() < fit.frames.size()) {
+      sequence.root_shift = totals.root_shift = fit.root_shift;
     }
     for (int f = own_begin; f < own_end; ++f) {
       link_angles.push_back(fit.frames[f].fit.status == "empty" ? internal::kNotMeasured : fit.frames[f].fit.mean_angle);
