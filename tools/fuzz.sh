@@ -6,12 +6,12 @@
 # SECONDS from its seed corpus (tests/fuzz/corpus/<target>/) plus the corpus earlier runs grew
 # (build-fuzz/corpus/<target>/), as many at once as there are cores (KINEFIT_FUZZ_JOBS=N: N).
 # A finding (a crash, a sanitizer report, an exception other than kinefit::Error, an input
-# slower than 30 s or one needing more than 2 GB) stops its target; the input is saved as build-fuzz/findings/<target>-*
-# and the script exits 1. A timeout that does not happen again when its input is run once more
-# was the machine's load (libFuzzer times wall clock): it is reported, not counted, and its
-# input kept as build-fuzz/findings/not-recurring-*. Add a finding's input to
-# tests/fuzz/regressions/<target>/ with the fix, where the test suite replays it. Prints one
-# line per target: runs, time, corpus size, findings.
+# slower than 30 s or one needing more than 2 GB) stops its target; the input is saved as
+# build-fuzz/findings/<target>-* and the script exits 1. A timeout that does not happen again
+# when its input is run once more was the machine's load (libFuzzer times wall clock): it is
+# reported, not counted, and its input kept as build-fuzz/findings/not-recurring-*. Add a
+# finding's input to tests/fuzz/regressions/<target>/ with the fix, where the test suite
+# replays it. Prints one line per target: runs, time, corpus size, findings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
