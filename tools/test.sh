@@ -20,8 +20,8 @@ t=$SECONDS
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 600)
 step "the test suite" "$t"
 # The suite again under ASan + UBSan, leaks included (tools/test_sanitized.sh). On this 2-core
-# machine, quiet, it takes about 14 min (a 9 min build, 5 min of tests), which keeps the whole
-# run near 30 min. KINEFIT_TEST_SANITIZED=0 leaves it out.
+# machine, quiet, it takes about 14 min (a 9 min build, 5 min of tests); the whole run took
+# 24 min. KINEFIT_TEST_SANITIZED=0 leaves it out.
 if [ "${KINEFIT_TEST_SANITIZED:-1}" = 1 ]; then
   t=$SECONDS
   bash tools/test_sanitized.sh
