@@ -50,6 +50,7 @@ nlohmann::json fitRequest(const FitCommand& c) {
       {"scale", c.scale},
       {"smooth_window", c.smooth_window},
       {"smooth_order", c.smooth_order},
+      {"jitter_cap", c.jitter_cap},
       {"exports", c.exports},
       {"keyframe", c.keyframe},
       {"ground", c.ground},

@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
   fit_app->add_option("--smooth-window", fit.smooth_window, "Savitzky-Golay window of the output (odd; 0 = off)")
       ->capture_default_str();
   fit_app->add_option("--smooth-order", fit.smooth_order, "Savitzky-Golay polynomial order")->capture_default_str();
+  fit_app->add_option("--jitter-cap", fit.jitter_cap,
+                      "sequence: refit with the weakest stronger acceleration prior under which the sites accelerate at most this many times as much as the keypoints (validate's jitter ratio; 1: no added jitter; 0 = off)")
+      ->capture_default_str();
   fit_app->add_option("--export", fit.exports, "Extra outputs: mot, poses, velocities, all (comma separated)");
   fit_app->add_option("--keyframe", fit.keyframe, "Also write keyframe_K.xml of frame K (for --init)");
   fit_app->add_option("--algorithm", fit.algorithm,

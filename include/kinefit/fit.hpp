@@ -56,6 +56,12 @@ struct FitOptions {
   ScaleSpec scale;              // the scaled copy is fitted and checked (FitResult::model)
   int smooth_window = 0;        // Savitzky-Golay window of the output: 0 or odd, >= 3
   int smooth_order = 2;         // its polynomial order, < window
+  // sequence only: at most this ratio of the mapped sites' mean acceleration to the keypoints'
+  // (both at model scale; validate's jitter ratio). A rougher fit is refined again with the
+  // weakest stronger acceleration prior that meets it, before the contact stage (which keeps the
+  // last word on contacts and may add some roughness back; fit.json "jitter_cap"). 0: off.
+  // 1 asks for no jitter the keypoints lack.
+  double jitter_cap = 0;
   GroundSpec ground;
   bool checks = true;           // the physical checks of validate on the result
   bool contacts = false;        // refine every frame with contact_terms after the floor

@@ -65,6 +65,9 @@ def test_a_real_recording_in_camera_axes_fits_like_the_cli(tmp_path):
     assert result.report["totals"]["mean_link_angle_deg"] == cli_report["totals"]["mean_link_angle_deg"]
     assert result.ground["reliable"] is True
     assert {c["name"] for c in result.physics["checks"]} >= {"floor_penetration", "self_penetration", "jitter"}
+    capped = kinefit.fit(BASEBALL, up="-y", jitter_cap=1.0)
+    assert result.report["jitter_cap"] is None
+    assert capped.report["jitter_cap"]["before"] > 1.0 >= capped.report["jitter_cap"]["after"]
 
 
 def test_layout_auto_reads_a_pose2sim_trc():

@@ -6,6 +6,7 @@
 
 #include "api/fit_stages.hpp"
 #include "api/reports.hpp"
+#include "kinefit/validate.hpp"
 #include "physics/contact_fit.hpp"
 #include "physics/fit_physics.hpp"
 #include "solve/sequence_fit.hpp"
@@ -27,7 +28,8 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   }
   result.model = Model(model);
 
-  const internal::SequenceFitOptions sequence = internal::sequenceOptions(*model, options, quiet);
+  internal::SequenceFitOptions sequence = internal::sequenceOptions(*model, options, quiet);
+  sequence.jitter_floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
   internal::SequenceFit fit = internal::fitSequence(*model, keypoints, sequence, log);
   // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints the
   // fit saw: without the single-frame spikes it dropped.
@@ -64,7 +66,8 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   const nlohmann::json options_json = internal::optionsJson(keypoints, options, sequence, scale_report);
   nlohmann::json sections = {{"ground", internal::groundJson(result.ground)},
                              {"physics", checks ? internal::physicsJson(*checks) : nlohmann::json(nullptr)},
-                             {"contacts", contacts_json}};
+                             {"contacts", contacts_json},
+                             {"jitter_cap", internal::jitterCapJson(options, fit)}};
   sections["derived_keypoints"] = keypoints.derived;
   sections["initial_qpos"] = internal::initialQposJson(sequence);
   result.report = internal::fitReport(*model, keypoints, fit, options_json, sections);

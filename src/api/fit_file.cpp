@@ -42,10 +42,11 @@ namespace {
 using internal::FrameReport;
 
 // The whole sequence is needed by the contact stage (each frame from the refined one before it),
-// by smoothing and by the motion exports.
+// by smoothing, by the jitter cap (one weight for the whole) and by the motion exports.
 bool needsWholeSequence(const FileFitOptions& options) {
   const ExportOptions& e = options.exports;
-  return options.fit.contacts || options.fit.smooth_window > 0 || e.mot || e.poses || e.velocities;
+  return options.fit.contacts || options.fit.smooth_window > 0 || options.fit.jitter_cap > 0 || e.mot ||
+         e.poses || e.velocities;
 }
 
 void checkAgainstFrames(const FileFitOptions& options, int frames, const std::string& path) {

@@ -1,6 +1,7 @@
 // The stages of a fit that fit() and fitFile() share (api/fit_stages.hpp).
 #include "api/fit_stages.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -73,6 +74,12 @@ void checkFitOptions(const Model& model, const KeypointSequence& keypoints, cons
     throw Error("fit: --smooth-window " + std::to_string(options.smooth_window) + " is longer than the " +
                 std::to_string(keypoints.frames) + " frames fitted of " + keypoints.source);
   }
+  if (!(options.jitter_cap >= 0) || !std::isfinite(options.jitter_cap)) {
+    throw Error("fit: --jitter-cap must be 0 (off) or a positive ratio, got " + numberText(options.jitter_cap));
+  }
+  if (options.jitter_cap > 0 && options.algorithm != Algorithm::FastSequence) {
+    throw Error("fit: --jitter-cap needs --algorithm sequence (it strengthens the windows' acceleration prior)");
+  }
   if (model.layout.keypoints.empty()) throw Error("fit: model " + model.mjcf_path + " was loaded without a layout");
   if (keypoints.keypoints != static_cast<int>(model.layout.keypoints.size()) ||
       keypoints.xyz.size() != static_cast<size_t>(keypoints.frames) * keypoints.keypoints * 3) {
@@ -134,7 +141,16 @@ SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options
   sequence.drop_spikes = !options.keep_spikes;
   sequence.frame.neutral_weight = options.neutral_weight;
   sequence.frame.max_evaluations = options.max_evaluations;
+  sequence.jitter_cap = options.jitter_cap;
   return sequence;
+}
+
+nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit) {
+  if (!(options.jitter_cap > 0)) return nullptr;
+  return {{"max_ratio", options.jitter_cap},
+          {"before", fit.jitter_cap.before},
+          {"after", fit.jitter_cap.after},
+          {"acceleration", fit.jitter_cap.acceleration}};
 }
 
 nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& options,
@@ -150,6 +166,7 @@ nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& 
       {"scale", scaleText(options.scale)},
       {"smooth_window", options.smooth_window},
       {"smooth_order", options.smooth_order},
+      {"jitter_cap", options.jitter_cap},
       {"ground", groundText(options.ground)},
       {"checks", options.checks},
       {"contacts", options.contacts},

@@ -28,6 +28,9 @@ std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSeque
 // The solver's options for a fit with options; quiet: no progress.
 SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options, bool quiet);
 
+// fit.json's "jitter_cap": null without --jitter-cap, else the cap and what it did.
+nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit);
+
 ContactFitOptions contactOptions(const ContactTerms& terms);
 
 // fit.json's "options": the fit's own, the scaling's report and options.record on top.

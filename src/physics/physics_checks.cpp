@@ -7,6 +7,7 @@
 
 #include "kinefit/error.hpp"
 #include "kinefit/interrupt.hpp"
+#include "solve/jitter_cap.hpp"
 #include "solve/sequence_fit.hpp"
 
 namespace kinefit::internal {
@@ -203,23 +204,14 @@ void keypointJitter(const Model& model, const KeypointSequence& keypoints, Physi
     if (site >= 0) now.col(k) = Eigen::Map<const Eigen::Vector3d>(ws.ws.data->site_xpos + 3 * site);
   }
   if (f < 2) return;
-  const Eigen::Matrix3Xd& middle = ws.keypoint_sites[(f - 1) % 3];
-  const Eigen::Matrix3Xd& before = ws.keypoint_sites[(f - 2) % 3];
   double sites = 0, points = 0;
-  int used = 0;
-  for (int k = 0; k < count; ++k) {
-    if (model.keypoint_site[k] < 0 || !keypoints.present(f, k) || !keypoints.present(f - 1, k) ||
-        !keypoints.present(f - 2, k)) {
-      continue;
-    }
-    sites += (now.col(k) - 2 * middle.col(k) + before.col(k)).norm();
-    points += (keypoints.point(f, k) - 2 * keypoints.point(f - 1, k) + keypoints.point(f - 2, k)).norm();
-    ++used;
+  if (!meanAccelerations(model, keypoints, f - 1, series->keypoint_scale, ws.keypoint_sites[(f - 2) % 3],
+                         ws.keypoint_sites[(f - 1) % 3], now, &sites, &points)) {
+    return;
   }
-  if (used == 0) return;
   const double fps2 = series->fps * series->fps;
-  series->frames[f - 1].site_jitter = sites / used * fps2;
-  series->frames[f - 1].keypoint_jitter = points / used * series->keypoint_scale * fps2;
+  series->frames[f - 1].site_jitter = sites * fps2;
+  series->frames[f - 1].keypoint_jitter = points * fps2;
 }
 
 }  // namespace

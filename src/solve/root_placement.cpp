@@ -13,6 +13,20 @@ void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target,
   qpos->segment<3>(model.root_qpos) += target - site;
 }
 
+void placeRoots(const Model& model, Workspace& ws, const KeypointSequence& keypoints, double scale,
+                QposTrajectory* qpos) {
+  Eigen::VectorXd row(qpos->cols());
+  for (int f = 0; f < keypoints.frames; ++f) {
+    row = qpos->row(f).transpose();
+    if (keypoints.present(f, model.root_keypoint)) {
+      placeRoot(model, ws, scale * Eigen::Vector3d(keypoints.point(f, model.root_keypoint)), &row);
+    } else if (f > 0) {
+      row.segment<3>(model.root_qpos) = qpos->row(f - 1).segment<3>(model.root_qpos).transpose();
+    }
+    qpos->row(f) = row.transpose();
+  }
+}
+
 Eigen::Vector3d keypointShift(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                               const QposTrajectory& qpos, double scale) {
   std::vector<double> shifts[3];

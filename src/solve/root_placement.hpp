@@ -18,6 +18,11 @@ namespace kinefit::internal {
 // (runs kinematics in ws).
 void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos);
 
+// placeRoot on every frame of *qpos with the scaled root keypoint as target; a frame without the
+// root keypoint keeps the previous frame's root translation.
+void placeRoots(const Model& model, Workspace& ws, const KeypointSequence& keypoints, double scale,
+                QposTrajectory* qpos);
+
 // Per axis, the median over frames of the mean of scale * keypoint - site over the keypoints
 // a frame has that map onto a site (the file's keypoints, not the layout's virtual ones, which
 // only repeat them): the shift of the whole trajectory that best places the sites on the

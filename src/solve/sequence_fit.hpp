@@ -14,6 +14,7 @@
 
 #include "solve/frame_fit.hpp"
 #include "solve/fast_fit.hpp"
+#include "solve/jitter_cap.hpp"
 #include "solve/patch_fit.hpp"
 #include "kinefit/fit.hpp"
 #include "kinefit/keypoints.hpp"
@@ -49,6 +50,12 @@ struct SequenceFitOptions {
   // far as the keypoints' noise leaves them undecided (setStiffnessPrior, link_residuals.hpp),
   // unless fast.residual already has a prior.
   bool stiffness_prior = true;
+  // sequence: when > 0, the fitted sites may accelerate at most this many times as much as the
+  // keypoints (both at model scale; the keypoints' counted as at least jitter_floor [model
+  // m/frame^2] per frame): a rougher result is refined again with a stronger acceleration prior,
+  // the weakest that meets the cap (fitFast).
+  double jitter_cap = 0;
+  double jitter_floor = 0;
 };
 
 struct FrameReport {
@@ -71,6 +78,7 @@ struct SequenceFit {
   std::vector<Spike> spikes;        // frame and sequence: keypoints dropped as single-frame spikes
   KeypointSequence despiked;        // the input without them, as fitted; empty when spikes is
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
+  JitterCap jitter_cap;             // sequence with a jitter cap: what it did
 };
 
 // Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by

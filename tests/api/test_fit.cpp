@@ -106,6 +106,9 @@ TEST_F(PublicFitTest, OptionsThatCannotWorkAreErrorsNamingTheOption) {
   options.smooth_window = 41;
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "longer than the 40 frames"));
   options = FitOptions();
+  options.jitter_cap = -0.5;
+  EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap must be 0 (off)"));
+  options = FitOptions();
   options.lambda = -1;
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--lambda"));
   options = FitOptions();

@@ -394,6 +394,37 @@ TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
   EXPECT_TRUE(after["options"]["contacts"].get<bool>());
 }
 
+TEST(CommandsTest, TheJitterCapMakesTheRealSwingNoRougherThanItsKeypoints) {
+  // Issue 15, item 2: the default fit of the MotionBERT swing accelerates its sites about 13%
+  // more than the keypoints (validate's jitter ratio); --jitter-cap 1 refits it with a stronger
+  // acceleration prior until it does not, for a small price in link-direction error, and
+  // validate agrees.
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  const std::string dir = test::makeTempDir();
+  const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
+  const CliRun plain = kinefit("fit " + input + " --up -y --quiet --out " + q(dir + "/plain"));
+  const CliRun capped = kinefit("fit " + input + " --up -y --quiet --jitter-cap 1 --out " + q(dir + "/capped"));
+  ASSERT_NE(plain.status, 2) << plain.output;
+  ASSERT_NE(capped.status, 2) << capped.output;
+  const auto before = readJson(dir + "/plain/fit.json");
+  const auto after = readJson(dir + "/capped/fit.json");
+  EXPECT_TRUE(before["jitter_cap"].is_null());
+  EXPECT_GT(worstOf(before, "jitter"), 0);
+  const auto& cap = after["jitter_cap"];
+  EXPECT_GT(cap["before"].get<double>(), 1.05);
+  EXPECT_LE(cap["after"].get<double>(), 1.0);
+  EXPECT_GT(cap["acceleration"].get<double>(), before["totals"]["temporal_acceleration"].get<double>());
+  EXPECT_EQ(after["totals"]["temporal_acceleration"], cap["acceleration"]);
+  EXPECT_EQ(after["options"]["jitter_cap"].get<double>(), 1.0);
+  EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + 0.5 * M_PI / 180);
+  const CliRun validate = kinefit("validate --model " + q(test::repoPath("mjcf/scene.xml")) + " --qpos " +
+                                  q(dir + "/capped/qpos.npy") + " --keypoints " + input + " --up -y");
+  EXPECT_NE(validate.output.find("keypoints' own"), std::string::npos) << validate.output;
+  EXPECT_EQ(validate.output.find("FAIL jitter"), std::string::npos) << validate.output;
+  expectFitError(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"), "--up -y --jitter-cap -1",
+                 {"--jitter-cap must be 0 (off) or a positive ratio"});
+}
+
 TEST(CommandsTest, BadContactTermsAreAnError) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
