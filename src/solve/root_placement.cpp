@@ -8,7 +8,7 @@ namespace kinefit::internal {
 
 void placeRoot(const Model& model, Workspace& ws, const Eigen::Vector3d& target, Eigen::VectorXd* qpos) {
   ws.qpos = *qpos;
-  updateKinematics(model, ws);
+  updateSitePositions(model, ws);
   const Eigen::Map<const Eigen::Vector3d> site(ws.data->site_xpos + 3 * model.root_site);
   qpos->segment<3>(model.root_qpos) += target - site;
 }
@@ -41,7 +41,7 @@ Eigen::Vector3d keypointShift(const Model& model, Workspace& ws, const KeypointS
       sum += scale * Eigen::Vector3d(keypoints.point(f, k)) - Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
       ++count;
     }
-    if (count == 0 || !sum.allFinite()) continue;
+    if (count == 0) continue;
     for (int i = 0; i < 3; ++i) shifts[i].push_back(sum[i] / count);
   }
   if (shifts[0].empty()) return Eigen::Vector3d::Zero();

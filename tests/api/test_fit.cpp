@@ -108,6 +108,9 @@ TEST_F(PublicFitTest, OptionsThatCannotWorkAreErrorsNamingTheOption) {
   options = FitOptions();
   options.jitter_cap = -0.5;
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap must be 0 (off)"));
+  options.jitter_cap = 1;
+  options.algorithm = Algorithm::FastFrames;
+  EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap needs --algorithm sequence"));
   options = FitOptions();
   options.lambda = -1;
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--lambda"));
