@@ -31,6 +31,10 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   internal::SequenceFitOptions sequence = internal::sequenceOptions(*model, options, quiet);
   sequence.jitter_floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
   internal::SequenceFit fit = internal::fitSequence(*model, keypoints, sequence, log);
+  if (options.jitter_cap > 0 && fit.jitter_cap.after > options.jitter_cap) {
+    log << "kinefit: --jitter-cap " << options.jitter_cap << " not reached: jitter ratio " << fit.jitter_cap.after
+        << " at the strongest acceleration prior tried (" << fit.jitter_cap.acceleration << ")\n";
+  }
   // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints the
   // fit saw: without the single-frame spikes it dropped.
   const KeypointSequence& fitted = internal::fittedKeypoints(fit, keypoints);

@@ -84,6 +84,14 @@ TEST_F(JitterCapTest, TheCapMeetsTheRatioWithAStrongerAccelerationPrior) {
   EXPECT_GT(capped.jitter_cap.acceleration, plain.temporal_acceleration);
   EXPECT_EQ(capped.temporal_acceleration, capped.jitter_cap.acceleration);
 
+  // A cap out of reach stops at the strongest prior, 1e4 times the automatic 1e-3, and says
+  // what it reached.
+  options.jitter_cap = 0.1 * plain_ratio;
+  const SequenceFit unreachable = fitSequence(*model, keypoints, options, log);
+  EXPECT_GT(unreachable.jitter_cap.after, options.jitter_cap);
+  EXPECT_LT(unreachable.jitter_cap.after, capped.jitter_cap.after);
+  EXPECT_NEAR(unreachable.jitter_cap.acceleration, 10.0, 1e-9);
+
   // A cap the fit meets changes nothing.
   options.jitter_cap = 1.02 * plain_ratio;
   const SequenceFit met = fitSequence(*model, keypoints, options, log);
