@@ -196,13 +196,8 @@ namespace {
 // the model (series->keypoint_scale).
 void keypointJitter(const Model& model, const KeypointSequence& keypoints, PhysicsWorkspace& ws, int f,
                     CheckSeries* series) {
-  const int count = keypoints.keypoints;
   Eigen::Matrix3Xd& now = ws.keypoint_sites[f % 3];
-  now.resize(3, count);
-  for (int k = 0; k < count; ++k) {
-    const int site = model.keypoint_site[k];
-    if (site >= 0) now.col(k) = Eigen::Map<const Eigen::Vector3d>(ws.ws.data->site_xpos + 3 * site);
-  }
+  keypointSites(model, ws.ws.data.get(), &now);
   if (f < 2) return;
   double sites = 0, points = 0;
   if (!meanAccelerations(model, keypoints, f - 1, series->keypoint_scale, ws.keypoint_sites[(f - 2) % 3],

@@ -1,19 +1,15 @@
 #include "solve/jitter_cap.hpp"
 
 namespace kinefit::internal {
-namespace {
 
-// Columns k of `sites`: the sites of the keypoints at the current kinematics of ws.
-void keypointSites(const Model& model, const Workspace& ws, Eigen::Matrix3Xd* sites) {
+void keypointSites(const Model& model, const mjData* d, Eigen::Matrix3Xd* sites) {
   const int count = static_cast<int>(model.keypoint_site.size());
   sites->resize(3, count);
   for (int k = 0; k < count; ++k) {
     const int site = model.keypoint_site[k];
-    if (site >= 0) sites->col(k) = Eigen::Map<const Eigen::Vector3d>(ws.data->site_xpos + 3 * site);
+    if (site >= 0) sites->col(k) = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
   }
 }
-
-}  // namespace
 
 bool meanAccelerations(const Model& model, const KeypointSequence& keypoints, int f, double scale,
                        const Eigen::Matrix3Xd& before, const Eigen::Matrix3Xd& middle,
@@ -42,7 +38,7 @@ Roughness measureRoughness(const Model& model, Workspace& ws, const KeypointSequ
   for (int f = 0; f < keypoints.frames; ++f) {
     ws.qpos = qpos.row(f).transpose();
     updateSitePositions(model, ws);
-    keypointSites(model, ws, &sites[f % 3]);
+    keypointSites(model, ws.data.get(), &sites[f % 3]);
     double s = 0, p = 0;
     if (f >= 2 &&
         meanAccelerations(model, keypoints, f - 1, scale, sites[(f - 2) % 3], sites[(f - 1) % 3], sites[f % 3], &s, &p)) {

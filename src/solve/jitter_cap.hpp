@@ -16,6 +16,10 @@
 
 namespace kinefit::internal {
 
+// Column k of *sites: the position in d of keypoint k's site (keypoints without a site keep
+// whatever the column held).
+void keypointSites(const Model& model, const mjData* d, Eigen::Matrix3Xd* sites);
+
 // For frame f (1 <= f < frames - 1): the mean |x(f+1) - 2 x(f) + x(f-1)| over the keypoints
 // that map onto a site and are present in the three frames, of their sites (columns k of
 // before, middle, after: frames f-1, f, f+1) and of the keypoints times scale. False, and

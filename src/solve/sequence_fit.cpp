@@ -168,8 +168,9 @@ double placedRoughness(const Model& model, Workspace& ws, const KeypointSequence
 // automatic weight until the cap is met (at most 1e4 times the automatic weight: a prior that
 // strong leaves the keypoints behind, and fit.json says what it reached), then by regula falsi
 // on log(weight) towards the weakest weight whose ratio is within 1% below the cap (the ratio
-// falls about evenly with log(weight); at most three more runs). Each run starts from the last
-// one that met the cap (the first from the windows' result), which halves the iterations.
+// falls about evenly with log(weight); at most three more runs). Each rung starts from the one
+// below (the first from the windows' result), each regula-falsi run from the best result that
+// met the cap: starting near the answer halves the iterations.
 void capJitter(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
                const FastFitOptions& windows, const TemporalTerms& temporal, const SequenceFitOptions& options,
                FastScratch& scratch, SequenceFit* fit, std::vector<int>* iterations) {
