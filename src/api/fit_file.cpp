@@ -320,7 +320,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     if (k == 0) {  // the automatic weights of the first chunk stand for all (each chunk has its own)
       totals.scale = fit.scale;
       totals.lambda = fit.lambda;
-      totals.temporal_huber = fit.temporal_huber;
+      totals.temporal_threshold = fit.temporal_threshold;
+      totals.temporal_penalty = fit.temporal_penalty;
       totals.temporal_acceleration = fit.temporal_acceleration;
       totals.unsteady_link_weight = fit.unsteady_link_weight;
     }

@@ -55,7 +55,8 @@ FitTotals fitTotals(const SequenceFit& fit) {
   totals.scale = fit.scale;
   totals.root_shift = fit.root_shift;
   totals.lambda = fit.lambda;
-  totals.temporal_huber = fit.temporal_huber;
+  totals.temporal_threshold = fit.temporal_threshold;
+  totals.temporal_penalty = fit.temporal_penalty;
   totals.temporal_acceleration = fit.temporal_acceleration;
   totals.unsteady_link_weight = fit.unsteady_link_weight;
   totals.limb_restarts = fit.limb_restarts;
@@ -90,9 +91,11 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"root_shift_m", {t.root_shift.x(), t.root_shift.y(), t.root_shift.z()}},
       {"limb_restarts", t.limb_restarts},
       // The temporal terms the fit used (2_M: --lambda per turn; sequence: autoTemporalTerms,
-      // per squared radian), 0 when there was none.
+      // per squared radian), 0 when there was none; the penalty of a change ("huber", "cauchy";
+      // "quadratic", empty: none) and its threshold.
       {"temporal_lambda", t.lambda},
-      {"temporal_huber_rad", t.temporal_huber},
+      {"temporal_penalty", t.temporal_penalty},
+      {"temporal_threshold_rad", t.temporal_threshold},
       {"temporal_acceleration", t.temporal_acceleration},
       // frame and sequence: the weight of the links that are not bones (unsteadyLinkWeight).
       {"unsteady_link_weight", t.unsteady_link_weight},

@@ -34,7 +34,8 @@ struct FitTotals {
   double seconds = 0;
   double scale = 1;
   Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();
-  double lambda = 0, temporal_huber = 0, temporal_acceleration = 0, unsteady_link_weight = 1;
+  double lambda = 0, temporal_threshold = 0, temporal_acceleration = 0, unsteady_link_weight = 1;
+  std::string temporal_penalty;  // sequence: "huber" or "cauchy"
   int limb_restarts = 0;
 
   // Frames [begin, end) of fit's frame reports; frame numbers in the totals are shifted by offset.

@@ -182,11 +182,22 @@ struct FixedFrames {
   const double* earlier = nullptr;   // frame -2
 };
 
-// Huber's rho of one change: d^2 up to the threshold h, 2 h |d| - h^2 beyond; *weight gets the
-// IRLS weight rho'(d) / 2d, 1 in the quadratic part.
-double huberTerm(double change, double threshold, double* weight) {
+// rho of one change d with threshold h (TemporalPenalty): Huber's, d^2 up to h and 2 h |d| - h^2
+// beyond, or Cauchy's, h^2 log(1 + d^2 / h^2) (close to d^2 for |d| << h); h = 0: d^2. *weight
+// gets the IRLS weight rho'(d) / 2d. Both weights lie at or below 1 and rho(sqrt(t)) is concave in t,
+// so the weighted quadratic bounds rho from above: each IRLS step is a descent step.
+double penaltyTerm(TemporalPenalty penalty, double change, double threshold, double* weight) {
+  if (threshold <= 0) {
+    *weight = 1;
+    return change * change;
+  }
+  if (penalty == TemporalPenalty::Cauchy) {
+    const double t = (change / threshold) * (change / threshold);
+    *weight = 1 / (1 + t);
+    return threshold * threshold * std::log1p(t);
+  }
   const double size = std::abs(change);
-  if (threshold <= 0 || size <= threshold) {
+  if (size <= threshold) {
     *weight = 1;
     return change * change;
   }
@@ -196,10 +207,10 @@ double huberTerm(double change, double threshold, double* weight) {
 
 // Sum of rho over the entries of *changes; with weights non-null, also stores each entry's IRLS
 // weight there and scales *changes by it (to rho'(change) / 2, the gradient's factor).
-double huberTerms(double threshold, Eigen::VectorXd* changes, Eigen::VectorXd* weights) {
+double penaltyTerms(TemporalPenalty penalty, double threshold, Eigen::VectorXd* changes, Eigen::VectorXd* weights) {
   double weight = 1, sum = 0;
   for (Eigen::Index c = 0; c < changes->size(); ++c) {
-    sum += huberTerm((*changes)[c], threshold, &weight);
+    sum += penaltyTerm(penalty, (*changes)[c], threshold, &weight);
     if (!weights) continue;
     (*weights)[c] = weight;
     (*changes)[c] *= weight;
@@ -229,7 +240,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
   auto temporal = [&](const double* a, const double* b, int frame_a, int frame_b) {
     columnChange(model, columns, a, b, change.data());
     cost += 0.5 * lambda *
-            huberTerms(temporal_term.huber, &change, equations ? &(*equations->temporal_weight)[frame_b] : nullptr);
+            penaltyTerms(temporal_term.penalty, temporal_term.threshold, &change, equations ? &(*equations->temporal_weight)[frame_b] : nullptr);
     if (!equations) return;
     if (frame_a >= 0) (*equations->gradient)[frame_a] -= lambda * change;
     (*equations->gradient)[frame_b] += lambda * change;
@@ -251,7 +262,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
     columnChange(model, columns, b, c, change.data());
     change -= earlier;
     cost += 0.5 * mu *
-            huberTerms(temporal_term.acceleration_huber, &change,
+            penaltyTerms(temporal_term.penalty, temporal_term.acceleration_threshold, &change,
                        equations ? &(*equations->acceleration_weight)[k] : nullptr);
     if (!equations) continue;
     (*equations->gradient)[k] += mu * change;
@@ -262,7 +273,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
 }
 
 // The window's Gauss-Newton system in scratch.system, variables held at a bound removed. The
-// temporal terms enter with their IRLS weights: a Huber term's curvature w lambda lies below its
+// temporal terms enter with their IRLS weights: a robust term's curvature w lambda lies below its
 // quadratic bound's, which keeps every step a descent direction.
 void buildWindowSystem(const FitColumns& columns, const TemporalTerms& temporal, FastScratch& scratch,
                        const QposTrajectory& qpos, int frames, const FixedFrames& fixed_frames) {

@@ -28,8 +28,8 @@ struct FastFitOptions {
   // Change of one variable between neighbouring frames [rad] beyond which the temporal term
   // grows linearly instead of quadratically (Huber): a knee snapping straight in one frame then
   // costs in proportion to the jump, and is not spread over its neighbours, while smooth motion
-  // stays in the quadratic part that interpolates an unseen twist. < 0: automatic; 0: quadratic
-  // everywhere. (Automatic: autoTemporalTerms, motion_statistics.hpp.)
+  // stays in the quadratic part that interpolates an unseen twist. < 0: automatic (a Cauchy
+  // penalty, autoTemporalTerms in motion_statistics.hpp); 0: quadratic everywhere.
   double temporal_huber = -1;
   int window = 96;           // frames solved jointly
   int lookahead = 16;        // frames a window solves past the ones it keeps
@@ -70,7 +70,7 @@ struct FastFitOptions {
   // (docs/decisions/2026-12-15-frame-trust-region.md).
   double max_step = 0.5;
   // Weight (per squared radian) of the second difference of every variable over three frames
-  // (its Huber threshold is temporal_huber's); < 0: automatic, 0: none. Applied in the windows
+  // (with the first differences' penalty and threshold); < 0: automatic, 0: none. Applied in the windows
   // where some bend joint starts within straight_bend [rad] of straight.
   double acceleration = -1;
   double straight_bend = 0.1;

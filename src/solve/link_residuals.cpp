@@ -8,8 +8,13 @@
 
 #include "model/so3.hpp"
 #include "model/observable_joints.hpp"
+#include "model/workspace.hpp"
 
 namespace kinefit::internal {
+
+// How far keypoint directions stray from a rigid model where no noise explains it [rad]: fits of
+// real recordings leave mean link angles of 2.6-3.7 deg (0.045-0.065 rad).
+constexpr double kRigidMismatch = 0.05;
 
 FitColumns fitColumns(const Model& model) {
   FitColumns columns;
@@ -160,20 +165,23 @@ bool linkResidual(const Workspace& ws, const SiteLink& link, const Eigen::Vector
   return true;
 }
 
-// A link's weight in its term set: the set's, lowered for a link that is not a bone.
-double linkWeight(const SiteLink& link, double weight, const ResidualOptions& options) {
-  return link.bone ? weight : weight * options.unsteady_link_weight;
+// Link i's weight in its term set: the set's, times the link's factor (link_weight, empty: 1),
+// lowered for a link that is not a bone.
+double linkWeight(const std::vector<SiteLink>& links, const std::vector<double>& link_weight, size_t i,
+                  double weight, const ResidualOptions& options) {
+  if (!link_weight.empty()) weight *= link_weight[i];
+  return links[i].bone ? weight : weight * options.unsteady_link_weight;
 }
 
-double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vector3d>& targets,
-                const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
+double addLinks(const std::vector<SiteLink>& links, const std::vector<double>& link_weight,
+                const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
                 const ResidualOptions& options, ResidualBuffers* buffers) {
   double cost = 0;
   LinkResidual lr;
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], linkWeight(link, weight, options), options.huber, &lr)) continue;
+    if (!linkResidual(ws, link, targets[i], linkWeight(links, link_weight, i, weight, options), options.huber, &lr)) continue;
     cost += lr.cost;
     if (!buffers) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -200,7 +208,8 @@ double addLinks(const std::vector<SiteLink>& links, const std::vector<Eigen::Vec
 // summed over links once, in linkNormalEquations' tree pass, from each link's metric
 // w^2 (I - u u^T) filed under the deepest column of its shared chain; only the other columns
 // (those that move one site, below the sites' common ancestor) are assembled here, pair by pair.
-double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<ResidualBuffers::LinkSplit>& splits,
+double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vector<double>& link_weight,
+                              const std::vector<ResidualBuffers::LinkSplit>& splits,
                               const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present,
                               double weight, const Workspace& ws, const ResidualOptions& options,
                               ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen::VectorXd* gradient) {
@@ -210,7 +219,7 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], linkWeight(link, weight, options), options.huber, &lr)) continue;
+    if (!linkResidual(ws, link, targets[i], linkWeight(links, link_weight, i, weight, options), options.huber, &lr)) continue;
     cost += lr.cost;
     if (!hessian) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -320,11 +329,11 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
   }
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinkNormalEquations(model.local_links, buffers->local_split, targets.local, targets.local_present,
+    cost += addLinkNormalEquations(model.local_links, options.local_link_weight, buffers->local_split, targets.local, targets.local_present,
                                    1.0 / targets.local_count, ws, options, *buffers, hessian, gradient);
   }
   if (targets.global_count > 0) {
-    cost += addLinkNormalEquations(model.global_links, buffers->global_split, targets.global,
+    cost += addLinkNormalEquations(model.global_links, options.global_link_weight, buffers->global_split, targets.global,
                                    targets.global_present, 1.0 / targets.global_count, ws, options, *buffers, hessian,
                                    gradient);
   }
@@ -357,11 +366,11 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
   if (buffers) buffers->rows = 0;
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinks(model.local_links, targets.local, targets.local_present, 1.0 / targets.local_count, ws, columns,
+    cost += addLinks(model.local_links, options.local_link_weight, targets.local, targets.local_present, 1.0 / targets.local_count, ws, columns,
                      options, buffers);
   }
   if (targets.global_count > 0) {
-    cost += addLinks(model.global_links, targets.global, targets.global_present, 1.0 / targets.global_count, ws,
+    cost += addLinks(model.global_links, options.global_link_weight, targets.global, targets.global_present, 1.0 / targets.global_count, ws,
                      columns, options, buffers);
   }
   if (options.neutral_weight > 0) {
@@ -401,6 +410,32 @@ void setStiffnessPrior(const Model& model, double noise, ResidualOptions* option
     }
     options->prior_weight[joint.qpos] = link_weight * noise * noise * stiffness;
   }
+}
+
+void setLinkLengthWeights(const Model& model, double noise, ResidualOptions* options) {
+  const mjModel* m = model.mj.get();
+  Workspace ws(model);
+  ws.qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  updateSitePositions(model, ws);
+  auto weigh = [&](const std::vector<SiteLink>& links, std::vector<double>* weights) {
+    weights->assign(links.size(), 1.0);
+    double sum = 0;
+    for (size_t i = 0; i < links.size(); ++i) {
+      const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * links[i].site_from);
+      const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * links[i].site_to);
+      sum += (*weights)[i] = (to - from).norm();
+    }
+    if (!(sum > 0)) return weights->assign(links.size(), 1.0);
+    const double mean = sum / links.size();
+    double total = 0;
+    for (double& w : *weights) {
+      const double link_noise = noise * mean / std::max(w, 0.2 * mean);
+      total += w = 1 / (kRigidMismatch * kRigidMismatch + link_noise * link_noise);
+    }
+    for (double& w : *weights) w *= links.size() / total;
+  };
+  weigh(model.local_links, &options->local_link_weight);
+  weigh(model.global_links, &options->global_link_weight);
 }
 
 }  // namespace kinefit::internal

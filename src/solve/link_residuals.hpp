@@ -54,7 +54,19 @@ struct ResidualOptions {
   // trade against the ankle for the same heel and toe keypoints, held at their springref as far
   // as the keypoints' noise leaves them undecided (setStiffnessPrior).
   Eigen::VectorXd prior_weight, prior_target;
+  // Per local / global link, a factor on its weight (empty: 1 for every link): see
+  // setLinkLengthWeights.
+  std::vector<double> local_link_weight, global_link_weight;
 };
+
+// options->local_link_weight and global_link_weight for link directions of noise `noise` [rad]
+// on a link of the mean model length: inverse-variance weights, 1 / (m^2 + (noise Lmean / L)^2)
+// per link of model length L at qpos0 (at least Lmean / 5), normalised to a mean of 1 per set.
+// Position noise turns a short link (pelvis to hip, neck to head) further than a long one, so
+// under noise it says less about its direction; m = 0.05 rad is the disagreement with a rigid
+// model that no noise explains, so that exact or nearly exact keypoints weigh every link alike
+// (docs/decisions/2026-12-23-cauchy-temporal-penalty-and-link-weights.md).
+void setLinkLengthWeights(const Model& model, double noise, ResidualOptions* options);
 
 // options->prior_weight and prior_target from the MJCF joints with a positive stiffness k
 // [N m/rad, N/m for slides], read as a MAP prior like the temporal terms (motion_statistics.hpp):

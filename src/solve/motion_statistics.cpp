@@ -15,6 +15,8 @@ namespace {
 constexpr double kMedianAbs1 = 0.6745;
 constexpr double kMedianNorm2 = 1.177;
 constexpr int kStepLag = 3;
+// The temporal penalty's scale over the typical step (autoTemporalTerms).
+constexpr double kCauchyScale = 3;
 
 // The link's vector at frame f, false when either keypoint is missing or they coincide.
 bool linkVector(const KeypointSequence& keypoints, const SiteLink& link, int f, Eigen::Vector3d* v) {
@@ -87,7 +89,11 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
   }
   const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
   const double sigma = stats.noise, step = stats.step;
-  terms.huber = terms.acceleration_huber = std::max(step, 0.02);
+  // Changes up to h are ordinary motion; the Cauchy penalty's scale, 3 h, puts the point where
+  // a change stops costing more quadratically (its slope peaks at the scale) well past them.
+  const double h = std::max(step, 0.02);
+  terms.penalty = TemporalPenalty::Cauchy;
+  terms.threshold = terms.acceleration_threshold = kCauchyScale * h;
   terms.acceleration = 1e-3;
   if (!(step > 1e-12) && !(sigma > 1e-12)) {
     terms.lambda = 10.0;  // no motion and no noise: hold still
@@ -95,7 +101,7 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
   }
   const double gaussian = step > 1e-12 ? link_weight * sigma * sigma / (step * step)
                                        : std::numeric_limits<double>::infinity();
-  const double slope_bound = 3 * link_weight * sigma / terms.huber;
+  const double slope_bound = 3 * link_weight * sigma / h;
   terms.lambda = std::clamp(std::min(gaussian, slope_bound), 3e-5, 10.0);
   return terms;
 }

@@ -29,17 +29,20 @@ struct MotionStatistics {
 MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
 
 // The temporal terms of the sequence mode (temporal_terms.hpp) from the keypoints. A MAP
-// reading of the fit's cost, c/2 |link residuals|^2 + lambda/2 rho_h(change), with c the
+// reading of the fit's cost, c/2 |link residuals|^2 + lambda/2 rho(change), with c the
 // weight of one link and link directions of noise sigma:
-// - ordinary motion (changes up to the typical step s) is Gaussian: lambda = c sigma^2 / s^2;
-// - larger changes (a limb snapping straight, a phase change) count linearly from h = s, at
-//   least 0.02 rad: there the cost is Laplacian with slope lambda h;
-// - that slope is held at or below 3 c sigma, a Laplace scale of a third of the noise: when the
-//   noise swamps the motion, s is a small difference of two large numbers, and trusting it
-//   would freeze every jump;
-// - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and threshold h.
+// - ordinary motion (changes up to the typical step s, at least 0.02 rad: h) is Gaussian:
+//   lambda = c sigma^2 / s^2;
+// - larger changes (a limb snapping straight, a phase change) are the heavy tail: rho is
+//   Cauchy's with scale 3 h, whose cost grows only logarithmically beyond it, so that a jump is
+//   neither spread over its neighbours nor shrunk (a Huber penalty, linear beyond h, shrinks
+//   every jump by a constant slope, and under noise that slope is what limits lambda);
+// - the slope lambda h at h is held at or below 3 c sigma, a Laplace scale of a third of the
+//   noise: when the noise swamps the motion, s is a small difference of two large numbers, and
+//   trusting it would freeze every jump;
+// - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and the same penalty.
 // Too short an input (under three 5-frame stretches) gets a weak quadratic first-order term
-// (lambda 1e-3, h = 0) and no acceleration term.
+// (lambda 1e-3, threshold 0) and no acceleration term.
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);
 
 // ResidualOptions::unsteady_link_weight: a link that is not a bone tilts when bone lengths

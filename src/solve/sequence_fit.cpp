@@ -281,10 +281,14 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     // The automatic terms, each replaced by the options' value where that is set.
     TemporalTerms temporal = autoTemporalTerms(model, motion);
     if (options.fast.lambda >= 0) temporal.lambda = options.fast.lambda;
-    if (options.fast.temporal_huber >= 0) temporal.huber = temporal.acceleration_huber = options.fast.temporal_huber;
+    if (options.fast.temporal_huber >= 0) {
+      temporal.penalty = TemporalPenalty::Huber;
+      temporal.threshold = temporal.acceleration_threshold = options.fast.temporal_huber;
+    }
     if (options.fast.acceleration >= 0) temporal.acceleration = options.fast.acceleration;
     fit->lambda = temporal.lambda;
-    fit->temporal_huber = temporal.huber;
+    fit->temporal_threshold = temporal.threshold;
+    fit->temporal_penalty = temporal.threshold > 0 ? penaltyName(temporal.penalty) : "quadratic";
     Progress refine("fit sequence", keypoints.frames, options.quiet, log);
     FastFitOptions windows = options.fast;
     windows.window_cost_tolerance = windowStopCost(motion, options.fast.window_cost_tolerance,
@@ -344,6 +348,9 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     SequenceFitOptions weighed = options;
     if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
     fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
+    if (options.weigh_links_by_length && weighed.fast.residual.local_link_weight.empty()) {
+      setLinkLengthWeights(model, motion.noise, &weighed.fast.residual);
+    }
     if (options.stiffness_prior && weighed.fast.residual.prior_weight.size() == 0) {
       setStiffnessPrior(model, motion.noise, &weighed.fast.residual);
     }

@@ -44,6 +44,9 @@ struct SequenceFitOptions {
   // frame and sequence: weigh the links that are not bones by how much the keypoints' bone
   // lengths wobble (unsteadyLinkWeight, motion_statistics.hpp); false: fast.residual's weight.
   bool weigh_unsteady_links = true;
+  // frame and sequence: weigh each link by its length in the model (setLinkLengthWeights,
+  // link_residuals.hpp) unless fast.residual already has link weights; false: every link alike.
+  bool weigh_links_by_length = true;
   // frame and sequence: fit without the keypoint tracks' single-frame spikes (spike_filter.hpp).
   bool drop_spikes = true;
   // frame and sequence: pull the joints that have an MJCF stiffness towards their springref as
@@ -70,7 +73,8 @@ struct SequenceFit {
   double scale = 1;                 // the root-translation scale used
   Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();  // the shift of every root after placement [m]
   double lambda = 0;                // temporal weight used (2_M and sequence), 0 if none
-  double temporal_huber = 0;        // sequence: Huber threshold of the temporal term [rad], 0 if none
+  double temporal_threshold = 0;    // sequence: threshold of the temporal term's penalty [rad], 0 if none
+  std::string temporal_penalty;     // sequence: "huber", "cauchy" (TemporalPenalty) or "quadratic" (threshold 0), empty if none
   double temporal_acceleration = 0; // sequence: weight of the second differences, 0 if no window used them
   // frame and sequence: weight of the links that are not bones (unsteadyLinkWeight), 1 if none
   double unsteady_link_weight = 1;

@@ -4,16 +4,28 @@
 
 namespace kinefit::internal {
 
+// How a change beyond the threshold h counts: Huber's rho grows linearly there (2 h |d| - h^2);
+// Cauchy's, h^2 log(1 + d^2 / h^2), only logarithmically, so that a jump's cost stops growing
+// with its size (a heavy-tailed prior: motion is smooth, except where it jumps). Both are d^2
+// for |d| << h.
+enum class TemporalPenalty { Huber, Cauchy };
+
 // Per variable and pair of neighbouring frames, lambda/2 rho_h(change), and per variable and
-// three consecutive frames, acceleration/2 rho_h(second difference), rho_h Huber's function
-// (quadratic up to h, linear beyond; h = 0: quadratic everywhere). The first term carries what
-// a frame cannot see (an extended limb's twist) over from its neighbours; the second lets it
-// keep moving at the speed they show instead of stopping dead.
+// three consecutive frames, acceleration/2 rho_h(second difference) (h = 0: quadratic
+// everywhere). The first term carries what a frame cannot see (an extended limb's twist) over
+// from its neighbours; the second lets it keep moving at the speed they show instead of
+// stopping dead.
 struct TemporalTerms {
-  double lambda = 0;              // per squared radian
-  double huber = 0;               // [rad]
-  double acceleration = 0;        // per squared radian (per squared frame)
-  double acceleration_huber = 0;  // [rad]
+  double lambda = 0;                  // per squared radian
+  double threshold = 0;               // [rad]
+  double acceleration = 0;            // per squared radian (per squared frame)
+  double acceleration_threshold = 0;  // [rad]
+  TemporalPenalty penalty = TemporalPenalty::Huber;
 };
+
+// "huber" or "cauchy".
+inline const char* penaltyName(TemporalPenalty penalty) {
+  return penalty == TemporalPenalty::Cauchy ? "cauchy" : "huber";
+}
 
 }  // namespace kinefit::internal

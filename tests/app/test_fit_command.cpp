@@ -161,7 +161,8 @@ TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
   // fallbacks: lambda 1e-3, a quadratic term and no second differences; and with no bone length
   // to measure, the links that are not bones keep their weight.
   EXPECT_EQ(json["totals"]["temporal_lambda"].get<double>(), 1e-3);
-  EXPECT_EQ(json["totals"]["temporal_huber_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["temporal_threshold_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["temporal_penalty"], "quadratic");
   EXPECT_EQ(json["totals"]["temporal_acceleration"].get<double>(), 0.0);
   EXPECT_EQ(json["totals"]["unsteady_link_weight"].get<double>(), 1.0);
   EXPECT_EQ(json["totals"]["limb_restarts"], 0);

@@ -139,8 +139,9 @@ TEST_F(FastFitTest, SecondDifferencesCarryTheOpeningTwistsMotion) {
 }
 
 TEST_F(FastFitTest, WindowGradientMatchesFiniteDifferences) {
-  // Both temporal terms in their quadratic and their linear (Huber) parts, with two committed
-  // frames before the window, against central differences of the window's cost.
+  // Both temporal terms quadratic, with Huber's penalty (changes past its threshold) and with
+  // Cauchy's, with two committed frames before the window, against central differences of the
+  // window's cost.
   const auto model = load("mjcf/humanoid.xml");
   const SyntheticMotion motion = ownMotion(*model, 8);
   const FitColumns columns = fitColumns(*model);
@@ -164,8 +165,9 @@ TEST_F(FastFitTest, WindowGradientMatchesFiniteDifferences) {
   const Eigen::VectorXd earlier = motion.qpos.row(0).transpose(), previous = motion.qpos.row(1).transpose();
   FastFitOptions options;
   Workspace ws(*model);
-  for (double huber : {0.0, 0.03}) {
-    const TemporalTerms terms{0.01, huber, 0.02, huber};
+  for (const auto& [huber, penalty] : {std::pair{0.0, TemporalPenalty::Huber}, {0.03, TemporalPenalty::Huber},
+                                       {0.03, TemporalPenalty::Cauchy}}) {
+    const TemporalTerms terms{0.01, huber, 0.02, huber, penalty};
     windowCost(*model, ws, columns, options, terms, scratch, window, frames, previous.data(), earlier.data(), true);
     const std::vector<Eigen::VectorXd> gradient = scratch.gradient;
     const double h = 1e-6;
@@ -182,7 +184,7 @@ TEST_F(FastFitTest, WindowGradientMatchesFiniteDifferences) {
         }
         const double numeric = (cost[0] - cost[1]) / (2 * h);
         EXPECT_NEAR(gradient[k][c], numeric, 1e-6 * (1 + std::abs(numeric)))
-            << "huber " << huber << " frame " << k << " column " << c;
+            << penaltyName(penalty) << " " << huber << " frame " << k << " column " << c;
       }
     }
   }
@@ -240,6 +242,8 @@ TEST_F(FastFitTest, AStraighteningArmKeepsItsTwist) {
   // hinge past -90 degrees) when the elbow straightens for the last three frames. An unlimited
   // Gauss-Newton step from the last bent frame turned the arm 2 rad about itself into its joint
   // limits, where the straight arm matches the keypoints as well and nothing brings it back.
+  // (With every link weighed alike: the length weights take the unlimited step along another
+  // path past this sequence's trap, and the control would show nothing.)
   const auto model = load("mjcf/kinepose_imvip22.xml");
   ProtocolSequence chosen;
   for (ProtocolSequence& s : protocol(*model, 0, 'a')) {
@@ -253,6 +257,7 @@ TEST_F(FastFitTest, AStraighteningArmKeepsItsTwist) {
         << algorithm;
     const SequenceFit unlimited = fitWith(*model, chosen.motion.keypoints, algorithm, [](SequenceFitOptions* o) {
       o->fast.max_step = std::numeric_limits<double>::infinity();
+      o->weigh_links_by_length = false;
     });
     EXPECT_GT(error(*model, unlimited, chosen, last, {upper_arm}), 1.0) << algorithm;
   }

@@ -105,12 +105,14 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   ASSERT_EQ(model->local_links.size(), 16u);
   MotionStatistics s;
   s.samples = 100;
-  // Clean and moving: no noise, so the weight is the floor; h is the step.
+  // Clean and moving: no noise, so the weight is the floor; h is the step, and the Cauchy
+  // penalty's scale 3 h.
   s.step = 0.03;
   TemporalTerms t = autoTemporalTerms(*model, s);
   EXPECT_EQ(t.lambda, 3e-5);
-  EXPECT_EQ(t.huber, 0.03);
-  EXPECT_EQ(t.acceleration_huber, 0.03);
+  EXPECT_EQ(t.penalty, TemporalPenalty::Cauchy);
+  EXPECT_NEAR(t.threshold, 0.09, 1e-15);
+  EXPECT_NEAR(t.acceleration_threshold, 0.09, 1e-15);
   EXPECT_EQ(t.acceleration, 1e-3);
   // Some noise, motion well above it: Gaussian, c sigma^2 / s^2 = (1/16) 0.01^2 / 0.03^2.
   s.noise = 0.01;
@@ -119,7 +121,7 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   // slope of 0.125 at h = 0.02; held at 3 c sigma = 0.001875, lambda = 0.09375.
   s.step = 0.001;
   t = autoTemporalTerms(*model, s);
-  EXPECT_EQ(t.huber, 0.02);
+  EXPECT_NEAR(t.threshold, 0.06, 1e-15);
   EXPECT_NEAR(t.lambda, 0.09375, 1e-15);
   // Noise alone (the step is all noise): the slope bound decides.
   s.step = 0;
@@ -130,7 +132,7 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   // Too short to tell a jump from motion (no 5-frame stretch): weak, quadratic, first order.
   const TemporalTerms short_terms = autoTemporalTerms(*model, measureMotion(*model, motion(1, 4).keypoints));
   EXPECT_EQ(short_terms.lambda, 1e-3);
-  EXPECT_EQ(short_terms.huber, 0.0);
+  EXPECT_EQ(short_terms.threshold, 0.0);
   EXPECT_EQ(short_terms.acceleration, 0.0);
 }
 
