@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -229,16 +230,19 @@ double contactCost(const ContactModel& model, ContactWorkspace& cws, const Conta
     cws.gradient.noalias() = Jl.transpose() * cws.links.r.head(cws.links.rows);
     cws.gradient.noalias() += Jc.transpose() * cws.r.head(cws.rows);
   }
-  // The pulls on the correction delta = qpos - fitted: towards none, and (smooth_ratio times
-  // stronger) towards the previous frame's correction. Pulling the pose itself towards the
-  // previous frame would make the fit lag behind fast motion; pulling the correction only makes
-  // it fade out smoothly.
+  // The pulls on the correction delta = qpos - fitted: towards none, and (correction_pull times
+  // stronger) towards what the neighbouring frames' corrections make smooth. Pulling the pose
+  // itself towards its neighbours would make the fit lag behind fast motion; pulling the
+  // correction only makes it fade in and out smoothly.
   columnChange(fitted, model.columns, frame.fitted, qpos, cws.change.data());
+  const double* target = frame.correction_target;
   for (int c = 0; c < n; ++c) {
     const double w = model.prior[c];
     const double delta = cws.change[c];
-    const double jump = frame.previous_correction ? delta - frame.previous_correction[c] : 0.0;
-    const double ws_c = frame.previous_correction ? model.options.smooth_ratio * w : 0.0;
+    const double jump = target ? delta - target[c] : 0.0;
+    const bool root_position = c >= 3 && c < 6;
+    const double ws_c =
+        target ? frame.correction_pull * w * (root_position ? model.options.root_smoothing : 1.0) : 0.0;
     cost += 0.5 * w * delta * delta + 0.5 * ws_c * jump * jump;
     if (!jacobians) continue;
     cws.hessian(c, c) += w + ws_c;
@@ -343,68 +347,147 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
     throw Error("contacts: " + std::to_string(qpos->rows()) + " fitted frames but " + std::to_string(keypoints.frames) +
                 " keypoint frames");
   }
+  const ContactFitOptions& options = model.options;
+  const int frames = static_cast<int>(qpos->rows());
+  const int n = model.columns.size();
   ContactFitReport report;
-  report.frame_iterations.assign(qpos->rows(), 0);
+  report.frame_iterations.assign(frames, 0);
   const QposTrajectory original = *qpos;
+  // Per frame, as last solved: its correction, how far the last solve moved it, its feet and
+  // which terms it had.
+  using Corrections = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Corrections corrections = Corrections::Zero(frames, n);
+  std::vector<double> moved_by(frames, 0.0);
+  std::vector<std::vector<char>> touching(frames);
+  std::vector<std::vector<Eigen::Vector3d>> centres(frames, std::vector<Eigen::Vector3d>(model.foot_geoms.size()));
+  std::vector<char> refined(frames, 0), floor_terms(frames, 0), self_terms(frames, 0), stance_terms(frames, 0);
   FrameTargets targets;
   ContactFrame frame;
   frame.targets = &targets;
-  std::vector<char> touching_previous, touching_now;
-  std::vector<Eigen::Vector3d> previous_centres(model.foot_geoms.size());
-  Eigen::VectorXd start(nq);
-  Eigen::VectorXd previous_correction = Eigen::VectorXd::Zero(model.columns.size());
-  Progress progress("contacts", static_cast<int>(qpos->rows()), quiet, log);
-  bool previous_moved = false;
-  for (Eigen::Index f = 0; f < qpos->rows(); ++f) {
-    fittedTargets(model, cws, keypoints, static_cast<int>(f), original.row(f).data(), &targets);
+  std::vector<char> touching_now;
+  Eigen::VectorXd start(nq), target(n), before(n);
+  // Solves frame f from start between the neighbours' corrections and feet (the frame before
+  // only, or both), when a term is active there or force; records what it ends with.
+  auto refineFrame = [&](int f, bool both_sides, bool force) {
+    fittedTargets(model, cws, keypoints, f, original.row(f).data(), &targets);
     frame.fitted = original.row(f).data();
-    frame.previous_correction = f > 0 ? previous_correction.data() : nullptr;
-    // Start from the fitted pose carried along by the previous frame's correction of the root
-    // position, which is what the pulls converge to when nothing else acts.
+    std::vector<int> neighbours;
+    if (f > 0) neighbours.push_back(f - 1);
+    if (both_sides && f + 1 < frames) neighbours.push_back(f + 1);
+    // The pull's target: the weighted mean of what each term would have the correction be.
+    target.setZero();
+    double pull = 0;
+    for (int g : neighbours) {
+      target += options.smooth_ratio * corrections.row(g).transpose();
+      pull += options.smooth_ratio;
+    }
+    if (both_sides) {
+      // Each second difference a0 c0 + a1 c1 + a2 c2 over frames (k-2, k-1, k) that holds f:
+      // weight a_i^2 towards -(the other two) / a_i.
+      const double a[3] = {1, -2, 1};
+      for (int k = f; k <= f + 2; ++k) {
+        if (k - 2 < 0 || k >= frames) continue;
+        const int i = f - (k - 2);
+        Eigen::VectorXd rest = Eigen::VectorXd::Zero(n);
+        for (int j = 0; j < 3; ++j) {
+          if (j != i) rest += a[j] * corrections.row(k - 2 + j).transpose();
+        }
+        target += options.acceleration_ratio * a[i] * a[i] * (-rest / a[i]);
+        pull += options.acceleration_ratio * a[i] * a[i];
+      }
+    }
+    if (pull > 0) target /= pull;
+    // Before sweeps the forward pass finds each frame's own least correction, so that the
+    // sweeps start from corrections without the lagging tail of a one-sided pull.
+    if (!both_sides && options.max_sweeps > 0) pull = 0;
+    frame.correction_target = neighbours.empty() || pull == 0 ? nullptr : target.data();
+    frame.correction_pull = pull;
+    // Stance: foot geoms that touch in a neighbour and at the start.
+    frame.stance_geoms.clear();
+    frame.stance_positions.clear();
+    contactCost(model, cws, frame, start.data(), false);
+    touchingFeet(model, cws.ws.data.get(), &touching_now);
+    if (options.stance) {
+      for (int g : neighbours) {
+        for (size_t i = 0; i < model.foot_geoms.size(); ++i) {
+          if (!touching[g][i] || !touching_now[i]) continue;
+          frame.stance_geoms.push_back(model.foot_geoms[i]);
+          frame.stance_positions.push_back(centres[g][i]);
+        }
+      }
+    }
+    const bool active = cws.floor_rows + cws.self_rows > 0 || !frame.stance_geoms.empty();
+    double* row = qpos->row(f).data();
+    if (active || force) {
+      std::copy(start.data(), start.data() + nq, row);
+      const int iterations = solveContactFrame(model, cws, frame, row);
+      report.frame_iterations[f] += iterations;
+      report.iterations += iterations;
+      refined[f] = 1;
+      contactCost(model, cws, frame, row, false);
+      floor_terms[f] = cws.floor_rows > 0;
+      self_terms[f] = cws.self_rows > 0;
+      stance_terms[f] = !frame.stance_geoms.empty();
+    } else {  // kept as it is: only its geom positions are needed, for its neighbours' stance
+      cws.ws.qpos = qpos->row(f).transpose();
+      updateKinematics(fitted, cws.ws);
+    }
+    before = corrections.row(f).transpose();
+    columnChange(fitted, model.columns, original.row(f).data(), row, corrections.row(f).data());
+    moved_by[f] = (corrections.row(f).transpose() - before).norm();
+    touchingFeet(model, cws.ws.data.get(), &touching[f]);
+    for (size_t i = 0; i < model.foot_geoms.size(); ++i) centres[f][i] = geomCentre(cws.ws.data.get(), model.foot_geoms[i]);
+  };
+  const auto started = std::chrono::steady_clock::now();
+  Progress progress("contacts", frames, quiet, log);
+  // The forward pass: each frame from the fitted pose carried along by the previous frame's
+  // correction of the root position, which is what the pulls converge to when nothing else acts.
+  for (int f = 0; f < frames; ++f) {
     start = original.row(f).transpose();
     if (f > 0) {
       for (int k = 0; k < 3; ++k) {
         start[fitted.root_qpos + k] += (*qpos)(f - 1, fitted.root_qpos + k) - original(f - 1, fitted.root_qpos + k);
       }
     }
-    // Stance: foot geoms that touched in the refined previous frame and touch at the start.
-    frame.stance_geoms.clear();
-    frame.stance_positions.clear();
-    contactCost(model, cws, frame, start.data(), false);
-    touchingFeet(model, cws.ws.data.get(), &touching_now);
-    if (f > 0 && model.options.stance) {
-      for (size_t i = 0; i < model.foot_geoms.size(); ++i) {
-        if (!touching_previous[i] || !touching_now[i]) continue;
-        frame.stance_geoms.push_back(model.foot_geoms[i]);
-        frame.stance_positions.push_back(previous_centres[i]);
-      }
-    }
-    const bool active = cws.floor_rows + cws.self_rows > 0 || !frame.stance_geoms.empty();
-    if (active || previous_moved) {
-      double* row = qpos->row(f).data();
-      std::copy(start.data(), start.data() + nq, row);
-        report.frame_iterations[f] = solveContactFrame(model, cws, frame, row);
-      report.iterations += report.frame_iterations[f];
-      ++report.frames_refined;
-      contactCost(model, cws, frame, row, false);
-      report.frames_with_floor_terms += cws.floor_rows > 0;
-      report.frames_with_self_terms += cws.self_rows > 0;
-      report.frames_with_stance += !frame.stance_geoms.empty();
-    } else {  // kept as fitted: only its geom positions are needed, for the next frame's stance
-      cws.ws.qpos = qpos->row(f).transpose();
-      updateKinematics(fitted, cws.ws);
-    }
-    columnChange(fitted, model.columns, original.row(f).data(), qpos->row(f).data(), previous_correction.data());
-    previous_moved = previous_correction.norm() > model.options.changed;
-    // The feet as they end up in this frame, for the next frame's stance.
-    touchingFeet(model, cws.ws.data.get(), &touching_previous);
-    for (size_t i = 0; i < model.foot_geoms.size(); ++i) {
-      previous_centres[i] = geomCentre(cws.ws.data.get(), model.foot_geoms[i]);
-    }
-    progress.update(static_cast<int>(f + 1));
+    refineFrame(f, false, f > 0 && corrections.row(f - 1).norm() > options.changed);
+    progress.update(f + 1);
   }
   progress.finish();
-  report.seconds = progress.elapsedSeconds();
+  // The sweeps, backwards first: each frame from where it is, between both neighbours, where a
+  // correction within two frames of it moved (the second differences reach that far).
+  std::vector<double> last_moved = moved_by;
+  Progress sweep_progress("contact sweeps (at most)", options.max_sweeps, quiet, log);
+  for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
+    const bool backwards = sweep % 2 == 0;
+    double largest = 0;
+    for (int k = 0; k < frames; ++k) {
+      const int f = backwards ? frames - 1 - k : k;
+      bool nearby = false;
+      for (int g = std::max(f - 2, 0); g <= std::min(f + 2, frames - 1) && !nearby; ++g) {
+        nearby = std::max(last_moved[g], moved_by[g]) > options.sweep_tolerance;
+      }
+      moved_by[f] = 0;
+      if (!nearby) continue;
+      bool force = refined[f] != 0;
+      if (f > 0) force = force || corrections.row(f - 1).norm() > options.changed;
+      if (f + 1 < frames) force = force || corrections.row(f + 1).norm() > options.changed;
+      start = qpos->row(f).transpose();
+      refineFrame(f, true, force);
+      largest = std::max(largest, moved_by[f]);
+    }
+    ++report.sweeps;
+    sweep_progress.update(report.sweeps);
+    last_moved = moved_by;
+    if (largest <= options.sweep_tolerance) break;
+  }
+  sweep_progress.finish();
+  for (int f = 0; f < frames; ++f) {
+    report.frames_refined += refined[f];
+    report.frames_with_floor_terms += floor_terms[f];
+    report.frames_with_self_terms += self_terms[f];
+    report.frames_with_stance += stance_terms[f];
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return report;
 }
 

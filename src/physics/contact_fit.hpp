@@ -3,12 +3,13 @@
 // bodies the model lets collide overlap, and a foot that touched the floor in the previous frame
 // keeps its horizontal place while it still touches, at the least cost to the link directions.
 //
-// Per frame, in time order, Levenberg-Marquardt over every dof (root rotation and translation,
-// every scalar joint, within its range) on the least-squares sum of
+// Per frame, Levenberg-Marquardt over every dof (root rotation and translation, every scalar
+// joint, within its range) on the least-squares sum of
 //  - the fit's link-direction residuals (link_residuals.hpp), which make the data the priority;
-//  - a pull of the correction (refined - fitted pose) towards zero and towards the previous
-//    frame's correction: they fix what the links leave open (the root's position, unseen
-//    joints) and make a correction fade in and out over neighbouring frames instead of jumping;
+//  - a pull of the correction (refined - fitted pose) towards zero and towards what the
+//    neighbouring frames' corrections make smooth (their first and second differences): they
+//    fix what the links leave open (the root's position, unseen joints) and make a correction
+//    fade in and out over neighbouring frames instead of jumping;
 //  - one floor term per body geom, sqrt(w_floor) * (d - clearance) while d < clearance, with d
 //    the height of the geom's lowest surface point above the floor (geomLowestPoint, the same
 //    distance the floor check measures) and gradient n^T J_body(point);
@@ -20,6 +21,9 @@
 //  - a stance term per foot geom within the contact tolerance of the floor in the refined
 //    previous frame and at this frame's start: sqrt(w_stance) times the horizontal travel of
 //    the geom's centre since the previous frame (the quantity the skating check measures).
+// A forward pass in time order finds each frame's own least correction (the stance terms need
+// the frame before); sweeps backwards and forwards in turn then solve each frame again between
+// both neighbours, block Gauss-Seidel on the whole sequence's cost.
 // The terms are one-sided penalties with stiff weights rather than hard constraints: a
 // penetration that the data insist on costs as much as a link error of about a radian per
 // centimetre, which keeps the solve one smooth least-squares problem.
@@ -51,7 +55,24 @@ struct ContactFitOptions {
   double stance_weight = 1e3;      // per m^2 of horizontal travel
   double pose_weight = 1e-3;       // pull to the fitted joint angles and root rotation, per rad^2
   double position_weight = 1e-2;   // pull to the fitted root position, per m^2
-  double smooth_ratio = 4;         // pull to the previous frame / pull to the fitted pose
+  // The pulls that keep corrections smooth, relative to the pull to the fitted pose: towards a
+  // neighbouring frame's correction (per neighbour), and of each second difference of the
+  // corrections over three frames towards zero; the root position's are root_smoothing times
+  // stronger, since no link sees it and a jerk of the root moves every site (on the MotionBERT
+  // swing, whose lifter keeps the root still, it was most of what the stage added to the
+  // sites' acceleration).
+  double smooth_ratio = 4;
+  double acceleration_ratio = 64;
+  double root_smoothing = 3;
+  // After the forward pass, sweeps backwards and forwards in turn solve each frame again
+  // between both neighbours (block Gauss-Seidel on the whole sequence's cost: a correction then
+  // fades in before the frame that needs it as well as out after it), until no correction moves
+  // by sweep_tolerance (tangent-space norm [rad, m]) or after max_sweeps. A frame is solved
+  // again only where a correction within two frames of it moved in the last sweep. With
+  // max_sweeps 0 the forward pass pulls each frame towards the previous frame's correction
+  // instead (first differences only), as the stage did before the sweeps.
+  int max_sweeps = 16;
+  double sweep_tolerance = 1e-4;
   int max_iterations = 30;
   // Relative cost decrease that ends a frame's iterations: a tighter one changes neither the
   // depths nor the link errors, only the time
@@ -98,10 +119,13 @@ struct ContactWorkspace {
 struct ContactFrame {
   const FrameTargets* targets = nullptr;
   const double* fitted = nullptr;      // the fit's qpos of this frame (the pull's reference)
-  const double* previous_correction = nullptr;  // the previous frame's refined - fitted (per
-                                                // column), or null for the first frame
-  std::vector<int> stance_geoms;       // foot geoms held in place
-  std::vector<Eigen::Vector3d> stance_positions;  // their centres in the previous frame
+  // What the correction (refined - fitted, per column) is pulled towards, from the neighbouring
+  // frames' corrections, and how strongly (in units of the pull to the fitted pose; the root
+  // position's times root_smoothing); null: no neighbour refined yet.
+  const double* correction_target = nullptr;
+  double correction_pull = 0;
+  std::vector<int> stance_geoms;       // foot geoms held in place (a geom may appear per neighbour)
+  std::vector<Eigen::Vector3d> stance_positions;  // their centres in the neighbouring frame
 };
 
 // The stage's cost at qpos: 0.5 |link residuals|^2 + the pulls + 0.5 |contact residuals|^2.
@@ -114,6 +138,7 @@ struct ContactFitReport {
   int frames_refined = 0;
   long iterations = 0;
   int frames_with_floor_terms = 0, frames_with_self_terms = 0, frames_with_stance = 0;
+  int sweeps = 0;                      // sweeps run after the forward pass
   double seconds = 0;
   std::vector<int> frame_iterations;   // 0 for frames kept as fitted
 };

@@ -236,6 +236,51 @@ TEST_F(ContactFitTest, APlantedFootThatSlidesIsHeldInPlace) {
   EXPECT_LT(worst(after, &FrameChecks::link_angle), 0.005);
 }
 
+TEST_F(ContactFitTest, ACorrectionFadesInBeforeTheFramesThatNeedItAndOutAfterThem) {
+  // Standing 5 cm above the floor, the body dips smoothly 3 cm into it around frame 10. The
+  // forward pass alone (no sweeps: each frame pulled towards the previous one's correction)
+  // lifts the dip from the first frame in the floor on and lets the lift fade out slowly after
+  // it; with the sweeps the lift fades in before the dip as it fades out after it, and the
+  // root's largest jerk falls.
+  const int frames = 21;
+  QposTrajectory q(frames, mj()->nq);
+  for (int f = 0; f < frames; ++f) {
+    q.row(f) = rest().transpose();
+    q(f, 2) += 0.05 - 0.08 * std::exp(-0.5 * std::pow((f - 10) / 2.0, 2));
+  }
+  const KeypointSequence keypoints = keypointsOf(q);
+  auto refined = [&](int max_sweeps, ContactFitReport* report) {
+    ContactFitOptions options;
+    options.max_sweeps = max_sweeps;
+    const ContactModel cm(model_, physics_, options);
+    ContactWorkspace cws(cm);
+    std::ostringstream log;
+    QposTrajectory out = q;
+    *report = refineContacts(cm, cws, keypoints, &out, true, log);
+    EXPECT_LT(worst(check(out, &keypoints), &FrameChecks::floor_penetration), 0.5e-3) << max_sweeps;
+    return out;
+  };
+  ContactFitReport forward_report, swept_report;
+  auto lift = [&](const QposTrajectory& out, int f) { return out(f, 2) - q(f, 2); };
+  const QposTrajectory forward = refined(0, &forward_report), swept = refined(16, &swept_report);
+  EXPECT_EQ(forward_report.sweeps, 0);
+  EXPECT_GE(swept_report.sweeps, 1);
+  // The first frame in the floor (the dip reaches below -0.0 m from frame 8 to 12).
+  int first = 0;
+  while (q(first, 2) >= mj()->qpos0[2]) ++first;
+  ASSERT_GT(first, 2);
+  EXPECT_EQ(lift(forward, first - 1), 0.0);
+  EXPECT_GT(lift(swept, first - 1), 0.002);
+  const int last = 2 * 10 - first;  // the dip is symmetric
+  EXPECT_NEAR(lift(swept, first - 1), lift(swept, last + 1), 0.3 * lift(swept, last + 1));
+  auto largestJerk = [&](const QposTrajectory& out) {
+    double largest = 0;
+    for (int f = 1; f + 1 < frames; ++f) largest = std::max(largest, std::abs(out(f - 1, 2) - 2 * out(f, 2) + out(f + 1, 2)));
+    return largest;
+  };
+  EXPECT_LT(largestJerk(swept), 0.7 * largestJerk(forward)) << largestJerk(swept) << " vs " << largestJerk(forward);
+}
+
 TEST_F(ContactFitTest, MismatchedFramesAreRefused) {
   QposTrajectory q(3, mj()->nq);
   for (int f = 0; f < 3; ++f) q.row(f) = rest().transpose();
