@@ -9,6 +9,8 @@
 #include "kinefit/validate.hpp"
 #include "physics/contact_fit.hpp"
 #include "physics/fit_physics.hpp"
+#include "model/workspace.hpp"
+#include "solve/jitter_cap.hpp"
 #include "solve/sequence_fit.hpp"
 #include "solve/smoothing.hpp"
 
@@ -30,34 +32,54 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
 
   internal::SequenceFitOptions sequence = internal::sequenceOptions(*model, options, quiet);
   sequence.jitter_floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
-  internal::SequenceFit fit = internal::fitSequence(*model, keypoints, sequence, log);
-  if (options.jitter_cap > 0 && fit.jitter_cap.after > options.jitter_cap) {
-    log << "kinefit: --jitter-cap " << options.jitter_cap << " not reached: jitter ratio " << fit.jitter_cap.after
-        << " at the strongest acceleration prior tried (" << fit.jitter_cap.acceleration << ")\n";
-  }
-  // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints the
-  // fit saw: without the single-frame spikes it dropped.
-  const KeypointSequence& fitted = internal::fittedKeypoints(fit, keypoints);
-  if (options.smooth_window > 0) {
-    fit.qpos = internal::savitzkyGolay(*model, fit.qpos, options.smooth_window, options.smooth_order);
-  }
-  // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
   std::unique_ptr<internal::FitPhysics> physics;
   if (options.checks || options.contacts || options.ground.mode == GroundSpec::Mode::Auto) {
     physics = std::make_unique<internal::FitPhysics>(model);
   }
-  result.ground = internal::placeOnGround(*model, physics.get(), fitted, options.ground, &fit);
-  // On the floor first: the contact terms hold the body on the floor the checks use.
+  internal::SequenceFit fit;
   nlohmann::json contacts_json = nullptr;
   std::vector<int> contact_iterations;
-  if (options.contacts) {
-    const internal::ContactModel contact_model(model, physics->checks, internal::contactOptions(options.contact_terms));
-    internal::ContactWorkspace contact_ws(contact_model);
-    const internal::ContactFitReport contact_report =
-        internal::refineContacts(contact_model, contact_ws, fitted, &fit.qpos, quiet, log);
-    contacts_json = internal::contactReportJson(contact_model, contact_report);
-    contact_iterations = contact_report.frame_iterations;
+  // With --contacts the jitter cap must hold for what is written: when the contact stage makes
+  // the result rougher than the cap, the fit runs again aiming lower by the overshoot (at most
+  // twice; the contact stage adds about the same roughness each time).
+  internal::JitterCapOutput cap_output;
+  for (;;) {
+    fit = internal::fitSequence(*model, keypoints, sequence, log);
+    // Everything after the fit (floor, contacts, remeasured errors, checks) sees the keypoints
+    // the fit saw: without the single-frame spikes it dropped.
+    const KeypointSequence& seen = internal::fittedKeypoints(fit, keypoints);
+    if (options.smooth_window > 0) {
+      fit.qpos = internal::savitzkyGolay(*model, fit.qpos, options.smooth_window, options.smooth_order);
+    }
+    // After smoothing: a constant shift commutes with it, and the keyframe and exports see it.
+    result.ground = internal::placeOnGround(*model, physics.get(), seen, options.ground, &fit);
+    // On the floor first: the contact terms hold the body on the floor the checks use.
+    if (options.contacts) {
+      const internal::ContactModel contact_model(model, physics->checks,
+                                                 internal::contactOptions(options.contact_terms));
+      internal::ContactWorkspace contact_ws(contact_model);
+      const internal::ContactFitReport contact_report =
+          internal::refineContacts(contact_model, contact_ws, seen, &fit.qpos, quiet, log);
+      contacts_json = internal::contactReportJson(contact_model, contact_report);
+      contact_iterations = contact_report.frame_iterations;
+    }
+    if (!(options.jitter_cap > 0 && options.contacts)) break;
+    internal::Workspace ws(*model);
+    cap_output.target = sequence.jitter_cap;
+    cap_output.ratio = internal::measureRoughness(*model, ws, seen, fit.qpos, fit.scale).ratio(sequence.jitter_floor);
+    if (cap_output.ratio <= options.jitter_cap || cap_output.refits == 2) break;
+    ++cap_output.refits;
+    sequence.jitter_cap *= options.jitter_cap / cap_output.ratio;
   }
+  if (options.jitter_cap > 0 && fit.jitter_cap.after > sequence.jitter_cap) {
+    log << "kinefit: --jitter-cap " << sequence.jitter_cap << " not reached: jitter ratio " << fit.jitter_cap.after
+        << " at the strongest acceleration prior tried (" << fit.jitter_cap.acceleration << ")\n";
+  }
+  if (options.contacts && cap_output.ratio > options.jitter_cap) {
+    log << "kinefit: --jitter-cap " << options.jitter_cap << " not reached after --contacts: jitter ratio "
+        << cap_output.ratio << " after " << cap_output.refits << " refits\n";
+  }
+  const KeypointSequence& fitted = internal::fittedKeypoints(fit, keypoints);
   if (options.contacts || options.smooth_window > 0) internal::remeasureFrames(*model, fitted, &fit);
 
   std::unique_ptr<internal::FitChecks> checks;
@@ -71,7 +93,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   nlohmann::json sections = {{"ground", internal::groundJson(result.ground)},
                              {"physics", checks ? internal::physicsJson(*checks) : nlohmann::json(nullptr)},
                              {"contacts", contacts_json},
-                             {"jitter_cap", internal::jitterCapJson(options, fit)}};
+                             {"jitter_cap", internal::jitterCapJson(options, fit, cap_output)}};
   sections["derived_keypoints"] = keypoints.derived;
   sections["initial_qpos"] = internal::initialQposJson(sequence);
   result.report = internal::fitReport(*model, keypoints, fit, options_json, sections);

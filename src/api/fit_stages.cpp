@@ -145,12 +145,18 @@ SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options
   return sequence;
 }
 
-nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit) {
+nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, const JitterCapOutput& output) {
   if (!(options.jitter_cap > 0)) return nullptr;
-  return {{"max_ratio", options.jitter_cap},
-          {"before", fit.jitter_cap.before},
-          {"after", fit.jitter_cap.after},
-          {"acceleration", fit.jitter_cap.acceleration}};
+  nlohmann::json json = {{"max_ratio", options.jitter_cap},
+                         {"before", fit.jitter_cap.before},
+                         {"after", fit.jitter_cap.after},
+                         {"acceleration", fit.jitter_cap.acceleration}};
+  if (options.contacts) {
+    json["after_contacts"] = output.ratio;
+    json["fit_target"] = output.target;
+    json["refits"] = output.refits;
+  }
+  return json;
 }
 
 nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& options,

@@ -28,8 +28,15 @@ std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSeque
 // The solver's options for a fit with options; quiet: no progress.
 SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options, bool quiet);
 
+// With --contacts and --jitter-cap: the roughness ratio of the written trajectory, the cap the
+// last fit aimed at and how many times the fit ran again with a lower one (fit()).
+struct JitterCapOutput {
+  double ratio = 0, target = 0;
+  int refits = 0;
+};
+
 // fit.json's "jitter_cap": null without --jitter-cap, else the cap and what it did.
-nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit);
+nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, const JitterCapOutput& output);
 
 ContactFitOptions contactOptions(const ContactTerms& terms);
 

@@ -426,6 +426,28 @@ TEST(CommandsTest, TheJitterCapMakesTheRealSwingNoRougherThanItsKeypoints) {
                  {"--jitter-cap must be 0 (off) or a positive ratio"});
 }
 
+TEST(CommandsTest, TheContactAwareSwingWithAJitterCapPassesValidate) {
+  // Issue 15, item 2: the contact stage adds roughness of its own (the swing's ratio goes from
+  // about 1.13 to 1.27 with --contacts); with --jitter-cap 1 the fit runs again aiming below 1
+  // by the stage's overshoot, and the written trajectory passes every check of validate
+  // --keypoints: no floor or self penetration, no skating, no jitter the keypoints lack.
+  KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
+  const std::string dir = test::makeTempDir();
+  const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
+  const CliRun run = kinefit("fit " + input + " --up -y --quiet --contacts --jitter-cap 1 --out " + q(dir));
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto json = readJson(dir + "/fit.json");
+  const auto& cap = json["jitter_cap"];
+  EXPECT_GT(cap["refits"].get<int>(), 0) << cap.dump();
+  EXPECT_LT(cap["fit_target"].get<double>(), 1.0);
+  EXPECT_LE(cap["after_contacts"].get<double>(), 1.0);
+  EXPECT_GT(json["contacts"]["sweeps"].get<int>(), 0);
+  const CliRun validate = kinefit("validate --model " + q(test::repoPath("mjcf/scene.xml")) + " --qpos " +
+                                  q(dir + "/qpos.npy") + " --keypoints " + input + " --up -y");
+  EXPECT_EQ(validate.status, 0) << validate.output;
+  EXPECT_NE(validate.output.find("all 7 checks pass"), std::string::npos) << validate.output;
+}
+
 TEST(CommandsTest, BadContactTermsAreAnError) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
