@@ -96,6 +96,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.jitter_cap = command.jitter_cap;
   options.checks = command.checks;
   options.contacts = command.contacts;
+  options.contact_sweeps = command.contact_sweeps;
   options.neutral_weight = command.neutral_weight;
   options.max_evaluations = command.max_evaluations;
   options.keep_spikes = command.keep_spikes;

@@ -38,6 +38,7 @@ struct FitCommand {
   bool checks = true;                     // run validate's physical checks into fit.json
   bool contacts = false;                  // refine with floor, self-penetration and stance terms
   std::string contact_terms = "floor,self,stance";  // which terms --contacts uses
+  int contact_sweeps = 16;                // the contact stage's sweeps at most
   double neutral_weight = 1e-3;
   int max_evaluations = 400;
   bool keep_spikes = false;               // frame and sequence: fit single-frame spikes, not drop them

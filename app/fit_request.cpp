@@ -57,6 +57,7 @@ nlohmann::json fitRequest(const FitCommand& c) {
       {"checks", c.checks},
       {"contacts", c.contacts},
       {"contact_terms", c.contact_terms},
+      {"contact_sweeps", c.contact_sweeps},
       {"neutral_weight", c.neutral_weight},
       {"max_evaluations", c.max_evaluations},
       {"keep_spikes", c.keep_spikes},

@@ -105,6 +105,10 @@ int main(int argc, char** argv) {
                     "feet do not slide (floor, self-penetration and stance terms; any --algorithm)");
   fit_app->add_option("--contact-terms", fit.contact_terms, "The terms --contacts uses: comma list of floor, self, stance")
       ->capture_default_str();
+  fit_app->add_option("--contact-sweeps", fit.contact_sweeps,
+                      "--contacts: sweeps between both neighbours after the forward pass, at most (0: the forward "
+                      "pass alone, cheaper and rougher)")
+      ->capture_default_str();
   fit_app->add_flag("--keep-spikes", fit.keep_spikes,
                     "frame and sequence: fit keypoints that leap off their track for one frame instead of "
                     "dropping them (fit.json \"spikes\" lists what was dropped)");

@@ -66,6 +66,10 @@ struct FitOptions {
   bool checks = true;           // the physical checks of validate on the result
   bool contacts = false;        // refine every frame with contact_terms after the floor
   ContactTerms contact_terms;
+  // The contact stage's sweeps between both neighbours after its forward pass, at most (0: the
+  // forward pass alone, each frame pulled towards the previous one's correction; cheaper,
+  // rougher). Each costs about as much as the forward pass.
+  int contact_sweeps = 16;
   double neutral_weight = 1e-3; // pull of joints the keypoints cannot see towards the rest pose
   int max_evaluations = 400;    // objective evaluations per frame at most (SLSQP)
   bool keep_spikes = false;     // frame and sequence: fit single-frame spikes instead of dropping them

@@ -180,7 +180,7 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
                        const std::string& format, const std::string& units, double min_confidence,
                        const std::string& frames, const py::object& init, const std::string& scale,
                        const std::string& ground, bool checks, bool contacts, const std::string& contact_terms,
-                       int smooth_window, int smooth_order, double temporal_lambda, double neutral_weight,
+                       int contact_sweeps, int smooth_window, int smooth_order, double temporal_lambda, double neutral_weight,
                        int max_evaluations, bool keep_spikes, double jitter_cap, bool progress) {
   FitOptions options;
   parseAlgorithm(algorithm, &options);
@@ -206,6 +206,7 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
   options.lambda = temporal_lambda;
   options.checks = checks;
   options.contacts = contacts;
+  options.contact_sweeps = contact_sweeps;
   options.neutral_weight = neutral_weight;
   options.max_evaluations = max_evaluations;
   options.keep_spikes = keep_spikes;
@@ -359,7 +360,7 @@ Returns:
         py::arg("algorithm") = "sequence", py::arg("format") = "auto", py::arg("units") = "auto",
         py::arg("min_confidence") = 0.0, py::arg("frames") = "", py::arg("init") = py::none(),
         py::arg("scale") = "none", py::arg("ground") = "auto", py::arg("checks") = true, py::arg("contacts") = false,
-        py::arg("contact_terms") = "floor,self,stance", py::arg("smooth_window") = 0, py::arg("smooth_order") = 2,
+        py::arg("contact_terms") = "floor,self,stance", py::arg("contact_sweeps") = 16, py::arg("smooth_window") = 0, py::arg("smooth_order") = 2,
         py::arg("temporal_lambda") = 0.5, py::arg("neutral_weight") = 1e-3, py::arg("max_evaluations") = 400,
         py::arg("keep_spikes") = false, py::arg("jitter_cap") = 0.0, py::arg("progress") = false, R"(Fits keypoints to the model, as `kinefit fit` does.
 

@@ -56,7 +56,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
     // On the floor first: the contact terms hold the body on the floor the checks use.
     if (options.contacts) {
       const internal::ContactModel contact_model(model, physics->checks,
-                                                 internal::contactOptions(options.contact_terms));
+                                                 internal::contactOptions(options));
       internal::ContactWorkspace contact_ws(contact_model);
       const internal::ContactFitReport contact_report =
           internal::refineContacts(contact_model, contact_ws, seen, &fit.qpos, quiet, log);

@@ -74,6 +74,9 @@ void checkFitOptions(const Model& model, const KeypointSequence& keypoints, cons
     throw Error("fit: --smooth-window " + std::to_string(options.smooth_window) + " is longer than the " +
                 std::to_string(keypoints.frames) + " frames fitted of " + keypoints.source);
   }
+  if (options.contact_sweeps < 0) {
+    throw Error("fit: --contact-sweeps must be 0 or more, got " + std::to_string(options.contact_sweeps));
+  }
   if (!(options.jitter_cap >= 0) || !std::isfinite(options.jitter_cap)) {
     throw Error("fit: --jitter-cap must be 0 (off) or a positive ratio, got " + numberText(options.jitter_cap));
   }
@@ -123,12 +126,13 @@ std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSeque
   return scaled;
 }
 
-ContactFitOptions contactOptions(const ContactTerms& terms) {
-  ContactFitOptions options;
-  options.floor = terms.floor;
-  options.self = terms.self;
-  options.stance = terms.stance;
-  return options;
+ContactFitOptions contactOptions(const FitOptions& options) {
+  ContactFitOptions contact;
+  contact.floor = options.contact_terms.floor;
+  contact.self = options.contact_terms.self;
+  contact.stance = options.contact_terms.stance;
+  contact.max_sweeps = options.contact_sweeps;
+  return contact;
 }
 
 SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options, bool quiet) {
@@ -176,6 +180,7 @@ nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& 
       {"ground", groundText(options.ground)},
       {"checks", options.checks},
       {"contacts", options.contacts},
+      {"contact_sweeps", options.contact_sweeps},
       {"solver", options.algorithm == Algorithm::FastFrames || options.algorithm == Algorithm::FastSequence
                      ? "kinefit_levenberg_marquardt"
                      : "nlopt_slsqp"}};

@@ -38,7 +38,8 @@ struct JitterCapOutput {
 // fit.json's "jitter_cap": null without --jitter-cap, else the cap and what it did.
 nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, const JitterCapOutput& output);
 
-ContactFitOptions contactOptions(const ContactTerms& terms);
+// The contact stage's options for a fit with options (its terms and sweeps).
+ContactFitOptions contactOptions(const FitOptions& options);
 
 // fit.json's "options": the fit's own, the scaling's report and options.record on top.
 nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& options,

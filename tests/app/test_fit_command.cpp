@@ -448,6 +448,22 @@ TEST(CommandsTest, TheContactAwareSwingWithAJitterCapPassesValidate) {
   EXPECT_NE(validate.output.find("all 7 checks pass"), std::string::npos) << validate.output;
 }
 
+TEST(CommandsTest, ContactSweepsCanBeTurnedOffAndANegativeCountIsAnError) {
+  const std::string dir = test::makeTempDir();
+  ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 12 --quiet").status, 0);
+  for (const int sweeps : {0, 3}) {
+    const std::string out = dir + "/fit" + std::to_string(sweeps);
+    const CliRun run = kinefit("fit " + q(dir + "/keypoints.csv") + " --contacts --contact-sweeps " +
+                               std::to_string(sweeps) + " --quiet --out " + q(out));
+    ASSERT_EQ(run.status == 2, false) << run.output;
+    const auto json = readJson(out + "/fit.json");
+    EXPECT_EQ(json["options"]["contact_sweeps"], sweeps);
+    EXPECT_LE(json["contacts"]["sweeps"].get<int>(), sweeps);
+    if (sweeps == 0) EXPECT_EQ(json["contacts"]["sweeps"], 0);
+  }
+  expectFitError(dir + "/keypoints.csv", "--contacts --contact-sweeps -1", {"--contact-sweeps must be 0 or more"});
+}
+
 TEST(CommandsTest, BadContactTermsAreAnError) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 3 --quiet").status, 0);
