@@ -453,10 +453,10 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
     progress.update(f + 1);
   }
   progress.finish();
+  const auto swept = std::chrono::steady_clock::now();
   // The sweeps, backwards first: each frame from where it is, between both neighbours, where a
   // correction within two frames of it moved (the second differences reach that far).
   std::vector<double> last_moved = moved_by;
-  Progress sweep_progress("contact sweeps (at most)", options.max_sweeps, quiet, log);
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
     const bool backwards = sweep % 2 == 0;
     double largest = 0;
@@ -476,11 +476,14 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
       largest = std::max(largest, moved_by[f]);
     }
     ++report.sweeps;
-    sweep_progress.update(report.sweeps);
     last_moved = moved_by;
     if (largest <= options.sweep_tolerance) break;
   }
-  sweep_progress.finish();
+  const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - swept).count();
+  if (!quiet && options.max_sweeps > 0) {
+    log << "contacts: " << report.sweeps << " sweep(s) of at most " << options.max_sweeps << " in " << sweep_seconds
+        << " s\n";
+  }
   for (int f = 0; f < frames; ++f) {
     report.frames_refined += refined[f];
     report.frames_with_floor_terms += floor_terms[f];
