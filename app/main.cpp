@@ -244,6 +244,10 @@ int main(int argc, char** argv) {
   bench_app->add_option("--sequences-per-speed", bench.sequences_per_speed,
                         "Bent / extended-and-bent pairs per speed (paper: 4)")
       ->capture_default_str();
+  bench_app->add_option("--opening-frames", bench.opening_frames,
+                        "protocol, robustness: extended frames opening each extended-and-bent sequence, of 30 "
+                        "(paper: 3; 1-11)")
+      ->capture_default_str();
   bench_app->add_option("--lambda", bench.lambda,
                         "Temporal weight of 2_M (default: the paper's 0.7, 0.5, 0.3 at speeds a, b, c)");
   bench_app->add_option("--threads", bench.threads, "Threads: speed's batch runs, robustness's fits at once")

@@ -59,6 +59,7 @@ struct BenchCommand {
   std::vector<std::string> algorithms = {"1a", "1b", "2_3", "2_5", "frame", "sequence"};
   uint64_t seed = 1;                                          // ProtocolOptions::seed
   int sequences_per_speed = 4;                                // bent/extbent pairs per speed (paper: 4)
+  int opening_frames = 3;  // ProtocolOptions::opening_frames: extended frames opening each extbent sequence
   double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)
   std::string out;     // optional: also write the Markdown to this file (atomically)
   bool quiet = false;  // no progress on stderr

@@ -83,6 +83,7 @@ std::string commandLine(const BenchCommand& command) {
   s << "kinefit bench --suite " << command.suite << " --protocol " << command.protocol << " --model " << command.model
     << " --layout " << command.layout << " --algorithms " << joined(command.algorithms, ",") << " --seed "
     << command.seed << " --sequences-per-speed " << command.sequences_per_speed;
+  if (command.opening_frames != ProtocolOptions().opening_frames) s << " --opening-frames " << command.opening_frames;
   if (command.lambda >= 0) s << " --lambda " << command.lambda;
   return s.str();
 }
@@ -208,6 +209,9 @@ void validateBenchCommand(const BenchCommand& command) {
   if (command.sequences_per_speed < 1) {
     throw Error("bench: --sequences-per-speed must be at least 1, got " + std::to_string(command.sequences_per_speed));
   }
+  if (command.opening_frames < 1 || command.opening_frames > 11) {
+    throw Error("bench: --opening-frames must be 1-11 (of the paper's 30), got " + std::to_string(command.opening_frames));
+  }
   if (!std::isfinite(command.lambda)) {
     throw Error("bench: --lambda must be a finite number (negative = the paper's 0.7, 0.5, 0.3 per speed)");
   }
@@ -222,6 +226,7 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
   result.layout = model.layout.name;
   result.seed = command.seed;
   result.sequences_per_speed = command.sequences_per_speed;
+  result.opening_frames = command.opening_frames;
   result.lambda = command.lambda;
   result.bodies = rotatingBodies(model);
   for (int b : result.bodies) result.body_names.push_back(model.bodyName(b));
@@ -233,6 +238,7 @@ BenchResult runProtocolBench(const Model& model, const BenchCommand& command, st
   ProtocolOptions protocol_options;
   protocol_options.seed = command.seed;
   protocol_options.sequences_per_speed = command.sequences_per_speed;
+  protocol_options.opening_frames = command.opening_frames;
   result.frames = protocol_options.frames;
   result.boundary_frames = protocol_options.boundary_frames;
   if (!command.quiet) {
@@ -388,6 +394,7 @@ std::string protocolBenchMarkdown(const BenchResult& result) {
   for (const AlgorithmBench& a : result.algorithms) command.algorithms.push_back(a.algorithm);
   command.seed = result.seed;
   command.sequences_per_speed = result.sequences_per_speed;
+  command.opening_frames = result.opening_frames;
   command.lambda = result.lambda;
   const int main_sequences = 6 * result.sequences_per_speed;
   const std::string lambda_text = result.lambda >= 0 ? fixed(result.lambda, 3) + " at every speed"
@@ -398,7 +405,8 @@ std::string protocolBenchMarkdown(const BenchResult& result) {
   md << "Model `" << result.model_name << "` (" << result.model_path << "), layout " << result.layout << ", seed "
      << result.seed << ": " << main_sequences << " sequences of " << result.frames << " frames ("
      << result.sequences_per_speed << " bent only + " << result.sequences_per_speed
-     << " extended & bent per speed; largest joint change per frame pi/500 (a), pi/200 (b), pi/70 (c) rad) and 6 "
+     << " extended & bent per speed, each opening with " << result.opening_frames
+     << " extended frames of 30; largest joint change per frame pi/500 (a), pi/200 (b), pi/70 (c) rad) and 6 "
      << "boundary sequences of " << result.boundary_frames << " frames. E = MPJAS in rad per joint over the N = "
      << result.bodies.size() << " rotating bodies (" << joined(result.body_names, ", ")
      << "), pooled over frames. Temporal weight of 2_M: " << lambda_text << ".\n\n";

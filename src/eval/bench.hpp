@@ -100,6 +100,7 @@ struct BenchResult {
   std::string layout;                       // layout name
   uint64_t seed = 1;
   int sequences_per_speed = 0;
+  int opening_frames = 3;                   // ProtocolOptions::opening_frames
   int frames = 0;                           // frames per main sequence
   int boundary_frames = 0;                  // frames per boundary sequence
   double lambda = -1;                       // as in BenchCommand (negative = the paper's per speed)

@@ -67,6 +67,7 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
   ProtocolOptions protocol_options;
   protocol_options.seed = command.seed;
   protocol_options.sequences_per_speed = command.sequences_per_speed;
+  protocol_options.opening_frames = command.opening_frames;
   std::vector<ProtocolSequence> sequences;
   for (ProtocolSequence& s : kineposeProtocol(*model, protocol_options)) {
     if (s.boundary_case == 0) sequences.push_back(std::move(s));
@@ -158,7 +159,9 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
   md << "# kinefit robustness benchmark\n\n";
   md << "`kinefit bench --suite robustness --model " << result.model_path << " --layout " << result.layout
      << " --algorithms " << algorithms << " --seed " << result.seed << " --sequences-per-speed "
-     << command.sequences_per_speed << " --threads " << result.threads << "`\n\n";
+     << command.sequences_per_speed
+     << (command.opening_frames != ProtocolOptions().opening_frames ? " --opening-frames " + std::to_string(command.opening_frames) : "")
+     << " --threads " << result.threads << "`\n\n";
   md << "Model `" << result.model_name << "`: the KinePose protocol's " << result.sequences << " main sequences of "
      << result.frames_per_sequence << " frames (seed " << result.seed << "), keypoints corrupted per row, seeded "
      << "(the same corrupted input for every mode). E = MPJAS in rad over the paper's rotating bodies, pooled over "

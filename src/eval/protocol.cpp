@@ -152,12 +152,12 @@ double protocolMaxStep(char speed) {
   }
 }
 
-std::vector<char> extendedPhasePattern(int frames) {
+std::vector<char> extendedPhasePattern(int frames, int opening) {
   std::vector<char> extended(std::max(frames, 0), 0);
   for (int f = 0; f < frames; ++f) {
     // Position of the frame's centre on the paper's 30-frame pattern.
     const double x = (f + 0.5) * 30.0 / frames;
-    extended[f] = x < 3 || (x >= 12 && x < 18) || x >= 27;
+    extended[f] = x < opening || (x >= 12 && x < 18) || x >= 27;
   }
   return extended;
 }
@@ -178,6 +178,10 @@ std::vector<ProtocolSequence> kineposeProtocol(const Model& model, const Protoco
                 ", boundary frames " + std::to_string(options.boundary_frames) + ")");
   }
   if (options.sequences_per_speed < 0) throw Error("protocol: sequences per speed must not be negative");
+  if (options.opening_frames < 1 || options.opening_frames > 11) {
+    throw Error("protocol: the opening extended phase must be 1-11 frames of 30, got " +
+                std::to_string(options.opening_frames));
+  }
 
   std::vector<ProtocolSequence> sequences;
   for (int s = 0; s < 3; ++s) {
@@ -196,7 +200,7 @@ std::vector<ProtocolSequence> kineposeProtocol(const Model& model, const Protoco
       ProtocolSequence extbent = bent;
       extbent.name = std::string(1, speed) + "_extbent_" + std::to_string(i + 1);
       extbent.extended_phases = true;
-      extbent.extended = extendedPhasePattern(options.frames);
+      extbent.extended = extendedPhasePattern(options.frames, options.opening_frames);
       std::vector<double> factor(options.frames);
       for (int f = 0; f < options.frames; ++f) factor[f] = extbent.extended[f] ? 0.0 : 1.0;
       scaleBendJoints(model, factor, &extbent.motion);

@@ -32,6 +32,10 @@ struct ProtocolOptions {
   int frames = 30;               // frames of each main-protocol sequence
   int boundary_frames = 15;      // frames of each boundary-case sequence
   int sequences_per_speed = 4;   // bent/extbent pairs per speed
+  // Extended frames that open each extended-and-bent sequence, on the paper's 30-frame scale
+  // (extendedPhasePattern): 3 is the paper's; 1-11 (12 reaches the middle extended phase). A
+  // longer opening leaves a straight limb's twist unseen for longer.
+  int opening_frames = 3;
 };
 
 // Largest change per frame of any scalar joint angle at each speed [rad]: pi/500, pi/200, pi/70.
@@ -40,7 +44,8 @@ double protocolMaxStep(char speed);
 
 // Frames of the paper's phase pattern 3 extended / 9 bent / 6 extended / 9 bent / 3 extended,
 // scaled to the given length: 1 where the limbs are extended (frames 0-2, 12-17, 27-29 of 30).
-std::vector<char> extendedPhasePattern(int frames);
+// opening replaces the first 3 (on the 30-frame scale): 9 gives 9 / 3 / 6 / 9 / 3.
+std::vector<char> extendedPhasePattern(int frames, int opening = 3);
 
 // Largest absolute change of any scalar joint's qpos between consecutive frames [rad]
 // (qpos is frames x nq; 0 for fewer than two frames).

@@ -246,6 +246,9 @@ TEST_F(BenchTest, BadCommandsFailBeforeAnyWork) {
   command.sequences_per_speed = 0;
   expectBenchError(command, "--sequences-per-speed must be at least 1, got 0");
   command.sequences_per_speed = 1;
+  command.opening_frames = 12;
+  expectBenchError(command, "--opening-frames must be 1-11 (of the paper's 30), got 12");
+  command.opening_frames = 3;
   command.lambda = std::nan("");
   expectBenchError(command, "--lambda must be a finite number");
   // The model's problems come from loading it.

@@ -72,6 +72,15 @@ TEST(ProtocolPattern, PatternScalesWithTheSequenceLength) {
   EXPECT_TRUE(pattern[0] && pattern[5] && !pattern[6] && pattern[24] && pattern[35] && !pattern[36] && pattern[59]);
 }
 
+TEST(ProtocolPattern, ALongerOpeningReplacesTheFirstThreeExtendedFrames) {
+  std::string text;
+  for (char e : extendedPhasePattern(30, 9)) text += e ? 'E' : 'b';
+  EXPECT_EQ(text, "EEEEEEEEEbbbEEEEEEbbbbbbbbbEEE");
+  int extended = 0;
+  for (char e : extendedPhasePattern(60, 6)) extended += e;
+  EXPECT_EQ(extended, 30);  // 6 + 6 + 3 of 30, doubled
+}
+
 TEST(ProtocolPattern, SpeedsAreThePapersLimits) {
   EXPECT_DOUBLE_EQ(protocolMaxStep('a'), M_PI / 500);
   EXPECT_DOUBLE_EQ(protocolMaxStep('b'), M_PI / 200);
@@ -254,6 +263,25 @@ TEST_F(ProtocolTest, TooShortSequencesAreAnError) {
   ProtocolOptions options;
   options.frames = 1;
   EXPECT_THROW(kineposeProtocol(*model_, options), Error);
+}
+
+TEST_F(ProtocolTest, AnOpeningOfNineFramesExtendsTheLimbsOfEveryExtbentSequenceFromTheStart) {
+  ProtocolOptions options;
+  options.sequences_per_speed = 1;
+  options.opening_frames = 9;
+  for (const ProtocolSequence& s : kineposeProtocol(*model_, options)) {
+    if (!s.extended_phases || s.boundary_case != 0) continue;
+    EXPECT_EQ(s.extended, extendedPhasePattern(30, 9)) << s.name;
+  }
+  for (int bad : {0, 12}) {
+    options.opening_frames = bad;
+    try {
+      kineposeProtocol(*model_, options);
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("opening extended phase must be 1-11"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(ProtocolTest, WriteProtocolWritesKeypointsTruthAndManifestSeparately) {
