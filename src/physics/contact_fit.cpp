@@ -365,42 +365,42 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
   ContactFrame frame;
   frame.targets = &targets;
   std::vector<char> touching_now;
-  Eigen::VectorXd start(nq), target(n), before(n);
+  Eigen::VectorXd start(nq), target(n), rest(n), before(n);
+  // Before sweeps the forward pass finds each frame's own least correction, so that the sweeps
+  // start from corrections without the lagging tail of a one-sided pull.
+  const bool forward_pull = options.max_sweeps == 0;
   // Solves frame f from start between the neighbours' corrections and feet (the frame before
   // only, or both), when a term is active there or force; records what it ends with.
   auto refineFrame = [&](int f, bool both_sides, bool force) {
     fittedTargets(model, cws, keypoints, f, original.row(f).data(), &targets);
     frame.fitted = original.row(f).data();
-    std::vector<int> neighbours;
-    if (f > 0) neighbours.push_back(f - 1);
-    if (both_sides && f + 1 < frames) neighbours.push_back(f + 1);
+    int neighbours[2], count = 0;
+    if (f > 0) neighbours[count++] = f - 1;
+    if (both_sides && f + 1 < frames) neighbours[count++] = f + 1;
     // The pull's target: the weighted mean of what each term would have the correction be.
-    target.setZero();
     double pull = 0;
-    for (int g : neighbours) {
-      target += options.smooth_ratio * corrections.row(g).transpose();
-      pull += options.smooth_ratio;
-    }
-    if (both_sides) {
-      // Each second difference a0 c0 + a1 c1 + a2 c2 over frames (k-2, k-1, k) that holds f:
-      // weight a_i^2 towards -(the other two) / a_i.
-      const double a[3] = {1, -2, 1};
-      for (int k = f; k <= f + 2; ++k) {
-        if (k - 2 < 0 || k >= frames) continue;
-        const int i = f - (k - 2);
-        Eigen::VectorXd rest = Eigen::VectorXd::Zero(n);
-        for (int j = 0; j < 3; ++j) {
-          if (j != i) rest += a[j] * corrections.row(k - 2 + j).transpose();
+    if (count > 0 && (both_sides || forward_pull)) {
+      target.setZero();
+      for (int k = 0; k < count; ++k) target += options.smooth_ratio * corrections.row(neighbours[k]).transpose();
+      pull = count * options.smooth_ratio;
+      if (both_sides) {
+        // Each second difference a0 c0 + a1 c1 + a2 c2 over frames (k-2, k-1, k) that holds f:
+        // weight a_i^2 towards -(the other two) / a_i.
+        const double a[3] = {1, -2, 1};
+        for (int k = f; k <= f + 2; ++k) {
+          if (k - 2 < 0 || k >= frames) continue;
+          const int i = f - (k - 2);
+          rest.setZero();
+          for (int j = 0; j < 3; ++j) {
+            if (j != i) rest += a[j] * corrections.row(k - 2 + j).transpose();
+          }
+          target += options.acceleration_ratio * a[i] * a[i] * (-rest / a[i]);
+          pull += options.acceleration_ratio * a[i] * a[i];
         }
-        target += options.acceleration_ratio * a[i] * a[i] * (-rest / a[i]);
-        pull += options.acceleration_ratio * a[i] * a[i];
       }
+      target /= pull;
     }
-    if (pull > 0) target /= pull;
-    // Before sweeps the forward pass finds each frame's own least correction, so that the
-    // sweeps start from corrections without the lagging tail of a one-sided pull.
-    if (!both_sides && options.max_sweeps > 0) pull = 0;
-    frame.correction_target = neighbours.empty() || pull == 0 ? nullptr : target.data();
+    frame.correction_target = pull > 0 ? target.data() : nullptr;
     frame.correction_pull = pull;
     // Stance: foot geoms that touch in a neighbour and at the start.
     frame.stance_geoms.clear();
@@ -408,7 +408,8 @@ ContactFitReport refineContacts(const ContactModel& model, ContactWorkspace& cws
     contactCost(model, cws, frame, start.data(), false);
     touchingFeet(model, cws.ws.data.get(), &touching_now);
     if (options.stance) {
-      for (int g : neighbours) {
+      for (int k = 0; k < count; ++k) {
+        const int g = neighbours[k];
         for (size_t i = 0; i < model.foot_geoms.size(); ++i) {
           if (!touching[g][i] || !touching_now[i]) continue;
           frame.stance_geoms.push_back(model.foot_geoms[i]);

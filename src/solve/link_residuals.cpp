@@ -174,14 +174,16 @@ double linkWeight(const std::vector<SiteLink>& links, const std::vector<double>&
 }
 
 double addLinks(const std::vector<SiteLink>& links, const std::vector<double>& link_weight,
-                const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present, double weight, const Workspace& ws, const FitColumns& columns,
-                const ResidualOptions& options, ResidualBuffers* buffers) {
+                const std::vector<Eigen::Vector3d>& targets, const std::vector<char>& present, double weight,
+                const Workspace& ws, const FitColumns& columns, const ResidualOptions& options,
+                ResidualBuffers* buffers) {
   double cost = 0;
   LinkResidual lr;
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], linkWeight(links, link_weight, i, weight, options), options.huber, &lr)) continue;
+    const double w = linkWeight(links, link_weight, i, weight, options);
+    if (!linkResidual(ws, link, targets[i], w, options.huber, &lr)) continue;
     cost += lr.cost;
     if (!buffers) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -219,7 +221,8 @@ double addLinkNormalEquations(const std::vector<SiteLink>& links, const std::vec
   for (size_t i = 0; i < links.size(); ++i) {
     if (!present[i]) continue;
     const SiteLink& link = links[i];
-    if (!linkResidual(ws, link, targets[i], linkWeight(links, link_weight, i, weight, options), options.huber, &lr)) continue;
+    const double w = linkWeight(links, link_weight, i, weight, options);
+    if (!linkResidual(ws, link, targets[i], w, options.huber, &lr)) continue;
     cost += lr.cost;
     if (!hessian) continue;
     const Eigen::Vector3d& u = lr.u;
@@ -329,13 +332,14 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
   }
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinkNormalEquations(model.local_links, options.local_link_weight, buffers->local_split, targets.local, targets.local_present,
-                                   1.0 / targets.local_count, ws, options, *buffers, hessian, gradient);
+    cost += addLinkNormalEquations(model.local_links, options.local_link_weight, buffers->local_split, targets.local,
+                                   targets.local_present, 1.0 / targets.local_count, ws, options, *buffers, hessian,
+                                   gradient);
   }
   if (targets.global_count > 0) {
-    cost += addLinkNormalEquations(model.global_links, options.global_link_weight, buffers->global_split, targets.global,
-                                   targets.global_present, 1.0 / targets.global_count, ws, options, *buffers, hessian,
-                                   gradient);
+    cost += addLinkNormalEquations(model.global_links, options.global_link_weight, buffers->global_split,
+                                   targets.global, targets.global_present, 1.0 / targets.global_count, ws, options,
+                                   *buffers, hessian, gradient);
   }
   if (hessian) addSharedColumns(*buffers, hessian, gradient);
   if (options.neutral_weight > 0) {
@@ -366,12 +370,12 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
   if (buffers) buffers->rows = 0;
   double cost = 0;
   if (targets.local_count > 0) {
-    cost += addLinks(model.local_links, options.local_link_weight, targets.local, targets.local_present, 1.0 / targets.local_count, ws, columns,
-                     options, buffers);
+    cost += addLinks(model.local_links, options.local_link_weight, targets.local, targets.local_present,
+                     1.0 / targets.local_count, ws, columns, options, buffers);
   }
   if (targets.global_count > 0) {
-    cost += addLinks(model.global_links, options.global_link_weight, targets.global, targets.global_present, 1.0 / targets.global_count, ws,
-                     columns, options, buffers);
+    cost += addLinks(model.global_links, options.global_link_weight, targets.global, targets.global_present,
+                     1.0 / targets.global_count, ws, columns, options, buffers);
   }
   if (options.neutral_weight > 0) {
     const mjModel* m = model.mj.get();
@@ -412,18 +416,17 @@ void setStiffnessPrior(const Model& model, double noise, ResidualOptions* option
   }
 }
 
-void setLinkLengthWeights(const Model& model, double noise, ResidualOptions* options) {
+void setLinkLengthWeights(const Model& model, Workspace& ws, double noise, ResidualOptions* options) {
   const mjModel* m = model.mj.get();
-  Workspace ws(model);
   ws.qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
   updateSitePositions(model, ws);
   auto weigh = [&](const std::vector<SiteLink>& links, std::vector<double>* weights) {
     weights->assign(links.size(), 1.0);
     double sum = 0;
+    Eigen::Vector3d unit;
     for (size_t i = 0; i < links.size(); ++i) {
-      const Eigen::Map<const Eigen::Vector3d> from(ws.data->site_xpos + 3 * links[i].site_from);
-      const Eigen::Map<const Eigen::Vector3d> to(ws.data->site_xpos + 3 * links[i].site_to);
-      sum += (*weights)[i] = (to - from).norm();
+      modelLinkVector(ws, links[i], &unit, &(*weights)[i]);
+      sum += (*weights)[i];
     }
     if (!(sum > 0)) return weights->assign(links.size(), 1.0);
     const double mean = sum / links.size();

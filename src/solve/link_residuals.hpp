@@ -66,7 +66,8 @@ struct ResidualOptions {
 // under noise it says less about its direction; m = 0.05 rad is the disagreement with a rigid
 // model that no noise explains, so that exact or nearly exact keypoints weigh every link alike
 // (docs/decisions/2026-12-23-cauchy-temporal-penalty-and-link-weights.md).
-void setLinkLengthWeights(const Model& model, double noise, ResidualOptions* options);
+// Runs forward kinematics at qpos0 in ws.
+void setLinkLengthWeights(const Model& model, Workspace& ws, double noise, ResidualOptions* options);
 
 // options->prior_weight and prior_target from the MJCF joints with a positive stiffness k
 // [N m/rad, N/m for slides], read as a MAP prior like the temporal terms (motion_statistics.hpp):

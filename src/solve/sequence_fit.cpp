@@ -349,7 +349,7 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
     fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
     if (options.weigh_links_by_length && weighed.fast.residual.local_link_weight.empty()) {
-      setLinkLengthWeights(model, motion.noise, &weighed.fast.residual);
+      setLinkLengthWeights(model, ws, motion.noise, &weighed.fast.residual);
     }
     if (options.stiffness_prior && weighed.fast.residual.prior_weight.size() == 0) {
       setStiffnessPrior(model, motion.noise, &weighed.fast.residual);

@@ -38,15 +38,16 @@ TEST_F(NoisyPriorsTest, LinkWeightsAreAlikeForExactKeypointsAndFollowTheSquaredL
   const std::vector<double> lengths = modelLinkLengths(*model, model->local_links);
   double mean = 0;
   for (double l : lengths) mean += l / lengths.size();
+  Workspace ws(*model);
   ResidualOptions exact;
-  setLinkLengthWeights(*model, 0.0, &exact);
+  setLinkLengthWeights(*model, ws, 0.0, &exact);
   ASSERT_EQ(exact.local_link_weight.size(), model->local_links.size());
   ASSERT_EQ(exact.global_link_weight.size(), model->global_links.size());
   for (double w : exact.local_link_weight) EXPECT_NEAR(w, 1.0, 1e-12);
   // Noise of 0.1 rad on a link of mean length, 0.05 rad of mismatch: 1 / (0.05^2 + (0.1 mean /
   // L)^2), normalised to a mean of 1 over the set.
   ResidualOptions noisy;
-  setLinkLengthWeights(*model, 0.1, &noisy);
+  setLinkLengthWeights(*model, ws, 0.1, &noisy);
   double sum = 0;
   std::vector<double> expected;
   for (double l : lengths) {
