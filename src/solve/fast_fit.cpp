@@ -21,6 +21,7 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       trial_temporal_weight(window, Eigen::VectorXd::Ones(columns.size())),
       acceleration_weight(window, Eigen::VectorXd::Ones(columns.size())),
       trial_acceleration_weight(window, Eigen::VectorXd::Ones(columns.size())),
+      bend_column(Eigen::VectorXd::Zero(columns.size())),
       targets(window),
       trial(window, model.mj->nq),
       step(Eigen::VectorXd::Zero(columns.size())),
@@ -30,6 +31,11 @@ FastScratch::FastScratch(const Model& model, const FitColumns& columns, int wind
       start(Eigen::VectorXd::Zero(model.mj->nq)),
       frame_matrix(Eigen::MatrixXd::Zero(columns.size(), columns.size())),
       fixed(static_cast<size_t>(window) * columns.size(), 0) {
+  for (int c = 0; c < columns.size(); ++c) {
+    for (const ScalarJoint& joint : model.scalar_joints) {
+      if (joint.bend && joint.qpos == columns.qpos[c]) bend_column[c] = 1;
+    }
+  }
   const std::vector<int>& column_parent = residuals.column_parent;
   tree_sparse = true;
   for (int c = 0; c < columns.size(); ++c) {
@@ -261,6 +267,7 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
     columnChange(model, columns, a, b, earlier.data());
     columnChange(model, columns, b, c, change.data());
     change -= earlier;
+    if (!options.bend_acceleration) change.array() *= 1 - scratch.bend_column.array();
     cost += 0.5 * mu *
             penaltyTerms(temporal_term.penalty, temporal_term.acceleration_threshold, &change,
                        equations ? &(*equations->acceleration_weight)[k] : nullptr);
@@ -275,8 +282,9 @@ double evaluateWindow(const Model& model, Workspace& ws, const FitColumns& colum
 // The window's Gauss-Newton system in scratch.system, variables held at a bound removed. The
 // temporal terms enter with their IRLS weights: a robust term's curvature w lambda lies below its
 // quadratic bound's, which keeps every step a descent direction.
-void buildWindowSystem(const FitColumns& columns, const TemporalTerms& temporal, FastScratch& scratch,
-                       const QposTrajectory& qpos, int frames, const FixedFrames& fixed_frames) {
+void buildWindowSystem(const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
+                       FastScratch& scratch, const QposTrajectory& qpos, int frames,
+                       const FixedFrames& fixed_frames) {
   const int n = columns.size();
   const double lambda = temporal.lambda;
   const bool has_previous = fixed_frames.previous != nullptr;
@@ -303,6 +311,7 @@ void buildWindowSystem(const FitColumns& columns, const TemporalTerms& temporal,
     for (int k = 0; k < frames; ++k) {
       if (k < 2 && !(k == 1 ? has_previous : fixed_frames.earlier != nullptr)) continue;
       for (int c = 0; c < n; ++c) {
+        if (!options.bend_acceleration && scratch.bend_column[c] != 0) continue;
         const double v = temporal.acceleration * scratch.acceleration_weight[k][c];
         system.diagonal[k](c, c) += v;
         if (k >= 1) {
@@ -352,7 +361,7 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
   BlockPentadiagonal& system = scratch.system;
   while (iterations < options.max_iterations) {
     ++iterations;
-    buildWindowSystem(columns, temporal, scratch, qpos, frames, fixed_frames);
+    buildWindowSystem(columns, options, temporal, scratch, qpos, frames, fixed_frames);
     if (system.solve(frames, options.linear_iterations, options.linear_tolerance) < 0) break;
     double largest = 0;
     for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());

@@ -74,6 +74,11 @@ struct FastFitOptions {
   // where some bend joint starts within straight_bend [rad] of straight.
   double acceleration = -1;
   double straight_bend = 0.1;
+  // The second differences also on the bend joints (knees, elbows). Off for the automatic term,
+  // which carries a straight limb's unseen twist: a bend angle is seen whenever its limb's
+  // keypoints are, and the term would round a knee snapping straight into a ramp over the
+  // frames where a keypoint is missing. The jitter cap, which smooths everything, turns it on.
+  bool bend_acceleration = false;
   // The window's linear solve (block_pentadiagonal.hpp): conjugate-gradient iterations at most,
   // and the residual reduction that ends them. Where no keypoint sees a joint the iterations
   // converge slowly and stop at the cap: the step is still a descent direction (it starts from
@@ -98,6 +103,7 @@ struct FastScratch {
   std::vector<Eigen::VectorXd> temporal_weight, trial_temporal_weight;
   // Per window frame k: IRLS weight of each variable's second difference over frames k-2..k.
   std::vector<Eigen::VectorXd> acceleration_weight, trial_acceleration_weight;
+  Eigen::VectorXd bend_column;  // per column: 1 for a bend joint (knee, elbow), else 0
   std::vector<FrameTargets> targets;
   QposTrajectory trial;
   Eigen::VectorXd step, change, earlier_change, qpos;

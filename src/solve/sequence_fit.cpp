@@ -180,6 +180,7 @@ void capJitter(const Model& model, Workspace& ws, const KeypointSequence& keypoi
   if (cap.before <= target) return;
   FastFitOptions everywhere = windows;
   everywhere.straight_bend = M_PI;  // second differences in every window, not only near straight limbs
+  everywhere.bend_acceleration = true;
   const QposTrajectory start = fit->qpos;
   QposTrajectory best, trial;
   std::vector<int> best_iterations, trial_iterations;

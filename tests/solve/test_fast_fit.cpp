@@ -103,17 +103,42 @@ TEST_F(FastFitTest, SequenceModeTakesTheOpeningTwistFromLaterBentFrames) {
   }
 }
 
-TEST_F(FastFitTest, HuberTemporalTermLeavesTheFramesBesideAJumpAlone) {
+TEST_F(FastFitTest, RobustTemporalTermLeavesTheFramesBesideAJumpAlone) {
   // Boundary case 2 at speed b: the knees and elbows jump from straight to bent between frames 3
-  // and 4. A quadratic temporal term spreads the jump over its neighbours, so the first bent
-  // frame comes out half bent; the Huber term counts it linearly and keeps that frame exact.
+  // and 4. With a temporal weight strong enough to matter (1e-2, as under noise) a quadratic
+  // term spreads the jump over its neighbours, so the first bent frame comes out half bent;
+  // the robust (Cauchy) term hardly charges more for the whole jump and keeps that frame exact.
   const auto model = load("mjcf/kinepose_imvip22.xml");
   for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
     const std::vector<int> first_bent{3};
-    const double quadratic = error(*model, fit(*model, s.motion.keypoints, "sequence", 0), s, first_bent);
-    const double huber = error(*model, fit(*model, s.motion.keypoints, "sequence"), s, first_bent);
-    EXPECT_LT(huber, 0.2 * quadratic) << "quadratic " << quadratic << " huber " << huber;
-    EXPECT_LT(huber, 0.01);  // all 14 bodies, the unseen spine and clavicles included
+    auto firstBentError = [&](double temporal_huber) {
+      return error(*model, fitWith(*model, s.motion.keypoints, "sequence", [&](SequenceFitOptions* o) {
+                     o->fast.lambda = 1e-2;
+                     o->fast.temporal_huber = temporal_huber;
+                   }), s, first_bent);
+    };
+    const double quadratic = firstBentError(0), robust = firstBentError(-1);
+    EXPECT_LT(robust, 0.2 * quadratic) << "quadratic " << quadratic << " robust " << robust;
+    EXPECT_LT(robust, 0.01);  // all 14 bodies, the unseen spine and clavicles included
+  }
+}
+
+TEST_F(FastFitTest, SecondDifferencesLeaveTheBendJointsAlone) {
+  // The same jump at the automatic weights, both terms quadratic: second differences on the
+  // knees and elbows too (as the jitter cap has them) round it off; without them, as the
+  // automatic term has it, the first bent frame stays exact.
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
+    const std::vector<int> first_bent{3};
+    auto firstBentError = [&](bool bend_acceleration) {
+      return error(*model, fitWith(*model, s.motion.keypoints, "sequence", [&](SequenceFitOptions* o) {
+                     o->fast.temporal_huber = 0;
+                     o->fast.bend_acceleration = bend_acceleration;
+                   }), s, first_bent);
+    };
+    const double with = firstBentError(true), without = firstBentError(false);
+    EXPECT_LT(without, 0.2 * with) << "with " << with << " without " << without;
+    EXPECT_LT(without, 0.01);
   }
 }
 
