@@ -144,6 +144,8 @@ int main(int argc, char** argv) {
   synth_app->add_option("--max-step", synth.max_step_deg, "Largest joint change per frame [deg]")->capture_default_str();
   synth_app->add_option("--stance", synth.stance,
                         "A foot body (foot_r, foot_l) planted flat and still on the floor: a one-leg stance");
+  synth_app->add_option("--noise", synth.noise, "Gaussian noise on every keypoint coordinate [m] (deviation)")
+      ->capture_default_str();
   synth_app->add_flag("--quiet", synth.quiet, "No progress on stderr");
   std::string protocol;
   synth_app->add_option("--protocol", protocol,
@@ -161,6 +163,25 @@ int main(int argc, char** argv) {
   score_app->add_option("--frames", score.frames, "Score frames A:B only");
   score_app->add_option("--json", score.json_out, "Also write the score as JSON");
   score_app->add_option("--plot", score.plot_out, "Also write per-joint MPJAS bars as SVG (the paper's Figure 6)");
+
+  kinefit::CompareCommand compare;
+  CLI::App* compare_app = app.add_subcommand(
+      "compare",
+      "Compare a fit's joint-angle curves with a reference's (OpenSim IK .mot, or a qpos): r and offset-free SD per "
+      "joint (exit 0 all pass, 1 a joint fails, 2 bad input)");
+  compare_app->add_option("--model", compare.model, "MJCF model of the fit")->capture_default_str();
+  compare_app->add_option("--qpos", compare.qpos, "The fit: qpos.csv or .npy")->required();
+  compare_app->add_option("--reference", compare.reference,
+                          "OpenSim storage (.mot, .sto), or a qpos (.csv, .npy) of the same model")->required();
+  compare_app->add_option("--map", compare.map,
+                          "For a .mot: 'reference,joint[,sign]' lines (shipped: models/opensim_coordinates.csv); "
+                          "default: columns named as the model's joints");
+  compare_app->add_option("--joints", compare.joints, "Comma list of the model's joints (default: every one matched)");
+  compare_app->add_option("--frames", compare.frames, "Compare frames A:B only");
+  compare_app->add_option("--min-r", compare.min_correlation, "A joint passes with r at least this")->capture_default_str();
+  compare_app->add_option("--max-sd", compare.max_sd_deg, "... and an offset-free SD at most this [deg]")->capture_default_str();
+  compare_app->add_option("--json", compare.json_out, "Also write the comparison as JSON");
+  compare_app->add_flag("--quiet", compare.quiet, "No notes on stderr");
 
   kinefit::cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand(
@@ -319,6 +340,7 @@ int main(int argc, char** argv) {
     }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
     if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);
+    if (*compare_app) return kinefit::runCompare(compare, std::cout, std::cerr);
     if (*bench_app && !speed_case.empty()) return kinefit::runBenchSpeedCase(speed_case, std::cout);
     if (*bench_app) {
       bench.algorithms_given = bench_app->count("--algorithms") > 0;

@@ -1,5 +1,6 @@
 // The evaluation commands: synthetic motion with a hidden truth (`kinefit synth`), scoring a
-// fitted trajectory against a truth (`kinefit score`) and the benchmarks (`kinefit bench`).
+// fitted trajectory against a truth (`kinefit score`), comparing its joint-angle curves with
+// another tool's (`kinefit compare`) and the benchmarks (`kinefit bench`).
 // Each takes its command's options, prints its report (Markdown for score and bench) to out and
 // progress to err, returns the exit status and throws kinefit::Error for bad input.
 #pragma once
@@ -23,6 +24,7 @@ struct SynthCommand {
   uint64_t seed = 1;
   double max_step_deg = 1.8;              // largest per-frame joint change [deg]
   std::string stance;                     // a foot body kept flat and still (one-leg stance), or none
+  double noise = 0;                       // Gaussian noise added to every keypoint coordinate [m] (deviation)
   bool quiet = false;
 };
 
@@ -46,6 +48,22 @@ struct ScoreCommand {
   std::string frames;           // "A:B" (0-based, B exclusive) or empty for every frame
   std::string json_out;         // optional: write the score as JSON here
   std::string plot_out;         // optional: per-joint MPJAS bars as SVG here (the paper's Figure 6)
+};
+
+// `kinefit compare`: a fit's joint-angle curves against a reference's, joint by joint.
+struct CompareCommand {
+  std::string model = "mjcf/humanoid.xml";
+  std::string qpos;       // the fit: qpos.csv or .npy of model
+  // The curves to compare with: an OpenSim storage file (.mot, .sto: inverse kinematics' output)
+  // or a qpos (.csv, .npy) of the same model, such as a synthetic motion's hidden truth.
+  std::string reference;
+  std::string map;        // .mot / .sto: "reference,joint[,sign]" lines; none: columns named as the joints
+  std::string joints;     // comma list of the model's joints; empty: every one matched (and not flat in both)
+  std::string frames;     // "A:B" (0-based, B exclusive) of both, or empty for every frame
+  double min_correlation = 0.9;  // a joint passes with r at least this ...
+  double max_sd_deg = 6;         // ... and an offset-free SD of the difference at most this [deg]
+  std::string json_out;   // optional: write the comparison as JSON here
+  bool quiet = false;     // no notes on stderr
 };
 
 struct BenchCommand {
@@ -92,6 +110,12 @@ int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std
 // MPJAS (and with keypoints PA-MPJPE) of command.qpos against the truth, as a Markdown table;
 // JSON too with json_out. Exactly one of truth and truth_rotations must be given.
 int runScore(const ScoreCommand& command, std::ostream& out, std::ostream& err);
+
+// Prints a Markdown table of every compared joint (Pearson's r, the offset-free SD and the mean
+// of the difference, its RMS, both curves' ranges) and returns 0 when every joint passes, 1 when
+// one does not. Throws kinefit::Error for bad input (unreadable files, a different number of
+// frames, a map or joint list that names what the model or the reference lacks, nothing to compare).
+int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& err);
 
 // Runs the command's suites (protocol, speed, robustness, render) and prints their Markdown, writing it
 // to command.out too when given. The speed suite re-executes this process's executable (kinefit

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/bench_speed.hpp"
+#include "eval/corruption.hpp"
 #include "eval/protocol.hpp"
 #include "eval/score.hpp"
 #include "eval/synthetic.hpp"
@@ -29,6 +30,9 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   if (command.out.empty()) throw Error("synth: --out DIR is required");
   if (command.frames < 1) throw Error("synth: --frames must be at least 1");
   if (!(command.fps > 0)) throw Error("synth: --fps must be positive");
+  if (!(command.noise >= 0) || !std::isfinite(command.noise)) {
+    throw Error("synth: --noise must be a finite deviation >= 0 [m]");
+  }
   if (command.format != "csv" && command.format != "npy" && command.format != "txt") {
     throw Error("synth: unknown --format '" + command.format + "'; expected csv, npy or txt");
   }
@@ -48,6 +52,8 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   const std::string keypoint_file = (base / ("keypoints." + command.format)).string();
   KeypointSequence written = motion.keypoints;
   dropVirtualKeypoints(model->layout, written);  // files hold only what an estimator emits
+  // Its own stream, so that the motion of a seed does not change with the noise.
+  if (command.noise > 0) addKeypointNoise(written, command.noise, command.seed * 2 + 1);
   writeKeypoints(keypoint_file, written, model->layout.inputNames());
   writeQposNpy((base / "truth_qpos.npy").string(), motion.qpos);
   if (!command.quiet) {
@@ -55,7 +61,9 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
         << " joints move (the ones the layout's keypoints can see)\n";
   }
   out << "wrote " << keypoint_file << " (" << command.frames << " frames of layout " << model->layout.name
-      << " from " << model->name << ", z up, metres) and " << (base / "truth_qpos.npy").string() << "\n";
+      << " from " << model->name << ", z up, metres";
+  if (command.noise > 0) out << ", Gaussian noise of " << command.noise << " m on every coordinate";
+  out << ") and " << (base / "truth_qpos.npy").string() << "\n";
   return 0;
 }
 

@@ -80,6 +80,39 @@ TEST_F(EvaluationCommandsTest, ProtocolSynthWritesTwentyFourSequencesBoundaryCas
   EXPECT_EQ(keypoint_files, 30);
 }
 
+TEST_F(EvaluationCommandsTest, SynthNoiseMovesTheKeypointsAndNotTheTruth) {
+  const std::string dir = test::makeTempDir();
+  auto synth = [&](const std::string& name, double noise) {
+    SynthCommand command;
+    command.out = dir + "/" + name;
+    command.model = test::repoPath("mjcf/humanoid.xml");
+    command.format = "npy";
+    command.frames = 50;
+    command.noise = noise;
+    command.quiet = true;
+    std::ostringstream out, err;
+    EXPECT_EQ(runSynth(command, out, err), 0);
+    return command.out;
+  };
+  const std::string clean = synth("clean", 0), noisy = synth("noisy", 0.01);
+  const NpyArray a = readNpy(clean + "/keypoints.npy"), b = readNpy(noisy + "/keypoints.npy");
+  ASSERT_EQ(a.data.size(), b.data.size());
+  double sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    if (!std::isfinite(a.data[i])) continue;
+    sum += (b.data[i] - a.data[i]) * (b.data[i] - a.data[i]);
+    ++count;
+  }
+  EXPECT_NEAR(std::sqrt(sum / count), 0.01, 0.001);  // the deviation asked for
+  EXPECT_EQ(readNpy(clean + "/truth_qpos.npy").data, readNpy(noisy + "/truth_qpos.npy").data);
+  SynthCommand negative;
+  negative.out = dir + "/bad";
+  negative.noise = -0.01;
+  std::ostringstream out, err;
+  EXPECT_THROW(runSynth(negative, out, err), Error);
+}
+
 TEST_F(EvaluationCommandsTest, ProtocolSynthRejectsAnUnknownFormatAndMissingOut) {
   ProtocolSynthCommand command;
   const std::string dir = test::makeTempDir();

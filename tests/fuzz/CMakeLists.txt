@@ -20,7 +20,7 @@ target_link_libraries(kinefit_fuzz_readers PUBLIC mujoco::mujoco Eigen3::Eigen n
   Threads::Threads tinyxml2::tinyxml2)
 
 set(KINEFIT_FUZZ_TARGETS keypoints_txt keypoints_npy keypoints_csv keypoints_trc layout_xml qpos_csv qpos_npy
-    init_spec scale_spec frames_spec)
+    init_spec scale_spec frames_spec storage_mot coordinate_map)
 add_custom_target(fuzz_all)
 foreach(target ${KINEFIT_FUZZ_TARGETS})
   add_executable(fuzz_${target} fuzz_target.cpp)

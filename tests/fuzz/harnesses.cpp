@@ -8,10 +8,12 @@
 #include <fstream>
 #include <memory>
 
+#include "io/coordinate_map.hpp"
 #include "io/initial_pose.hpp"
 #include "io/keypoint_input.hpp"
 #include "io/keypoint_io.hpp"
 #include "io/qpos_file.hpp"
+#include "io/storage_file.hpp"
 #include "kinefit/error.hpp"
 #include "kinefit/option_text.hpp"
 #include "model/layout.hpp"
@@ -140,6 +142,17 @@ void framesSpec(const uint8_t* data, size_t size) {
   });
 }
 
+// An OpenSim storage file (.mot, .sto), as `kinefit compare --reference` reads one.
+void storageMot(const uint8_t* data, size_t size) {
+  refusingBadInput([&] { internal::parseStorageText(text(data, size), "fuzz.mot"); });
+}
+
+// A `kinefit compare --map` file against the humanoid.
+void coordinateMap(const uint8_t* data, size_t size) {
+  const std::string path = asFile("map.csv", data, size);
+  refusingBadInput([&] { internal::readCoordinateMap(path, humanoid()); });
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -147,7 +160,7 @@ const std::vector<Target>& targets() {
       {"keypoints_txt", keypointsTxt}, {"keypoints_npy", keypointsNpy}, {"keypoints_csv", keypointsCsv},
       {"keypoints_trc", keypointsTrc}, {"layout_xml", layoutXml},       {"qpos_csv", qposCsv},
       {"qpos_npy", qposNpy},           {"init_spec", initSpec},         {"scale_spec", scaleSpec},
-      {"frames_spec", framesSpec},
+      {"frames_spec", framesSpec},     {"storage_mot", storageMot},     {"coordinate_map", coordinateMap},
   };
   return all;
 }

@@ -118,8 +118,23 @@ def specs(qpos_text, row):
         write("frames_spec", "spec_%d" % i, text)
 
 
+def compare_inputs():
+    write("storage_mot", "tabs_in_degrees.mot",
+          "kinefit joint angles\nversion=1\nnRows=2\nnColumns=3\ninDegrees=yes\nendheader\n"
+          "time\tknee_r_flexion\telbow_r_flexion\n0.000000\t10.5\t-2\n0.033333\t11\t-1.5\n")
+    write("storage_mot", "spaces_radians.sto",
+          "Coordinates\nversion=1\nnRows=1\nnColumns=3\ninDegrees=no\n\n"
+          "Units are S.I. units (second, meters, Newtons, ...)\nAngles are in radians.\n\nendheader\n"
+          "   time   knee_angle_r   hip_flexion_r\n   0.0    0.5   0.25\n")
+    write("storage_mot", "time_only.mot", "endheader\ntime\n0\n")
+    with open(os.path.join(ROOT, "models", "opensim_coordinates.csv")) as f:
+        write("coordinate_map", "shipped.csv", f.read())
+    write("coordinate_map", "two_lines.csv", "knee_angle_r,knee_r_flexion\nankle,ankle_r_dorsiflexion,-1 # a comment\n")
+
+
 def main():
     keypoints()
+    compare_inputs()
     layouts()
     qpos_text, row = qpos()
     specs(qpos_text, row)
