@@ -10,6 +10,19 @@
 
 namespace kinefit::internal {
 
+namespace {
+
+// How much lower a later start's loss must be to replace an earlier one: on exact keypoints a
+// wrong basin costs far more than 1e-4; on noisy ones every fit keeps a loss of the noise's
+// size, and twin solutions (a shoulder near gimbal lock trading flexion for rotation) differ by
+// a few percent of it either way, so those stay with the start nearest rest (body25b on the
+// humanoid, 1 cm of noise, seed 3: 1.9% lower from the sixth start, the shoulder at two of its
+// limits; docs/decisions/2026-12-24-first-frame-near-ties.md).
+constexpr double kClearlyBetter = 1e-4;
+constexpr double kNearTie = 0.03;
+
+}  // namespace
+
 std::vector<Eigen::VectorXd> frameStarts(const Model& model) {
   const mjModel* m = model.mj.get();
   std::vector<Eigen::VectorXd> starts;
@@ -48,7 +61,8 @@ Eigen::VectorXd bestOfStarts(const Model& model, Workspace& ws, const KeypointSe
     for (const ScalarJoint& sj : model.scalar_joints) start[sj.qpos] = std::clamp(start[sj.qpos], sj.lower, sj.upper);
     alignRootOrientation(model, ws, keypoints, frame, &start);
     const double loss = solve(&start);
-    if (loss < best_loss - 1e-4) {
+    const double margin = std::isfinite(best_loss) ? std::max(kClearlyBetter, kNearTie * best_loss) : 0.0;
+    if (loss < best_loss - margin) {
       best_loss = loss;
       best = start;
     }

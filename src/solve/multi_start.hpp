@@ -26,8 +26,9 @@ std::vector<Eigen::VectorXd> frameStarts(const Model& model);
 
 // Solves the frame from each start (joints clamped into their ranges, root turned to face the
 // keypoints by alignRootOrientation) and returns the solution with clearly the lowest loss: a
-// later start must beat an earlier one by 1e-4 rad, so where several reach the same fit the rest
-// pose's solution, which leaves unseen joints nearest to rest, is kept. With incumbent non-null
+// later start must beat an earlier one by 1e-4 and by 3% of its loss, so where several reach
+// the same fit, or fits the keypoints' noise cannot tell apart, the rest pose's solution, which
+// leaves unseen joints nearest to rest, is kept. With incumbent non-null
 // (a solution already found, its loss in *incumbent_loss) that solution competes first.
 Eigen::VectorXd bestOfStarts(const Model& model, Workspace& ws, const KeypointSequence& keypoints, int frame,
                              const std::vector<Eigen::VectorXd>& starts, const FrameSolve& solve,

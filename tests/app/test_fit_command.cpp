@@ -126,7 +126,7 @@ TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
     const double mean = sum / frames["float_m"].size();
     std::cout << name << ": lowest geom " << 1e3 * mean << " mm above the floor on average, " << 1e3 * lowest
               << " mm at the lowest; link error " << json["totals"]["mean_link_angle_deg"] << " deg\n";
-    EXPECT_GE(mean, 0.0) << name;
+    EXPECT_GE(mean, -1e-6) << name;  // --ground auto puts the floor at the fitted feet: 0 up to rounding
     EXPECT_LE(mean, 0.020) << name;
     EXPECT_GE(lowest, -0.010) << name;
     if (name == "auto") EXPECT_TRUE(json["ground"]["reliable"].get<bool>()) << json["ground"].dump();
