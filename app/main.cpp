@@ -249,10 +249,11 @@ int main(int argc, char** argv) {
 
   kinefit::BenchCommand bench;
   CLI::App* bench_app =
-      app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness (Markdown)");
+      app.add_subcommand("bench", "Benchmarks: the paper's protocol and tables, speed, robustness, IK agreement (Markdown)");
   bench_app->add_option("--suite", bench.suite,
                         "Benchmark suite: protocol (the paper's tables), speed (frames/s, threads, memory), "
-                        "robustness (noise, missing keypoints, bone lengths), render (frames/s to .mp4), all, or a comma list")
+                        "robustness (noise, missing keypoints, bone lengths), render (frames/s to .mp4), agreement "
+                        "(joint-angle curves against a known truth, r and offset-free SD), all, or a comma list")
       ->capture_default_str();
   bench_app->add_option("--protocol", bench.protocol, "Protocol: kinepose (24 sequences + 6 boundary cases)")
       ->capture_default_str();

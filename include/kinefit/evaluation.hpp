@@ -68,7 +68,8 @@ struct CompareCommand {
 
 struct BenchCommand {
   // protocol (the paper's tables), speed (frames/s, threads, memory), robustness (noise, gaps,
-  // bone lengths, outliers), render (frames/s of kinefit render to .mp4), all, or a comma list of them.
+  // bone lengths, outliers), render (frames/s of kinefit render to .mp4), agreement (joint-angle
+  // curves against a known truth through BODY_25B markers), all, or a comma list of them.
   std::string suite = "protocol";
   std::string protocol = "kinepose";                          // the only protocol so far
   std::string model = "mjcf/kinepose_imvip22.xml";
@@ -97,7 +98,7 @@ struct BenchCommand {
   // file_chunk_frames); the ratio compares the two largest.
   std::vector<int> file_frames = {10000, 100000, 1000000};
   int file_chunk_frames = 20000;       // speed: the long-file runs' --chunk-frames
-  double batch_scale = 1;              // speed: multiplies every batch's frames (tests: tiny runs)
+  double batch_scale = 1;              // speed, agreement: multiplies every batch's frames (tests: tiny runs)
 };
 
 // A smooth random motion of the joints the layout sees, written as OUT/keypoints.<format> (z up,

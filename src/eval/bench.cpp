@@ -9,6 +9,7 @@
 
 #include "util/atomic_file.hpp"
 #include "eval/bench_render.hpp"
+#include "eval/bench_agreement.hpp"
 #include "eval/bench_robustness.hpp"
 #include "eval/bench_speed.hpp"
 #include "kinefit/error.hpp"
@@ -146,7 +147,7 @@ double benchLambda(const BenchCommand& command, char speed) {
 }
 
 std::vector<std::string> benchSuites(const BenchCommand& command) {
-  static const std::vector<std::string> known = {"protocol", "speed", "robustness", "render"};
+  static const std::vector<std::string> known = {"protocol", "speed", "robustness", "render", "agreement"};
   std::set<std::string> asked;
   std::string rest = command.suite;
   do {
@@ -158,7 +159,7 @@ std::vector<std::string> benchSuites(const BenchCommand& command) {
     } else if (std::find(known.begin(), known.end(), item) != known.end()) {
       asked.insert(item);
     } else {
-      throw Error("bench: unknown --suite '" + item + "'; expected protocol, speed, robustness, render or all");
+      throw Error("bench: unknown --suite '" + item + "'; expected protocol, speed, robustness, render, agreement or all");
     }
   } while (!rest.empty());
   std::vector<std::string> suites;
@@ -577,6 +578,8 @@ int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) 
       text = internal::speedBenchMarkdown(command, internal::runSpeedBench(command, "/proc/self/exe", err));
     } else if (suite == "render") {
       text = internal::renderBenchMarkdown(command, internal::runRenderBench(command, err));
+    } else if (suite == "agreement") {
+      text = internal::agreementBenchMarkdown(command, internal::runAgreementBench(command, err));
     } else {
       text = internal::robustnessBenchMarkdown(command, internal::runRobustnessBench(command, err));
     }

@@ -267,11 +267,11 @@ TEST_F(BenchTest, BadCommandsFailBeforeAnyWork) {
 TEST_F(BenchTest, SuitesAndThreadsAreChecked) {
   BenchCommand command = reducedCommand({"1b"});
   command.suite = "all";
-  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"protocol", "speed", "robustness", "render"}));
-  command.suite = "render,robustness,speed";
-  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"speed", "robustness", "render"}));
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"protocol", "speed", "robustness", "render", "agreement"}));
+  command.suite = "agreement,render,robustness,speed";
+  EXPECT_EQ(benchSuites(command), std::vector<std::string>({"speed", "robustness", "render", "agreement"}));
   command.suite = "speed,fast";
-  expectBenchError(command, "unknown --suite 'fast'; expected protocol, speed, robustness, render or all");
+  expectBenchError(command, "unknown --suite 'fast'; expected protocol, speed, robustness, render, agreement or all");
   command.suite = "speed";
   command.threads = 0;
   expectBenchError(command, "bench: --threads must be at least 1, got 0");
@@ -286,7 +286,7 @@ TEST_F(BenchTest, SuitesAndThreadsAreChecked) {
 TEST_F(BenchTest, CommandLineBadSuiteOrThreadsIsOneErrorLineAndExitTwo) {
   std::string output;
   EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite fastest", &output), 2);
-  EXPECT_EQ(output, "kinefit: error: bench: unknown --suite 'fastest'; expected protocol, speed, robustness, render or all\n");
+  EXPECT_EQ(output, "kinefit: error: bench: unknown --suite 'fastest'; expected protocol, speed, robustness, render, agreement or all\n");
   EXPECT_EQ(test::runCommand(test::cliPath() + " bench --suite speed --threads 0", &output), 2);
   EXPECT_EQ(output, "kinefit: error: bench: --threads must be at least 1, got 0\n");
 }
