@@ -51,7 +51,9 @@ TEST_F(StorageFileTest, ReadsKinefitsOwnMotExportBack) {
 TEST(StorageFile, ReadsSpaceSeparatedStoWithNotesInItsHeader) {
   const StorageTable table = parseStorageText(
       "Coordinates\nversion=1\nnRows=2\nnColumns=3\n\nUnits are S.I. units (second, meters, Newtons, ...)\n"
-      "Angles are in radians.\n\nendheader\n\n  time  knee_angle_r  hip_flexion_r \n 0.0 0.5 0.25\n0.01 0.6 -1e-3\n",
+      "If the header above contains a line with 'inDegrees', this indicates whether rotational values are in "
+      "degrees (yes) or radians (no).\n\nendheader\n\n  time  knee_angle_r  hip_flexion_r \n 0.0 0.5 0.25\n"
+      "0.01 0.6 -1e-3\n",
       "ik.sto");
   EXPECT_FALSE(table.in_degrees);
   EXPECT_FALSE(table.declares_units);
