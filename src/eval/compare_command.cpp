@@ -124,8 +124,9 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
       isStorageFile(command.reference) ? storageCurves(*model, command) : qposCurves(*model, command);
   if (curves.matches.empty()) {
     throw Error("compare: no curve of " + command.reference + " is a hinge joint of model " + model->name +
-                (command.map.empty() ? " (for another tool's coordinate names give --map, e.g. models/opensim_coordinates.csv)"
-                                     : ""));
+                (command.map.empty()
+                     ? " (for another tool's coordinate names give --map, e.g. models/opensim_coordinates.csv)"
+                     : ""));
   }
   if (curves.values.rows() != fit.rows()) {
     throw Error("compare: " + command.qpos + " has " + std::to_string(fit.rows()) + " frames, " + command.reference +
@@ -158,8 +159,12 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
     JointResult result;
     result.match = &curves.matches[j];
     result.agreement = curveAgreement(curveOf(fit, result.match->qpos), curveOf(curves.values, j));
-    result.flat_reference = !std::isfinite(result.agreement.correlation);
-    const bool correlated = result.flat_reference || result.agreement.correlation >= command.min_correlation;
+    // A reference that does not move (a locked coordinate) has no shape to correlate with: the SD
+    // alone decides. A fit that does not move where the reference does fails.
+    const bool undefined = !std::isfinite(result.agreement.correlation);
+    result.flat_reference = undefined && result.agreement.reference_range < 1e-9;
+    const bool correlated =
+        result.flat_reference || (!undefined && result.agreement.correlation >= command.min_correlation);
     result.pass = correlated && result.agreement.offset_free_sd * kDegrees <= command.max_sd_deg;
     passed += result.pass;
     results.push_back(result);
@@ -176,15 +181,20 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
         << frames.size() << " frames. A joint passes with r >= " << command.min_correlation
         << " and an offset-free SD <= " << command.max_sd_deg
         << " deg (the SD of the difference once its mean is taken out; the mean, a different neutral pose, is shown"
-           " but not judged). r is not defined for a reference that does not move (flat): SD alone decides.\n\n"
-        << "| joint | reference | r | offset-free SD [deg] | offset [deg] | RMS [deg] | range fit / reference [deg] | pass |\n"
+           " but not judged). r is not defined for a curve that does not move: for a flat reference the SD alone decides,"
+           " a flat fit of a moving reference fails.\n\n"
+        << "| joint | reference | r | offset-free SD [deg] | offset [deg] | RMS [deg] | range fit / reference [deg] "
+           "| pass |\n"
         << "|---|---|---|---|---|---|---|---|\n";
   for (const JointResult& result : results) {
     const CurveAgreement& a = result.agreement;
     std::string verdict = result.pass ? "yes" : "**no**";
     if (a.correlation < -0.5) verdict += " (opposite sign? check the map's sign)";
+    const std::string r = result.flat_reference          ? std::string("flat")
+                          : std::isfinite(a.correlation) ? formatted("%.3f", a.correlation)
+                                                         : std::string("fit flat");
     table << "| " << result.match->joint << " | " << (result.match->sign < 0 ? "-" : "") << result.match->reference
-          << " | " << (result.flat_reference ? std::string("flat") : formatted("%.3f", a.correlation)) << " | "
+          << " | " << r << " | "
           << formatted("%.2f", a.offset_free_sd * kDegrees) << " | " << formatted("%.2f", a.offset * kDegrees) << " | "
           << formatted("%.2f", a.rms * kDegrees) << " | " << formatted("%.1f", a.fit_range * kDegrees) << " / "
           << formatted("%.1f", a.reference_range * kDegrees) << " | " << verdict << " |\n";
@@ -199,7 +209,7 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
       joints.push_back({{"joint", result.match->joint},
                         {"reference", result.match->reference},
                         {"sign", result.match->sign},
-                        {"r", result.flat_reference ? nlohmann::json(nullptr) : nlohmann::json(a.correlation)},
+                        {"r", std::isfinite(a.correlation) ? nlohmann::json(a.correlation) : nlohmann::json(nullptr)},
                         {"offset_free_sd_deg", a.offset_free_sd * kDegrees},
                         {"offset_deg", a.offset * kDegrees},
                         {"rms_deg", a.rms * kDegrees},

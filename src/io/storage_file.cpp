@@ -105,7 +105,9 @@ StorageTable parseStorageText(const std::string& text, const std::string& source
   }
   const int label_line = number;
   table.columns = storageCells(line);
-  if (table.columns.empty()) throw Error(source + ": no column labels after endheader (line " + std::to_string(number) + ")");
+  if (table.columns.empty()) {
+    throw Error(source + ": no column labels after endheader (line " + std::to_string(number) + ")");
+  }
   if (lowercase(table.columns[0]) != "time") {
     throw Error(at(label_line) + "the first column is '" + printableCell(table.columns[0]) +
                 "'; expected 'time' (OpenSim storage column labels)");
@@ -147,7 +149,9 @@ StorageTable parseStorageText(const std::string& text, const std::string& source
     ++rows;
   }
   if (in.bad()) throw Error(source + ": read error");
-  if (rows == 0) throw Error(source + ": no rows of numbers after the column labels (line " + std::to_string(label_line) + ")");
+  if (rows == 0) {
+    throw Error(source + ": no rows of numbers after the column labels (line " + std::to_string(label_line) + ")");
+  }
   if (declared_rows >= 0 && declared_rows != rows) {
     throw Error(source + ": " + std::to_string(rows) + " rows but the header says nRows " + std::to_string(declared_rows) +
                 " (a file cut short?)");

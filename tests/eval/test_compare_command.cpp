@@ -164,6 +164,31 @@ TEST_F(CompareCommandTest, BadInputIsAClearError) {
   EXPECT_NE(errorOf(no_reference).find("--reference FILE"), std::string::npos);
 }
 
+TEST_F(CompareCommandTest, AFlatReferenceIsJudgedBySdAndAFlatFitFails) {
+  QposTrajectory locked = qpos_;
+  const int elbow = qposOf("elbow_r_flexion");
+  locked.col(elbow).setConstant(qpos_.col(elbow).mean());
+  writeQposNpy(dir_ + "/locked.npy", locked);
+  CompareCommand flat_reference = against(dir_ + "/locked.npy");
+  flat_reference.joints = "elbow_r_flexion";
+  flat_reference.max_sd_deg = 90;
+  int status = -1;
+  nlohmann::json json = run(flat_reference, &status);
+  EXPECT_TRUE(joint(json, "elbow_r_flexion")["r"].is_null());
+  EXPECT_TRUE(joint(json, "elbow_r_flexion")["pass"].get<bool>());  // the elbow moves less than 90 deg
+  EXPECT_EQ(status, 0);
+  // The other way round: the fit locked, the reference moving.
+  writeQposNpy(dir_ + "/moving.npy", qpos_);
+  writeQposNpy(dir_ + "/qpos.npy", locked);
+  CompareCommand flat_fit = flat_reference;
+  flat_fit.reference = dir_ + "/moving.npy";
+  std::string table;
+  json = run(flat_fit, &status, &table);
+  EXPECT_FALSE(joint(json, "elbow_r_flexion")["pass"].get<bool>());
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(table.find("| fit flat |"), std::string::npos) << table;
+}
+
 TEST_F(CompareCommandTest, TheCommandLineExitsZeroOneAndTwo) {
   const std::string base = test::cliPath() + " compare --model " + test::repoPath("mjcf/humanoid.xml") + " --qpos " +
                            dir_ + "/qpos.npy --quiet --reference ";
