@@ -146,6 +146,9 @@ int main(int argc, char** argv) {
                         "A foot body (foot_r, foot_l) planted flat and still on the floor: a one-leg stance");
   synth_app->add_option("--noise", synth.noise, "Gaussian noise on every keypoint coordinate [m] (deviation)")
       ->capture_default_str();
+  synth_app->add_option("--lowpass", synth.lowpass_hz,
+                        "Then a zero-phase Butterworth low-pass (order 4) at this cutoff [Hz], as Pose2Sim filters")
+      ->capture_default_str();
   synth_app->add_flag("--quiet", synth.quiet, "No progress on stderr");
   std::string protocol;
   synth_app->add_option("--protocol", protocol,

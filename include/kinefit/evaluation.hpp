@@ -25,6 +25,7 @@ struct SynthCommand {
   double max_step_deg = 1.8;              // largest per-frame joint change [deg]
   std::string stance;                     // a foot body kept flat and still (one-leg stance), or none
   double noise = 0;                       // Gaussian noise added to every keypoint coordinate [m] (deviation)
+  double lowpass_hz = 0;                  // then a zero-phase Butterworth low-pass (order 4) at this cutoff; 0: none
   bool quiet = false;
 };
 

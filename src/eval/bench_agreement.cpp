@@ -7,11 +7,14 @@
 
 #include "eval/bench_text.hpp"
 #include "eval/corruption.hpp"
+#include "eval/lowpass.hpp"
 #include "eval/synthetic.hpp"
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
 #include "model/virtual_keypoints.hpp"
+#include "kinefit/validate.hpp"
 #include "options/algorithm_options.hpp"
+#include "solve/jitter_cap.hpp"
 #include "solve/sequence_fit.hpp"
 #include "util/parallel.hpp"
 
@@ -33,8 +36,11 @@ bool passes(const CurveAgreement& a) {
   return correlated && a.offset_free_sd * kDegrees <= kMaxSdDeg;
 }
 
-std::string noiseLabel(double noise) {
-  return noise == 0 ? "exact" : (noise < 0.01 ? fixedText(noise * 1000, 0) + " mm" : fixedText(noise * 100, 0) + " cm");
+std::string conditionLabel(const AgreementCondition& c) {
+  std::string label = c.noise == 0 ? "exact"
+                                   : (c.noise < 0.01 ? fixedText(c.noise * 1000, 0) + " mm" : fixedText(c.noise * 100, 0) + " cm");
+  if (c.lowpass_hz > 0) label += " + " + fixedText(c.lowpass_hz, 0) + " Hz";
+  return label;
 }
 
 }  // namespace
@@ -46,7 +52,7 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
   result.seed = command.seed;
   result.threads = command.threads;
   result.frames = std::max(30, static_cast<int>(std::lround(300 * command.batch_scale)));
-  result.noise = {0.0, 0.005, 0.01};
+  result.conditions = {{0.0, 0}, {0.005, 0}, {0.01, 0}, {0.01, 6}};
   const mjModel* m = model->mj.get();
   std::vector<int> addresses;
   for (const char* joint : kJoints) {
@@ -66,20 +72,30 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
     motions[i] = synthesizeMotion(*model, options);
   }
 
-  const int nconditions = static_cast<int>(result.noise.size());
+  const int nconditions = static_cast<int>(result.conditions.size());
   result.curves.assign(nconditions, std::vector<std::vector<CurveAgreement>>(kSequences));
   result.errors.assign(nconditions, std::vector<std::string>(kSequences));
+  result.jitter_ratios.assign(nconditions, std::vector<double>(kSequences, std::nan("")));
   if (!command.quiet) {
     err << "bench agreement: " << nconditions * kSequences << " fits of " << result.frames << " frames on "
         << command.threads << " thread(s)\n";
   }
   SequenceFitOptions fit_options = algorithmOptions("sequence");
   fit_options.quiet = true;
+  // Conditions with the same noise share its draw (index of the first condition with that noise).
+  auto c_noise = [&](int c) {
+    int first = c;
+    while (first > 0 && result.conditions[first - 1].noise == result.conditions[c].noise) --first;
+    return first;
+  };
   parallelFor(nconditions * kSequences, command.threads, [&](int job) {
     const int c = job / kSequences, i = job % kSequences;
     KeypointSequence keypoints = motions[i].keypoints;
     dropVirtualKeypoints(model->layout, keypoints);  // noise on the markers, as a file holds them
-    if (result.noise[c] > 0) addKeypointNoise(keypoints, result.noise[c], command.seed * 7919 + job);
+    const AgreementCondition& condition = result.conditions[c];
+    // The same noise draw with and without the low-pass.
+    if (condition.noise > 0) addKeypointNoise(keypoints, condition.noise, command.seed * 7919 + i * 31 + c_noise(c));
+    if (condition.lowpass_hz > 0) lowpassKeypoints(&keypoints, condition.lowpass_hz);
     addVirtualKeypoints(model->layout, keypoints);
     try {
       std::ostringstream log;
@@ -87,6 +103,9 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
       for (int address : addresses) {
         result.curves[c][i].push_back(curveAgreement(fit.qpos.col(address), motions[i].qpos.col(address)));
       }
+      Workspace ws(*model);
+      const double floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
+      result.jitter_ratios[c][i] = measureRoughness(*model, ws, keypoints, fit.qpos, fit.scale).ratio(floor);
     } catch (const Error& e) {
       result.errors[c][i] = e.what();
     }
@@ -106,19 +125,21 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
         "seeds from "
      << result.seed << "), each with the markers exact and with Gaussian noise on every coordinate, fitted with "
         "the default `sequence` mode and compared with the hidden truth as `kinefit compare` compares two tools: "
-        "Pearson's r and the offset-free SD of each joint-angle curve. Issue 15 asks r >= "
+        "Pearson's r and the offset-free SD of each joint-angle curve. The last condition low-passes the noisy "
+        "markers as Pose2Sim does (zero-phase Butterworth, order 4). The jitter ratio is `validate --keypoints`': "
+        "the fitted sites' mean acceleration over the markers' (issue 15 item 2 asks <= 1). Issue 15 asks r >= "
      << fixedText(kMinCorrelation, 1) << " and SD <= " << fixedText(kMaxSdDeg, 0)
      << " deg of each joint against OpenSim's IK. Suite time " << fixedText(result.seconds, 0) << " s.\n\n";
 
   md << "## Per joint: r (median / lowest) and offset-free SD [deg] (median / highest) over the sequences\n\n";
   md << "| joint |";
-  for (double noise : result.noise) md << " " << noiseLabel(noise) << ": r | " << noiseLabel(noise) << ": SD |";
+  for (const AgreementCondition& c : result.conditions) md << " " << conditionLabel(c) << ": r | " << conditionLabel(c) << ": SD |";
   md << "\n|---|";
-  for (size_t c = 0; c < result.noise.size(); ++c) md << "---|---|";
+  for (size_t c = 0; c < result.conditions.size(); ++c) md << "---|---|";
   md << "\n";
   for (size_t j = 0; j < result.joints.size(); ++j) {
     md << "| " << result.joints[j] << " |";
-    for (size_t c = 0; c < result.noise.size(); ++c) {
+    for (size_t c = 0; c < result.conditions.size(); ++c) {
       std::vector<double> r, sd;
       for (const std::vector<CurveAgreement>& sequence : result.curves[c]) {
         if (sequence.empty()) continue;  // the fit failed
@@ -133,7 +154,7 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
     md << "\n";
   }
   md << "| **curves that pass** |";
-  for (size_t c = 0; c < result.noise.size(); ++c) {
+  for (size_t c = 0; c < result.conditions.size(); ++c) {
     int passed = 0, total = 0, failed = 0;
     for (size_t i = 0; i < result.curves[c].size(); ++i) {
       if (!result.errors[c][i].empty()) ++failed;
@@ -145,11 +166,20 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
     md << " " << passed << " of " << total << (failed ? " (" + std::to_string(failed) + " fits failed)" : "")
        << " | |";
   }
+  md << "\n| **jitter ratio** (median / highest) |";
+  for (size_t c = 0; c < result.conditions.size(); ++c) {
+    std::vector<double> ratios;
+    for (double ratio : result.jitter_ratios[c]) {
+      if (std::isfinite(ratio)) ratios.push_back(ratio);
+    }
+    const double highest = ratios.empty() ? std::nan("") : *std::max_element(ratios.begin(), ratios.end());
+    md << " " << fixedText(median(ratios), 3) << " / " << fixedText(highest, 3) << " | |";
+  }
   md << "\n\n";
-  for (size_t c = 0; c < result.noise.size(); ++c) {
+  for (size_t c = 0; c < result.conditions.size(); ++c) {
     for (size_t i = 0; i < result.errors[c].size(); ++i) {
       if (!result.errors[c][i].empty()) {
-        md << "- " << noiseLabel(result.noise[c]) << ", sequence " << i + 1 << ": " << result.errors[c][i] << "\n";
+        md << "- " << conditionLabel(result.conditions[c]) << ", sequence " << i + 1 << ": " << result.errors[c][i] << "\n";
       }
     }
   }

@@ -9,6 +9,7 @@
 
 #include "eval/bench_speed.hpp"
 #include "eval/corruption.hpp"
+#include "eval/lowpass.hpp"
 #include "eval/protocol.hpp"
 #include "eval/score.hpp"
 #include "eval/synthetic.hpp"
@@ -33,6 +34,10 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   if (!(command.noise >= 0) || !std::isfinite(command.noise)) {
     throw Error("synth: --noise must be a finite deviation >= 0 [m]");
   }
+  if (command.lowpass_hz != 0 && !(command.lowpass_hz > 0 && command.lowpass_hz < command.fps / 2)) {
+    throw Error("synth: --lowpass must be a cutoff between 0 and half of --fps (" + std::to_string(command.fps / 2) +
+                " Hz), or 0 for none");
+  }
   if (command.format != "csv" && command.format != "npy" && command.format != "txt") {
     throw Error("synth: unknown --format '" + command.format + "'; expected csv, npy or txt");
   }
@@ -54,6 +59,11 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   dropVirtualKeypoints(model->layout, written);  // files hold only what an estimator emits
   // Its own stream, so that the motion of a seed does not change with the noise.
   if (command.noise > 0) addKeypointNoise(written, command.noise, command.seed * 2 + 1);
+  // As multi-camera pipelines filter their triangulated markers (Pose2Sim: order 4, 6 Hz).
+  if (command.lowpass_hz > 0) {
+    written.fps = command.fps;
+    lowpassKeypoints(&written, command.lowpass_hz);
+  }
   writeKeypoints(keypoint_file, written, model->layout.inputNames());
   writeQposNpy((base / "truth_qpos.npy").string(), motion.qpos);
   if (!command.quiet) {
@@ -63,6 +73,7 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   out << "wrote " << keypoint_file << " (" << command.frames << " frames of layout " << model->layout.name
       << " from " << model->name << ", z up, metres";
   if (command.noise > 0) out << ", Gaussian noise of " << command.noise << " m on every coordinate";
+  if (command.lowpass_hz > 0) out << ", low-passed at " << command.lowpass_hz << " Hz";
   out << ") and " << (base / "truth_qpos.npy").string() << "\n";
   return 0;
 }

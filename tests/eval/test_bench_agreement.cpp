@@ -36,7 +36,8 @@ class BenchAgreementTest : public test::MujocoFixture {
 TEST_F(BenchAgreementTest, ExactMarkersRecoverKneesAndElbowsAndNoiseCostsAgreement) {
   const AgreementResult result = run(2);
   ASSERT_EQ(result.frames, 60);
-  ASSERT_EQ(result.noise.size(), 3u);
+  ASSERT_EQ(result.conditions.size(), 4u);
+  ASSERT_EQ(result.conditions[2].noise, 0.01);
   ASSERT_EQ(result.curves[0].size(), 4u);
   for (const char* joint : {"knee_r_flexion", "knee_l_flexion", "elbow_r_flexion", "elbow_l_flexion"}) {
     const size_t j = jointIndex(result, joint);
@@ -51,6 +52,9 @@ TEST_F(BenchAgreementTest, ExactMarkersRecoverKneesAndElbowsAndNoiseCostsAgreeme
     EXPECT_LT(exact_sd * 180 / M_PI, 0.1) << joint;
     EXPECT_GT(noisy_sd / result.curves[2].size(), 10 * exact_sd) << joint;  // 1 cm of noise shows
   }
+  // Exact markers: the fit moves as its markers do; raw noise: smoother than they are.
+  for (double ratio : result.jitter_ratios[0]) EXPECT_NEAR(ratio, 1, 0.02);
+  for (double ratio : result.jitter_ratios[2]) EXPECT_LT(ratio, 1);
 }
 
 TEST_F(BenchAgreementTest, TheThreadCountChangesNothingAndTheTableNamesEveryJoint) {

@@ -111,6 +111,10 @@ TEST_F(EvaluationCommandsTest, SynthNoiseMovesTheKeypointsAndNotTheTruth) {
   negative.noise = -0.01;
   std::ostringstream out, err;
   EXPECT_THROW(runSynth(negative, out, err), Error);
+  SynthCommand above_nyquist = negative;
+  above_nyquist.noise = 0.01;
+  above_nyquist.lowpass_hz = 15;  // half of the default 30 fps
+  EXPECT_THROW(runSynth(above_nyquist, out, err), Error);
 }
 
 TEST_F(EvaluationCommandsTest, ProtocolSynthRejectsAnUnknownFormatAndMissingOut) {
