@@ -83,7 +83,7 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
   SequenceFitOptions fit_options = algorithmOptions("sequence");
   fit_options.quiet = true;
   // Conditions with the same noise share its draw (index of the first condition with that noise).
-  auto c_noise = [&](int c) {
+  auto noiseDraw = [&](int c) {
     int first = c;
     while (first > 0 && result.conditions[first - 1].noise == result.conditions[c].noise) --first;
     return first;
@@ -94,7 +94,7 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
     dropVirtualKeypoints(model->layout, keypoints);  // noise on the markers, as a file holds them
     const AgreementCondition& condition = result.conditions[c];
     // The same noise draw with and without the low-pass.
-    if (condition.noise > 0) addKeypointNoise(keypoints, condition.noise, command.seed * 7919 + i * 31 + c_noise(c));
+    if (condition.noise > 0) addKeypointNoise(keypoints, condition.noise, command.seed * 7919 + i * 31 + noiseDraw(c));
     if (condition.lowpass_hz > 0) lowpassKeypoints(&keypoints, condition.lowpass_hz);
     addVirtualKeypoints(model->layout, keypoints);
     try {
