@@ -31,11 +31,6 @@ constexpr double kMinCorrelation = 0.9;
 constexpr double kMaxSdDeg = 6;
 constexpr int kSequences = 4;
 
-bool passes(const CurveAgreement& a) {
-  const bool correlated = !std::isfinite(a.correlation) || a.correlation >= kMinCorrelation;
-  return correlated && a.offset_free_sd * kDegrees <= kMaxSdDeg;
-}
-
 std::string conditionLabel(const AgreementCondition& c) {
   std::string label = c.noise == 0 ? "exact"
                                    : (c.noise < 0.01 ? fixedText(c.noise * 1000, 0) + " mm" : fixedText(c.noise * 100, 0) + " cm");
@@ -160,7 +155,7 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
       if (!result.errors[c][i].empty()) ++failed;
       for (const CurveAgreement& a : result.curves[c][i]) {
         ++total;
-        passed += passes(a);
+        passed += curvesAgree(a, kMinCorrelation, kMaxSdDeg / kDegrees);
       }
     }
     md << " " << passed << " of " << total << (failed ? " (" + std::to_string(failed) + " fits failed)" : "")

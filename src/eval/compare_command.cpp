@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "eval/bench_text.hpp"
 #include "eval/curve_agreement.hpp"
 #include "eval/score.hpp"
 #include "io/coordinate_map.hpp"
@@ -12,9 +13,9 @@
 #include "io/storage_file.hpp"
 #include "kinefit/error.hpp"
 #include "kinefit/evaluation.hpp"
+#include "kinefit/model.hpp"
 #include "model/model.hpp"
 #include "util/atomic_file.hpp"
-#include "util/paths.hpp"
 #include "util/text.hpp"
 
 namespace kinefit {
@@ -94,16 +95,9 @@ std::vector<size_t> chosenMatches(const ReferenceCurves& curves, const std::stri
   return chosen;
 }
 
-std::string formatted(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
 struct JointResult {
   const CoordinateMatch* match = nullptr;
   CurveAgreement agreement;
-  bool flat_reference = false;
   bool pass = false;
 };
 
@@ -118,7 +112,7 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
   if (!(command.max_sd_deg >= 0) || !std::isfinite(command.max_sd_deg)) {
     throw Error("compare: --max-sd must be a finite number of degrees >= 0");
   }
-  const auto model = modelWithoutLayout(loadMjcf(resolveDataPath(command.model)), command.model);
+  const auto model = kinefit::Model::load(command.model, "").shared();  // the MJCF alone: no keypoints here
   const QposTrajectory fit = readQposFile(command.qpos, *model).qpos;
   const ReferenceCurves curves =
       isStorageFile(command.reference) ? storageCurves(*model, command) : qposCurves(*model, command);
@@ -159,13 +153,7 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
     JointResult result;
     result.match = &curves.matches[j];
     result.agreement = curveAgreement(curveOf(fit, result.match->qpos), curveOf(curves.values, j));
-    // A reference that does not move (a locked coordinate) has no shape to correlate with: the SD
-    // alone decides. A fit that does not move where the reference does fails.
-    const bool undefined = !std::isfinite(result.agreement.correlation);
-    result.flat_reference = undefined && result.agreement.reference_range < 1e-9;
-    const bool correlated =
-        result.flat_reference || (!undefined && result.agreement.correlation >= command.min_correlation);
-    result.pass = correlated && result.agreement.offset_free_sd * kDegrees <= command.max_sd_deg;
+    result.pass = curvesAgree(result.agreement, command.min_correlation, command.max_sd_deg / kDegrees);
     passed += result.pass;
     results.push_back(result);
   }
@@ -190,14 +178,14 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
     const CurveAgreement& a = result.agreement;
     std::string verdict = result.pass ? "yes" : "**no**";
     if (a.correlation < -0.5) verdict += " (opposite sign? check the map's sign)";
-    const std::string r = result.flat_reference          ? std::string("flat")
-                          : std::isfinite(a.correlation) ? formatted("%.3f", a.correlation)
+    const std::string r = a.reference_flat          ? std::string("flat")
+                          : std::isfinite(a.correlation) ? fixedText(a.correlation, 3)
                                                          : std::string("fit flat");
     table << "| " << result.match->joint << " | " << (result.match->sign < 0 ? "-" : "") << result.match->reference
           << " | " << r << " | "
-          << formatted("%.2f", a.offset_free_sd * kDegrees) << " | " << formatted("%.2f", a.offset * kDegrees) << " | "
-          << formatted("%.2f", a.rms * kDegrees) << " | " << formatted("%.1f", a.fit_range * kDegrees) << " / "
-          << formatted("%.1f", a.reference_range * kDegrees) << " | " << verdict << " |\n";
+          << fixedText(a.offset_free_sd * kDegrees, 2) << " | " << fixedText(a.offset * kDegrees, 2) << " | "
+          << fixedText(a.rms * kDegrees, 2) << " | " << fixedText(a.fit_range * kDegrees, 1) << " / "
+          << fixedText(a.reference_range * kDegrees, 1) << " | " << verdict << " |\n";
   }
   table << "\n" << passed << " of " << results.size() << " joints pass.\n";
   out << table.str();

@@ -23,9 +23,15 @@ CurveAgreement curveAgreement(const Eigen::VectorXd& fit, const Eigen::VectorXd&
   a.reference_range = reference.maxCoeff() - reference.minCoeff();
   const Eigen::ArrayXd x = fit.array() - fit.mean(), y = reference.array() - reference.mean();
   const double sx = std::sqrt(x.square().sum() / n), sy = std::sqrt(y.square().sum() / n);
+  a.reference_flat = sy < flat;
   a.correlation = sx < flat || sy < flat ? std::numeric_limits<double>::quiet_NaN()
                                          : (x * y).sum() / n / (sx * sy);
   return a;
+}
+
+bool curvesAgree(const CurveAgreement& agreement, double min_correlation, double max_sd) {
+  const bool correlated = agreement.reference_flat || agreement.correlation >= min_correlation;  // NaN fails
+  return correlated && agreement.offset_free_sd <= max_sd;
 }
 
 }  // namespace kinefit::internal

@@ -60,10 +60,7 @@ int runSynth(const SynthCommand& command, std::ostream& out, std::ostream& err) 
   // Its own stream, so that the motion of a seed does not change with the noise.
   if (command.noise > 0) addKeypointNoise(written, command.noise, command.seed * 2 + 1);
   // As multi-camera pipelines filter their triangulated markers (Pose2Sim: order 4, 6 Hz).
-  if (command.lowpass_hz > 0) {
-    written.fps = command.fps;
-    lowpassKeypoints(&written, command.lowpass_hz);
-  }
+  if (command.lowpass_hz > 0) lowpassKeypoints(&written, command.lowpass_hz);  // at the motion's fps
   writeKeypoints(keypoint_file, written, model->layout.inputNames());
   writeQposNpy((base / "truth_qpos.npy").string(), motion.qpos);
   if (!command.quiet) {

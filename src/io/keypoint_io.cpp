@@ -13,6 +13,7 @@
 
 #include "kinefit/error.hpp"
 #include "util/npy.hpp"
+#include "util/text.hpp"
 
 namespace kinefit::internal {
 namespace {
@@ -20,11 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 std::string trim(const std::string& text) {
   const char* space = " \t\r\n\v\f";

@@ -43,11 +43,6 @@ std::string lineOf(const std::string& path, int number) { return path + ":" + st
 // "model NAME has nq N", the phrase every nq mismatch uses.
 std::string modelNq(const Model& model) { return "model " + model.name + " has nq " + std::to_string(model.mj->nq); }
 
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
 // Columns that number the frames rather than hold qpos: qposCsv writes frame and time, and other
 // tools write an index (pandas' reset_index().to_csv).
 bool isFrameColumn(const std::string& name) {

@@ -13,11 +13,6 @@ namespace kinefit::internal {
 
 namespace {
 
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
 // Cells split at tabs when the line has any (OpenSim's own separator, which lets a label hold a
 // space), else at runs of spaces.
 std::vector<std::string> storageCells(const std::string& line) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "kinefit/error.hpp"
+#include "util/text.hpp"
 
 namespace kinefit::internal {
 namespace fs = std::filesystem;
@@ -115,11 +116,6 @@ std::vector<std::string> splitWords(const char* text) {
   std::istringstream in(text ? text : "");
   for (std::string word; in >> word;) words.push_back(word);
   return words;
-}
-
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
 }
 
 // Aliases are matched case-insensitively against file headers, so a name or alias that differs

@@ -11,6 +11,8 @@
 #include "util/text.hpp"
 
 namespace kinefit {
+using internal::lowercase;
+
 namespace {
 
 std::string trim(const std::string& text) {
@@ -18,11 +20,6 @@ std::string trim(const std::string& text) {
   const size_t first = text.find_first_not_of(space);
   if (first == std::string::npos) return "";
   return text.substr(first, text.find_last_not_of(space) - first + 1);
-}
-
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
 }
 
 // Echoed values stay on one readable line.

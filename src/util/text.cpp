@@ -30,10 +30,13 @@ bool parseNumber(const std::string& cell, double* value) {
   return end == cell.c_str() + cell.size();
 }
 
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 std::string lowerExtension(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
+  return lowercase(std::filesystem::path(path).extension().string());
 }
 
 std::string nameList(const std::vector<std::string>& names, size_t limit) {

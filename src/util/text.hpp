@@ -17,6 +17,9 @@ std::vector<std::string> splitCells(const std::string& line, char separator);
 // True when the whole cell is one number (strtod: also "inf" and "nan"; check isfinite after).
 bool parseNumber(const std::string& cell, double* value);
 
+// text with its ASCII letters in lower case, for names compared without case ("inDegrees", "TIME").
+std::string lowercase(std::string text);
+
 // The extension of path with its dot, lower case (".csv"), or "" without one.
 std::string lowerExtension(const std::string& path);
 

@@ -66,6 +66,17 @@ TEST(CurveAgreement, AFlatCurveHasNoCorrelation) {
   EXPECT_EQ(a.reference_range, 0);
 }
 
+TEST(CurveAgreement, TheCriteriaJudgeAFlatReferenceBySdAndFailAFlatFit) {
+  const Eigen::VectorXd moving = wave(20), flat = Eigen::VectorXd::Constant(20, 0.3);
+  EXPECT_TRUE(curvesAgree(curveAgreement(moving, moving), 0.9, 0.1));
+  EXPECT_FALSE(curvesAgree(curveAgreement(-moving, moving), 0.9, 10));   // r = -1
+  EXPECT_FALSE(curvesAgree(curveAgreement(moving, 2 * moving), 0.9, 0.01));  // r = 1, SD too large
+  EXPECT_TRUE(curveAgreement(moving, flat).reference_flat);
+  EXPECT_TRUE(curvesAgree(curveAgreement(moving, flat), 0.9, 10));        // the SD alone decides
+  EXPECT_FALSE(curvesAgree(curveAgreement(moving, flat), 0.9, 0.01));
+  EXPECT_FALSE(curvesAgree(curveAgreement(flat, moving), 0.9, 10));       // a still fit of a moving reference
+}
+
 TEST(CurveAgreement, CurvesOfDifferentLengthsAreAnError) {
   EXPECT_THROW(curveAgreement(wave(3), wave(4)), Error);
   EXPECT_THROW(curveAgreement(Eigen::VectorXd(), Eigen::VectorXd()), Error);

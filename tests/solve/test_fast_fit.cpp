@@ -56,6 +56,11 @@ class FastFitTest : public test::MujocoFixture {
     return synthesizeMotion(model, synth);
   }
   // MPJAS over bodies (empty: the rotating bodies) at the listed frames (empty: all).
+  // Boundary case 2's first bent frame (3): the error of the sequence fit with adjust applied.
+  double firstBentError(const Model& model, const ProtocolSequence& s,
+                        const std::function<void(SequenceFitOptions*)>& adjust) {
+    return error(model, fitWith(model, s.motion.keypoints, "sequence", adjust), s, {3});
+  }
   double error(const Model& model, const SequenceFit& result, const ProtocolSequence& s, std::vector<int> frames = {},
                const std::vector<int>& bodies = {}) {
     if (frames.empty()) {
@@ -110,14 +115,14 @@ TEST_F(FastFitTest, RobustTemporalTermLeavesTheFramesBesideAJumpAlone) {
   // the robust (Cauchy) term hardly charges more for the whole jump and keeps that frame exact.
   const auto model = load("mjcf/kinepose_imvip22.xml");
   for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
-    const std::vector<int> first_bent{3};
-    auto firstBentError = [&](double temporal_huber) {
-      return error(*model, fitWith(*model, s.motion.keypoints, "sequence", [&](SequenceFitOptions* o) {
-                     o->fast.lambda = 1e-2;
-                     o->fast.temporal_huber = temporal_huber;
-                   }), s, first_bent);
+    auto withPenalty = [](double temporal_huber) {
+      return [=](SequenceFitOptions* o) {
+        o->fast.lambda = 1e-2;
+        o->fast.temporal_huber = temporal_huber;
+      };
     };
-    const double quadratic = firstBentError(0), robust = firstBentError(-1);
+    const double quadratic = firstBentError(*model, s, withPenalty(0)),
+                 robust = firstBentError(*model, s, withPenalty(-1));
     EXPECT_LT(robust, 0.2 * quadratic) << "quadratic " << quadratic << " robust " << robust;
     EXPECT_LT(robust, 0.01);  // all 14 bodies, the unseen spine and clavicles included
   }
@@ -129,14 +134,14 @@ TEST_F(FastFitTest, SecondDifferencesLeaveTheBendJointsAlone) {
   // automatic term has it, the first bent frame stays exact.
   const auto model = load("mjcf/kinepose_imvip22.xml");
   for (const ProtocolSequence& s : protocol(*model, 2, 'b')) {
-    const std::vector<int> first_bent{3};
-    auto firstBentError = [&](bool bend_acceleration) {
-      return error(*model, fitWith(*model, s.motion.keypoints, "sequence", [&](SequenceFitOptions* o) {
-                     o->fast.temporal_huber = 0;
-                     o->fast.bend_acceleration = bend_acceleration;
-                   }), s, first_bent);
+    auto quadraticWith = [](bool bend_acceleration) {
+      return [=](SequenceFitOptions* o) {
+        o->fast.temporal_huber = 0;
+        o->fast.bend_acceleration = bend_acceleration;
+      };
     };
-    const double with = firstBentError(true), without = firstBentError(false);
+    const double with = firstBentError(*model, s, quadraticWith(true)),
+                 without = firstBentError(*model, s, quadraticWith(false));
     EXPECT_LT(without, 0.2 * with) << "with " << with << " without " << without;
     EXPECT_LT(without, 0.01);
   }
