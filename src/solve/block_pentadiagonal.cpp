@@ -1,5 +1,6 @@
 #include "solve/block_pentadiagonal.hpp"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 namespace kinefit::internal {
@@ -71,6 +72,54 @@ int BlockPentadiagonal::solve(int frames, int max_iterations, double tolerance) 
     for (int f = 0; f < frames; ++f) direction_[f] = preconditioned_[f] + beta * direction_[f];
   }
   return iterations;
+}
+
+int BlockPentadiagonal::solveExactly(int frames) {
+  if (pivot_.size() < static_cast<size_t>(frames)) {
+    const Eigen::Index n = diagonal[0].rows();
+    pivot_.assign(diagonal.size(), Eigen::MatrixXd::Zero(n, n));
+    below1_ = below2_ = pivot_;
+  }
+  // A = L L^T with L's blocks L(f, f) = pivot_[f], L(f+1, f) = below1_[f], L(f+2, f) = below2_[f].
+  for (int f = 0; f < frames; ++f) {
+    Eigen::MatrixXd& pivot = pivot_[f];
+    pivot = diagonal[f];
+    if (f >= 1) pivot.selfadjointView<Eigen::Lower>().rankUpdate(below1_[f - 1], -1.0);
+    if (f >= 2) pivot.selfadjointView<Eigen::Lower>().rankUpdate(below2_[f - 2], -1.0);
+    if (!choleskyInPlace(&pivot)) return -1;
+    const auto upper = pivot.triangularView<Eigen::Lower>().transpose();
+    if (f + 1 < frames) {
+      // L(f+1, f) L(f, f)^T = A(f+1, f) - L(f+1, f-1) L(f, f-1)^T.
+      Eigen::MatrixXd& below = below1_[f];
+      if (f >= 1) {
+        below.noalias() = -below2_[f - 1] * below1_[f - 1].transpose();
+      } else {
+        below.setZero();
+      }
+      below.diagonal() += near[f];
+      upper.solveInPlace<Eigen::OnTheRight>(below);
+    }
+    if (f + 2 < frames) {
+      Eigen::MatrixXd& below = below2_[f];
+      below.setZero();
+      below.diagonal() = far[f];
+      upper.solveInPlace<Eigen::OnTheRight>(below);
+    }
+  }
+  for (int f = 0; f < frames; ++f) {
+    Eigen::VectorXd& y = solution[f];
+    y = rhs[f];
+    if (f >= 1) y.noalias() -= below1_[f - 1] * solution[f - 1];
+    if (f >= 2) y.noalias() -= below2_[f - 2] * solution[f - 2];
+    pivot_[f].triangularView<Eigen::Lower>().solveInPlace(y);
+  }
+  for (int f = frames - 1; f >= 0; --f) {
+    Eigen::VectorXd& x = solution[f];
+    if (f + 1 < frames) x.noalias() -= below1_[f].transpose() * solution[f + 1];
+    if (f + 2 < frames) x.noalias() -= below2_[f].transpose() * solution[f + 2];
+    pivot_[f].triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+  }
+  return 0;
 }
 
 }  // namespace kinefit::internal

@@ -34,10 +34,19 @@ struct BlockPentadiagonal {
   // tolerance times its start; returns the iterations (0 when far is zero: one exact solve),
   // or -1 when the preconditioner is not positive definite.
   int solve(int frames, int max_iterations, double tolerance);
+  // The same system solved exactly, by block Cholesky elimination with the factor's two blocks
+  // below each pivot (dense: elimination fills them): about three times the majorant's
+  // factorisation, worth it where conjugate gradients converge slowly (second differences that
+  // outweigh the first differences and the data). Returns 0, or -1 when A is not positive
+  // definite.
+  int solveExactly(int frames);
 
  private:
   void multiply(int frames, const std::vector<Eigen::VectorXd>& x, std::vector<Eigen::VectorXd>* y) const;
   BlockTridiagonal majorant_;
+  // solveExactly's factor: the pivots' Cholesky factors and the blocks one and two frames below
+  // each (allocated on first use).
+  std::vector<Eigen::MatrixXd> pivot_, below1_, below2_;
   std::vector<Eigen::VectorXd> residual_, preconditioned_, direction_, product_;
 };
 

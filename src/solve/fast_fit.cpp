@@ -362,7 +362,11 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
   while (iterations < options.max_iterations) {
     ++iterations;
     buildWindowSystem(columns, options, temporal, scratch, qpos, frames, fixed_frames);
-    if (system.solve(frames, options.linear_iterations, options.linear_tolerance) < 0) break;
+    const bool exactly = options.exact_acceleration_solve && temporal.acceleration > 0;
+    if ((exactly ? system.solveExactly(frames)
+                 : system.solve(frames, options.linear_iterations, options.linear_tolerance)) < 0) {
+      break;
+    }
     double largest = 0;
     for (int f = 0; f < frames; ++f) largest = std::max(largest, system.solution[f].lpNorm<Eigen::Infinity>());
     if (largest < 1e-12) break;

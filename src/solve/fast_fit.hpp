@@ -86,6 +86,11 @@ struct FastFitOptions {
   // lower one costs Gauss-Newton iterations (docs/decisions/2026-12-15-window-cg-iterations.md).
   int linear_iterations = 10;
   double linear_tolerance = 1e-8;
+  // The windows' systems with second differences solved exactly (BlockPentadiagonal::
+  // solveExactly) instead of by linear_iterations of conjugate gradients: the jitter cap's
+  // strong prior leaves the gradients' preconditioner far from the system, and their inexact
+  // steps cost the windows five times the iterations.
+  bool exact_acceleration_solve = false;
 };
 
 // Everything the solver writes while it works, allocated once for a model.

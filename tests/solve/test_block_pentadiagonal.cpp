@@ -92,6 +92,27 @@ TEST(BlockPentadiagonalTest, CarriesUnseenFramesFromTheSecondDifferences) {
   EXPECT_LT(largestError(system, b, frames, n), 1e-7);
 }
 
+TEST(BlockPentadiagonalTest, SolvesExactlyWhereConjugateGradientsCrawl) {
+  // The jitter cap's windows: second differences a thousand times the first differences over
+  // data that sees little. Ten iterations of conjugate gradients stay far from the answer;
+  // elimination reaches it, and leaves the system as it was for another solve.
+  const int frames = 40, n = 6;
+  BlockPentadiagonal system(frames, n);
+  const Built b = build(&system, frames, n, 1e-4, 0.1, std::vector<double>(frames, 1e-3));
+  system.solve(frames, 10, 1e-12);
+  EXPECT_GT(largestError(system, b, frames, n), 1e-3);
+  EXPECT_EQ(system.solveExactly(frames), 0);
+  EXPECT_LT(largestError(system, b, frames, n), 1e-9);
+  // Fewer frames than allocated, and again: the same answer as a dense solve of those frames.
+  BlockPentadiagonal shorter(frames, n);
+  const Built part = build(&shorter, 9, n, 0.3, 0.02, std::vector<double>(9, 1.0));
+  EXPECT_EQ(shorter.solveExactly(9), 0);
+  EXPECT_EQ(shorter.solveExactly(9), 0);
+  EXPECT_LT(largestError(shorter, part, 9, n), 1e-12);
+  shorter.diagonal[4](2, 2) = -5;
+  EXPECT_EQ(shorter.solveExactly(9), -1);
+}
+
 TEST(BlockPentadiagonalTest, ReportsAPreconditionerThatIsNotPositiveDefinite) {
   const int frames = 4, n = 3;
   BlockPentadiagonal system(frames, n);
