@@ -93,7 +93,7 @@ int runFit(const FitCommand& command, std::ostream& out, std::ostream& err) {
   options.lambda = command.lambda;
   options.smooth_window = command.smooth_window;
   options.smooth_order = command.smooth_order;
-  options.jitter_cap = command.jitter_cap;
+  options.jitter_cap = parsedForFit([&] { return parseJitterCap(command.jitter_cap); });
   options.checks = command.checks;
   options.contacts = command.contacts;
   options.contact_sweeps = command.contact_sweeps;

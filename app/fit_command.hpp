@@ -28,7 +28,7 @@ struct FitCommand {
   std::string scale = "none";             // none | auto | FACTOR | body=factor,...
   int smooth_window = 0;                  // Savitzky-Golay window of the output (0 = off)
   int smooth_order = 2;
-  double jitter_cap = 0;                  // refit a result rougher than the keypoints (0 = off)
+  std::string jitter_cap = "auto";       // auto | 0 (off) | R: refit a result rougher than R x the keypoints
   std::string exports;                    // comma list of mot, poses, velocities (or all)
   int keyframe = -1;                      // also write keyframe_K.xml of this frame
   // auto (estimated from the foot keypoints, applied when reliable) | none | HEIGHT: the floor's

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_app->add_option("--smooth-order", fit.smooth_order, "Savitzky-Golay polynomial order")->capture_default_str();
   fit_app->add_option("--jitter-cap", fit.jitter_cap,
-                      "sequence: refit with the weakest stronger acceleration prior under which the sites accelerate at most this many times as much as the keypoints (validate's jitter ratio; 1: no added jitter; 0 = off)")
+                      "sequence: refit with the weakest stronger acceleration prior under which the sites accelerate at most this many times as much as the keypoints (validate's jitter ratio; 1: no added jitter; 0 = off; auto: 1 where the keypoints' bone lengths spread well beyond their noise, as a monocular lifter's and low-passed markers' do)")
       ->capture_default_str();
   fit_app->add_option("--export", fit.exports, "Extra outputs: mot, poses, velocities, all (comma separated)");
   fit_app->add_option("--keyframe", fit.keyframe, "Also write keyframe_K.xml of frame K (for --init)");

@@ -47,6 +47,10 @@ struct ContactTerms {
   bool stance = true;  // a planted foot keeps its place
 };
 
+// FitOptions::jitter_cap's default: the cap at 1 where the keypoints' bone lengths spread well
+// beyond their noise (smooth keypoints that are not a rigid skeleton's), else none.
+constexpr double kAutomaticJitterCap = -1;
+
 struct FitOptions {
   Algorithm algorithm = Algorithm::FastSequence;
   int patch_frames = 5;         // M of 2_M (>= 2)
@@ -60,8 +64,9 @@ struct FitOptions {
   // (both at model scale; validate's jitter ratio). A rougher fit is refined again with the
   // weakest stronger acceleration prior that meets it, before the contact stage (which keeps the
   // last word on contacts and may add some roughness back; fit.json "jitter_cap"). 0: off.
-  // 1 asks for no jitter the keypoints lack.
-  double jitter_cap = 0;
+  // 1 asks for no jitter the keypoints lack. kAutomaticJitterCap: 1 where the keypoints call for
+  // it (smooth, yet not a rigid skeleton's), else off; the other algorithms then fit uncapped.
+  double jitter_cap = kAutomaticJitterCap;
   GroundSpec ground;
   bool checks = true;           // the physical checks of validate on the result
   bool contacts = false;        // refine every frame with contact_terms after the floor

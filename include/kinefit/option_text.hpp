@@ -33,6 +33,9 @@ ScaleSpec parseScale(const std::string& text);
 // "auto", "none" or a height in metres.
 GroundSpec parseGround(const std::string& text);
 
+// "auto" (kAutomaticJitterCap), 0 (off) or a positive ratio: FitOptions::jitter_cap.
+double parseJitterCap(const std::string& text);
+
 // A comma list of floor, self, stance.
 ContactTerms parseContactTerms(const std::string& text);
 

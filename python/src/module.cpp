@@ -181,7 +181,7 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
                        const std::string& frames, const py::object& init, const std::string& scale,
                        const std::string& ground, bool checks, bool contacts, const std::string& contact_terms,
                        int contact_sweeps, int smooth_window, int smooth_order, double temporal_lambda, double neutral_weight,
-                       int max_evaluations, bool keep_spikes, double jitter_cap, bool progress) {
+                       int max_evaluations, bool keep_spikes, const py::object& jitter_cap, bool progress) {
   FitOptions options;
   parseAlgorithm(algorithm, &options);
   options.scale = parseScale(scale);
@@ -210,7 +210,8 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
   options.neutral_weight = neutral_weight;
   options.max_evaluations = max_evaluations;
   options.keep_spikes = keep_spikes;
-  options.jitter_cap = jitter_cap;
+  options.jitter_cap = py::isinstance<py::str>(jitter_cap) ? parseJitterCap(jitter_cap.cast<std::string>())
+                                                           : jitter_cap.cast<double>();
   options.record = {{"keypoints", input.keypoints.source}, {"model", model_path},      {"layout", layout},
                     {"format", format},                   {"up", up},                 {"units", units},
                     {"units_used", input.units},          {"min_confidence", min_confidence},
@@ -362,7 +363,7 @@ Returns:
         py::arg("scale") = "none", py::arg("ground") = "auto", py::arg("checks") = true, py::arg("contacts") = false,
         py::arg("contact_terms") = "floor,self,stance", py::arg("contact_sweeps") = 16, py::arg("smooth_window") = 0, py::arg("smooth_order") = 2,
         py::arg("temporal_lambda") = 0.5, py::arg("neutral_weight") = 1e-3, py::arg("max_evaluations") = 400,
-        py::arg("keep_spikes") = false, py::arg("jitter_cap") = 0.0, py::arg("progress") = false, R"(Fits keypoints to the model, as `kinefit fit` does.
+        py::arg("keep_spikes") = false, py::arg("jitter_cap") = "auto", py::arg("progress") = false, R"(Fits keypoints to the model, as `kinefit fit` does.
 
 Args:
   keypoints: a path, an (F, J, 3) / (F, J, 4) array (J = the layout's keypoints in file order,
@@ -372,6 +373,7 @@ Args:
   up: the input's up axis ("z", "-y" for MotionBERT and camera space, "y" for TRC).
   fps: frames per second (default: the file's rate, else 30).
   algorithm: "sequence" (default), "frame", or the paper's "1a", "1b", "2_M".
+  jitter_cap: "auto" (default), 0 (off) or a ratio, as --jitter-cap.
   Every other argument is the CLI option of the same name (temporal_lambda is --lambda);
   progress=True prints frames done, frames/s and time left on stderr.
 

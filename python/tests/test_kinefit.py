@@ -65,9 +65,16 @@ def test_a_real_recording_in_camera_axes_fits_like_the_cli(tmp_path):
     assert result.report["totals"]["mean_link_angle_deg"] == cli_report["totals"]["mean_link_angle_deg"]
     assert result.ground["reliable"] is True
     assert {c["name"] for c in result.physics["checks"]} >= {"floor_penetration", "self_penetration", "jitter"}
-    capped = kinefit.fit(BASEBALL, up="-y", jitter_cap=1.0)
-    assert result.report["jitter_cap"] is None
-    assert capped.report["jitter_cap"]["before"] > 1.0 >= capped.report["jitter_cap"]["after"]
+    # A lifter's bone lengths spread: the automatic jitter cap applies; 0 turns it off.
+    automatic = result.report["jitter_cap"]
+    assert automatic["automatic"] is True and automatic["max_ratio"] == 1.0
+    assert automatic["before"] > 1.0 >= automatic["after"]
+    uncapped = kinefit.fit(BASEBALL, up="-y", jitter_cap=0)
+    assert uncapped.report["jitter_cap"] is None
+    given = kinefit.fit(BASEBALL, up="-y", jitter_cap="1.1")
+    assert given.report["jitter_cap"]["automatic"] is False and given.report["jitter_cap"]["max_ratio"] == 1.1
+    with pytest.raises(kinefit.Error, match="jitter-cap"):
+        kinefit.fit(BASEBALL, up="-y", jitter_cap="often")
 
 
 def test_layout_auto_reads_a_pose2sim_trc():

@@ -63,20 +63,23 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
       contacts_json = internal::contactReportJson(contact_model, contact_report);
       contact_iterations = contact_report.frame_iterations;
     }
-    if (!(options.jitter_cap > 0 && options.contacts)) break;
+    // The first fit settles the cap (an automatic one from the keypoints, which do not change).
+    if (cap_output.refits == 0) cap_output.wanted = fit.jitter_cap.target;
+    if (!(cap_output.wanted > 0 && options.contacts)) break;
     internal::Workspace ws(*model);
-    cap_output.target = sequence.jitter_cap;
+    cap_output.target = fit.jitter_cap.target;
     cap_output.ratio = internal::measureRoughness(*model, ws, seen, fit.qpos, fit.scale).ratio(sequence.jitter_floor);
-    if (cap_output.ratio <= options.jitter_cap || cap_output.refits == 2) break;
+    if (cap_output.ratio <= cap_output.wanted || cap_output.refits == 2) break;
     ++cap_output.refits;
-    sequence.jitter_cap *= options.jitter_cap / cap_output.ratio;
+    sequence.jitter_cap = cap_output.target * cap_output.wanted / cap_output.ratio;
   }
-  if (options.jitter_cap > 0 && fit.jitter_cap.after > sequence.jitter_cap) {
-    log << "kinefit: --jitter-cap " << sequence.jitter_cap << " not reached: jitter ratio " << fit.jitter_cap.after
-        << " at the strongest acceleration prior tried (" << fit.jitter_cap.acceleration << ")\n";
+  const internal::JitterCap& cap = fit.jitter_cap;
+  if (cap.target > 0 && cap.after > cap.target) {
+    log << "kinefit: jitter cap " << cap.target << " not reached: jitter ratio " << cap.after
+        << " at the strongest acceleration prior tried (" << cap.acceleration << ")\n";
   }
-  if (options.contacts && cap_output.ratio > options.jitter_cap) {
-    log << "kinefit: --jitter-cap " << options.jitter_cap << " not reached after --contacts: jitter ratio "
+  if (options.contacts && cap_output.wanted > 0 && cap_output.ratio > cap_output.wanted) {
+    log << "kinefit: jitter cap " << cap_output.wanted << " not reached after --contacts: jitter ratio "
         << cap_output.ratio << " after " << cap_output.refits << " refits\n";
   }
   const KeypointSequence& fitted = internal::fittedKeypoints(fit, keypoints);

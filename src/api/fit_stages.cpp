@@ -77,8 +77,8 @@ void checkFitOptions(const Model& model, const KeypointSequence& keypoints, cons
   if (options.contact_sweeps < 0) {
     throw Error("fit: --contact-sweeps must be 0 or more, got " + std::to_string(options.contact_sweeps));
   }
-  if (!(options.jitter_cap >= 0) || !std::isfinite(options.jitter_cap)) {
-    throw Error("fit: --jitter-cap must be 0 (off) or a positive ratio, got " + numberText(options.jitter_cap));
+  if (options.jitter_cap != kAutomaticJitterCap && (!(options.jitter_cap >= 0) || !std::isfinite(options.jitter_cap))) {
+    throw Error("fit: --jitter-cap must be auto, 0 (off) or a positive ratio, got " + numberText(options.jitter_cap));
   }
   if (options.jitter_cap > 0 && options.algorithm != Algorithm::FastSequence) {
     throw Error("fit: --jitter-cap needs --algorithm sequence (it strengthens the windows' acceleration prior)");
@@ -150,11 +150,20 @@ SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options
 }
 
 nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, const JitterCapOutput& output) {
-  if (!(options.jitter_cap > 0)) return nullptr;
-  nlohmann::json json = {{"max_ratio", options.jitter_cap},
-                         {"before", fit.jitter_cap.before},
-                         {"after", fit.jitter_cap.after},
-                         {"acceleration", fit.jitter_cap.acceleration}};
+  const bool automatic = options.jitter_cap == kAutomaticJitterCap;
+  if (!(options.jitter_cap > 0) && !(automatic && options.algorithm == Algorithm::FastSequence)) return nullptr;
+  const JitterCap& cap = fit.jitter_cap;
+  nlohmann::json json = {{"automatic", automatic},
+                         {"length_spread", fit.length_spread},
+                         {"length_spread_noise", fit.length_spread_noise},
+                         {"max_ratio", automatic ? output.wanted : options.jitter_cap}};
+  if (!(cap.target > 0)) return json;  // the automatic cap found nothing to cap
+  json["before"] = cap.before;
+  json["after"] = cap.after;
+  json["acceleration"] = cap.acceleration;
+  json["searched_on_frames"] = cap.stretch_frames > 0 ? cap.stretch_frames : static_cast<int>(fit.qpos.rows());
+  json["stretch_runs"] = cap.stretch_runs;
+  json["whole_runs"] = cap.whole_runs;
   if (options.contacts) {
     json["after_contacts"] = output.ratio;
     json["fit_target"] = output.target;
@@ -176,7 +185,7 @@ nlohmann::json optionsJson(const KeypointSequence& keypoints, const FitOptions& 
       {"scale", scaleText(options.scale)},
       {"smooth_window", options.smooth_window},
       {"smooth_order", options.smooth_order},
-      {"jitter_cap", options.jitter_cap},
+      {"jitter_cap", options.jitter_cap == kAutomaticJitterCap ? nlohmann::json("auto") : nlohmann::json(options.jitter_cap)},
       {"ground", groundText(options.ground)},
       {"checks", options.checks},
       {"contacts", options.contacts},

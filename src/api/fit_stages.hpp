@@ -30,12 +30,16 @@ SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options
 
 // With --contacts and --jitter-cap: the roughness ratio of the written trajectory, the cap the
 // last fit aimed at and how many times the fit ran again with a lower one (fit()).
+// The jitter cap around the contact stage: the cap the result must hold (the options', or the
+// automatic rule's choice; 0: none), the ratio after contacts, the cap of the last fit's
+// search and how many times the fit ran again.
 struct JitterCapOutput {
-  double ratio = 0, target = 0;
+  double wanted = 0, ratio = 0, target = 0;
   int refits = 0;
 };
 
-// fit.json's "jitter_cap": null without --jitter-cap, else the cap and what it did.
+// fit.json's "jitter_cap": null with --jitter-cap 0 (or automatic for an algorithm without
+// windows), else the cap, what decided it and what it did.
 nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, const JitterCapOutput& output);
 
 // The contact stage's options for a fit with options (its terms and sweeps).

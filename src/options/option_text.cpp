@@ -185,6 +185,16 @@ GroundSpec parseGround(const std::string& text) {
   return spec;
 }
 
+double parseJitterCap(const std::string& text) {
+  if (text == "auto") return kAutomaticJitterCap;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) || value < 0) {
+    throw Error("--jitter-cap '" + text + "': expected auto, 0 (off) or a positive ratio (e.g. 1)");
+  }
+  return value;
+}
+
 ContactTerms parseContactTerms(const std::string& text) {
   ContactTerms terms;
   terms.floor = terms.self = terms.stance = false;

@@ -42,11 +42,15 @@ struct Roughness {
 Roughness measureRoughness(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                            const QposTrajectory& qpos, double scale);
 
-// What the jitter cap did: the roughness ratio before and after, and the acceleration weight of
-// the windows that met it (0: the fit met the cap as it was, or no cap was asked for).
+// What the jitter cap did: the cap (0: none), the roughness ratio before and after, and the
+// acceleration weight of the windows that met it (0: the fit met the cap as it was); the frames
+// of the stretches the weight was searched on (0: the whole sequence), the runs of the windows
+// on them and on the whole sequence.
 struct JitterCap {
+  double target = 0;
   double before = 0, after = 0;
   double acceleration = 0;
+  int stretch_frames = 0, stretch_runs = 0, whole_runs = 0;
 };
 
 }  // namespace kinefit::internal

@@ -17,6 +17,8 @@ constexpr double kMedianNorm2 = 1.177;
 constexpr int kStepLag = 3;
 // The temporal penalty's scale over the typical step (autoTemporalTerms).
 constexpr double kCauchyScale = 3;
+// A bone's length spread counts from this many frames in which it is seen.
+constexpr size_t kSpreadFrames = 10;
 
 // The link's vector at frame f, false when either keypoint is missing or they coincide.
 bool linkVector(const KeypointSequence& keypoints, const SiteLink& link, int f, Eigen::Vector3d* v) {
@@ -35,6 +37,8 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   std::vector<double> lagged, wiggles;
   // Per bone: the square of its length wobble minus that of its direction noise.
   std::vector<double> excess;
+  // Per bone: its lengths' relative spread over the whole sequence, and its direction noise.
+  std::vector<double> spreads, spread_noises;
   for (const SiteLink& link : model.local_links) {
     std::vector<double> lengths, length_wiggles, direction_wiggles;
     Eigen::Vector3d v[5], d[5];
@@ -61,6 +65,15 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
       direction_wiggles.push_back(wiggle);
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
+    if (link.bone && lengths.size() >= kSpreadFrames) {
+      std::vector<double> deviations(lengths.size());
+      for (size_t i = 0; i < lengths.size(); ++i) deviations[i] = std::abs(lengths[i] - typical);
+      spreads.push_back(upperMedian(deviations) / (kMedianAbs1 * typical));
+      // The bone's own direction noise where it has fourth differences, else the sequence's.
+      spread_noises.push_back(direction_wiggles.size() >= 3
+                                  ? upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0))
+                                  : -1.0);
+    }
     if (length_wiggles.size() < 3) continue;
     // White position noise moves a bone's relative length as much as its direction (sigma
     // sqrt(2) / length along the bone and across it); a lifter's length estimate only the first.
@@ -71,6 +84,11 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   stats.samples = wiggles.size();
   if (wiggles.empty()) return stats;
   stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+  if (!spreads.empty()) {
+    for (double& noise : spread_noises) noise = noise < 0 ? stats.noise : noise;
+    stats.length_spread = upperMedian(spreads);
+    stats.length_spread_noise = upperMedian(spread_noises);
+  }
   if (!lagged.empty()) {
     // Two independent noisy directions differ by noise of sqrt(2) sigma per component.
     const double change = upperMedian(lagged);
@@ -78,6 +96,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
     stats.step = std::sqrt(std::max(change * change - noise_part * noise_part, 0.0)) / kStepLag;
   }
   if (!excess.empty()) stats.length_wobble = std::sqrt(std::max(upperMedian(excess), 0.0));
+
   return stats;
 }
 
@@ -111,6 +130,11 @@ double unsteadyLinkWeight(const MotionStatistics& stats) {
   const double trusted = 0.001;
   const double seen = stats.noise * stats.noise + trusted * trusted;
   return seen / (seen + stats.length_wobble * stats.length_wobble);
+}
+
+double automaticJitterCap(const MotionStatistics& stats) {
+  const bool unexplained = stats.length_spread > 0.01 && stats.length_spread > 2 * stats.length_spread_noise;
+  return unexplained ? 1.0 : 0.0;
 }
 
 double windowStopCost(const MotionStatistics& stats, double given, double share, double cap) {

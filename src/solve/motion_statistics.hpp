@@ -25,6 +25,10 @@ struct MotionStatistics {
   // Relative frame-to-frame wobble of the bones' lengths (SiteLink::bone) beyond what the noise
   // explains (fourth differences, the same way): a monocular lifter's bone lengths, not noise.
   double length_wobble = 0;
+  // The bones' relative length spread over the whole sequence (median over bones of a robust
+  // deviation), and the median over the same bones of their direction noise, which white
+  // position noise would make about as large: slow changes of length are neither noise nor wobble.
+  double length_spread = 0, length_spread_noise = 0;
 };
 MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints);
 
@@ -53,6 +57,15 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // wobble at all (lengths within +-1%, w = 0.6%, leave them 1/34; w = 6%, 1/3600). Rigid input
 // keeps weight 1 (docs/decisions/2026-12-15-unsteady-link-weight.md).
 double unsteadyLinkWeight(const MotionStatistics& stats);
+
+// The jitter cap the fit applies unless told otherwise (SequenceFitOptions::jitter_cap): 1 (no
+// jitter the keypoints lack) where the bones' lengths spread over the sequence more than 1%
+// and more than twice their direction noise, which white position noise alone would make about
+// as large. That marks keypoints that are smooth and yet not those of a rigid skeleton: a
+// monocular lifter's, or markers low-passed after triangulation; a rigid model that follows
+// them exactly turns their inconsistencies into motion. Elsewhere 0 (off): on exact or merely
+// noisy keypoints the fit is no rougher than they are, and a stronger prior only costs accuracy.
+double automaticJitterCap(const MotionStatistics& stats);
 
 // The windows' stopping rule for keypoints of noise sigma (FastFitOptions::
 // window_cost_tolerance, per frame): noise alone leaves a frame's link terms a cost of about

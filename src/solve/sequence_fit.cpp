@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "kinefit/error.hpp"
+#include "solve/jitter_search.hpp"
 #include "solve/limb_restart.hpp"
 #include "solve/motion_statistics.hpp"
 #include "solve/multi_start.hpp"
@@ -155,70 +156,9 @@ void refineInPatches(const Model& model, const KeypointSequence& keypoints, cons
   progress.finish();
 }
 
-// The roughness ratio of qpos once its roots are placed on the keypoints (a constant shift
-// changes no acceleration).
-double placedRoughness(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                       const SequenceFitOptions& options, double scale, QposTrajectory qpos) {
-  placeRoots(model, ws, keypoints, scale, &qpos);
-  return measureRoughness(model, ws, keypoints, qpos, scale).ratio(options.jitter_floor);
-}
-
-// The jitter cap: when the windows' result is rougher than options.jitter_cap, the windows run
-// again with a stronger acceleration prior in every window: up a tenfold ladder from the
-// automatic weight until the cap is met (at most 1e4 times the automatic weight: a prior that
-// strong leaves the keypoints behind, and fit.json says what it reached), then by regula falsi
-// on log(weight) towards the weakest weight whose ratio is within 1% below the cap (the ratio
-// falls about evenly with log(weight); at most three more runs). Each rung starts from the one
-// below (the first from the windows' result), each regula-falsi run from the best result that
-// met the cap: starting near the answer halves the iterations.
-void capJitter(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
-               const FastFitOptions& windows, const TemporalTerms& temporal, const SequenceFitOptions& options,
-               FastScratch& scratch, SequenceFit* fit, std::vector<int>* iterations) {
-  JitterCap& cap = fit->jitter_cap;
-  const double target = options.jitter_cap;
-  cap.before = cap.after = placedRoughness(model, ws, keypoints, options, fit->scale, fit->qpos);
-  if (cap.before <= target) return;
-  FastFitOptions everywhere = windows;
-  everywhere.straight_bend = M_PI;  // second differences in every window, not only near straight limbs
-  everywhere.bend_acceleration = true;
-  const QposTrajectory start = fit->qpos;
-  QposTrajectory best, trial;
-  std::vector<int> best_iterations, trial_iterations;
-  auto ratioAt = [&](double acceleration, QposTrajectory* qpos, std::vector<int>* counts) {
-    TemporalTerms stronger = temporal;
-    stronger.acceleration = acceleration;
-    *qpos = best.rows() ? best : start;
-    counts->assign(keypoints.frames, 0);
-    refineSequenceFast(model, ws, keypoints, columns, everywhere, stronger, scratch, qpos, counts);
-    return placedRoughness(model, ws, keypoints, options, fit->scale, *qpos);
-  };
-  const double automatic = std::max(temporal.acceleration, 1e-6), largest = 1e4 * automatic;
-  double low = automatic, low_ratio = cap.before, high = automatic, high_ratio = cap.before;
-  while (high_ratio > target && high < largest) {
-    low = high;
-    low_ratio = high_ratio;
-    high *= 10;
-    high_ratio = ratioAt(high, &best, &best_iterations);
-  }
-  for (int step = 0; step < 3 && high_ratio <= target && high_ratio < 0.99 * target; ++step) {
-    const double t = (low_ratio - 0.995 * target) / (low_ratio - high_ratio);
-    const double middle = std::exp(std::log(low) + t * (std::log(high) - std::log(low)));
-    const double ratio = ratioAt(middle, &trial, &trial_iterations);
-    if (ratio > target) {
-      low = middle;
-      low_ratio = ratio;
-    } else {
-      high = middle;
-      high_ratio = ratio;
-      best.swap(trial);
-      best_iterations.swap(trial_iterations);
-    }
-  }
-  fit->qpos = std::move(best);
-  for (int f = 0; f < keypoints.frames; ++f) (*iterations)[f] += best_iterations[f];
-  cap.after = high_ratio;
-  cap.acceleration = high;
-  fit->temporal_acceleration = high;
+// The jitter cap of a fit: the options', or where they ask for the automatic one, the rule's.
+double jitterCapFor(const SequenceFitOptions& options, const MotionStatistics& motion) {
+  return options.jitter_cap == kAutomaticJitterCap ? automaticJitterCap(motion) : options.jitter_cap;
 }
 
 // kinefit's solver frame by frame, each frame from the previous result; then, for the sequence
@@ -294,11 +234,17 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     FastFitOptions windows = options.fast;
     windows.window_cost_tolerance = windowStopCost(motion, options.fast.window_cost_tolerance,
                                                    options.fast.noise_stop_share, options.fast.noise_stop_cap);
-    const int with_acceleration =
-        refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &fit->qpos, &iterations);
-    fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
+    const double cap = jitterCapFor(options, motion);
+    if (cap > 0) {
+      const JitterSearch search{cap, options.jitter_floor, fit->scale};
+      fit->temporal_acceleration = refineWithJitterCap(model, ws, keypoints, columns, windows, temporal, search, scratch,
+                                                       &fit->qpos, &iterations, &fit->jitter_cap);
+    } else {
+      const int with_acceleration =
+          refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &fit->qpos, &iterations);
+      fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
+    }
     refine.finish();
-    if (options.jitter_cap > 0) capJitter(model, ws, keypoints, columns, windows, temporal, options, scratch, fit, &iterations);
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
   }
   // Report the paper's frame loss and mean link angle of the result.
@@ -347,6 +293,8 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     // The keypoints' motion, noise and bone-length wobble set the weights of the fit's terms.
     const MotionStatistics motion = measureMotion(model, keypoints);
     SequenceFitOptions weighed = options;
+    fit.length_spread = motion.length_spread;
+    fit.length_spread_noise = motion.length_spread_noise;
     if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
     fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
     if (options.weigh_links_by_length && weighed.fast.residual.local_link_weight.empty()) {

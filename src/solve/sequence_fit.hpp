@@ -56,8 +56,9 @@ struct SequenceFitOptions {
   // sequence: when > 0, the fitted sites may accelerate at most this many times as much as the
   // keypoints (both at model scale; the keypoints' counted as at least jitter_floor [model
   // m/frame^2] per frame): a rougher result is refined again with a stronger acceleration prior,
-  // the weakest that meets the cap (fitFast).
-  double jitter_cap = 0;
+  // the weakest that meets the cap (jitter_search.hpp). kAutomaticJitterCap: automaticJitterCap
+  // of the keypoints' statistics (motion_statistics.hpp). 0: off.
+  double jitter_cap = kAutomaticJitterCap;
   double jitter_floor = 0;
 };
 
@@ -83,6 +84,9 @@ struct SequenceFit {
   KeypointSequence despiked;        // the input without them, as fitted; empty when spikes is
   int limb_restarts = 0;            // frames where a stuck limb was restarted (frame, sequence)
   JitterCap jitter_cap;             // sequence with a jitter cap: what it did
+  // sequence and frame: the keypoints' bone-length spread and its noise (MotionStatistics), which
+  // decide the automatic jitter cap
+  double length_spread = 0, length_spread_noise = 0;
 };
 
 // Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by

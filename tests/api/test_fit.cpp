@@ -107,7 +107,10 @@ TEST_F(PublicFitTest, OptionsThatCannotWorkAreErrorsNamingTheOption) {
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "longer than the 40 frames"));
   options = FitOptions();
   options.jitter_cap = -0.5;
-  EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap must be 0 (off)"));
+  EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap must be auto, 0 (off)"));
+  options.jitter_cap = kAutomaticJitterCap;  // automatic: the algorithms without windows fit uncapped
+  options.algorithm = Algorithm::FastFrames;
+  EXPECT_NO_THROW(fit(model, input.keypoints, options));
   options.jitter_cap = 1;
   options.algorithm = Algorithm::FastFrames;
   EXPECT_TRUE(contains(errorOf([&] { fit(model, input.keypoints, options); }), "--jitter-cap needs --algorithm sequence"));

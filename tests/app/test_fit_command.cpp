@@ -395,16 +395,16 @@ TEST(CommandsTest, ContactsKeepTheRealBaseballSwingOutOfTheFloorAndItself) {
   EXPECT_TRUE(after["options"]["contacts"].get<bool>());
 }
 
-TEST(CommandsTest, TheJitterCapMakesTheRealSwingNoRougherThanItsKeypoints) {
-  // Issue 15, item 2: the default fit of the MotionBERT swing accelerates its sites about 13%
-  // more than the keypoints (validate's jitter ratio); --jitter-cap 1 refits it with a stronger
-  // acceleration prior until it does not, for a small price in link-direction error, and
-  // validate agrees.
+TEST(CommandsTest, TheAutomaticJitterCapMakesTheRealSwingNoRougherThanItsKeypoints) {
+  // Issue 15, item 2: uncapped, the fit of the MotionBERT swing accelerates its sites about 13%
+  // more than the keypoints (validate's jitter ratio). The lifter's bone lengths spread by 7%
+  // with almost no noise, so the default (--jitter-cap auto) caps the ratio at 1 with a
+  // stronger acceleration prior, for a small price in link-direction error, and validate agrees.
   KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
   const std::string dir = test::makeTempDir();
   const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
-  const CliRun plain = kinefit("fit " + input + " --up -y --quiet --out " + q(dir + "/plain"));
-  const CliRun capped = kinefit("fit " + input + " --up -y --quiet --jitter-cap 1 --out " + q(dir + "/capped"));
+  const CliRun plain = kinefit("fit " + input + " --up -y --quiet --jitter-cap 0 --out " + q(dir + "/plain"));
+  const CliRun capped = kinefit("fit " + input + " --up -y --quiet --out " + q(dir + "/capped"));
   ASSERT_NE(plain.status, 2) << plain.output;
   ASSERT_NE(capped.status, 2) << capped.output;
   const auto before = readJson(dir + "/plain/fit.json");
@@ -412,29 +412,32 @@ TEST(CommandsTest, TheJitterCapMakesTheRealSwingNoRougherThanItsKeypoints) {
   EXPECT_TRUE(before["jitter_cap"].is_null());
   EXPECT_GT(worstOf(before, "jitter"), 0);
   const auto& cap = after["jitter_cap"];
+  EXPECT_TRUE(cap["automatic"].get<bool>());
+  EXPECT_EQ(cap["max_ratio"].get<double>(), 1.0);
+  EXPECT_GT(cap["length_spread"].get<double>(), 2 * cap["length_spread_noise"].get<double>());
   EXPECT_GT(cap["before"].get<double>(), 1.05);
   EXPECT_LE(cap["after"].get<double>(), 1.0);
   EXPECT_GT(cap["acceleration"].get<double>(), before["totals"]["temporal_acceleration"].get<double>());
   EXPECT_EQ(after["totals"]["temporal_acceleration"], cap["acceleration"]);
-  EXPECT_EQ(after["options"]["jitter_cap"].get<double>(), 1.0);
+  EXPECT_EQ(after["options"]["jitter_cap"].get<std::string>(), "auto");
   EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + 0.5 * M_PI / 180);
   const CliRun validate = kinefit("validate --model " + q(test::repoPath("mjcf/scene.xml")) + " --qpos " +
                                   q(dir + "/capped/qpos.npy") + " --keypoints " + input + " --up -y");
   EXPECT_NE(validate.output.find("keypoints' own"), std::string::npos) << validate.output;
   EXPECT_EQ(validate.output.find("FAIL jitter"), std::string::npos) << validate.output;
   expectFitError(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"), "--up -y --jitter-cap -1",
-                 {"--jitter-cap must be 0 (off) or a positive ratio"});
+                 {"--jitter-cap '-1': expected auto, 0 (off) or a positive ratio"});
 }
 
 TEST(CommandsTest, TheContactAwareSwingWithAJitterCapPassesValidate) {
   // Issue 15, item 2: the contact stage adds roughness of its own (the swing's ratio goes from
-  // about 1.13 to 1.27 with --contacts); with --jitter-cap 1 the fit runs again aiming below 1
-  // by the stage's overshoot, and the written trajectory passes every check of validate
-  // --keypoints: no floor or self penetration, no skating, no jitter the keypoints lack.
+  // about 1.13 to 1.27 with --contacts); under the automatic jitter cap the fit runs again
+  // aiming below 1 by the stage's overshoot, and the written trajectory passes every check of
+  // validate --keypoints: no floor or self penetration, no skating, no jitter the keypoints lack.
   KINEFIT_REQUIRE_SHARED("data/motionbert_baseball_277f_h36m17.npy");
   const std::string dir = test::makeTempDir();
   const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
-  const CliRun run = kinefit("fit " + input + " --up -y --quiet --contacts --jitter-cap 1 --out " + q(dir));
+  const CliRun run = kinefit("fit " + input + " --up -y --quiet --contacts --out " + q(dir));
   ASSERT_EQ(run.status, 0) << run.output;
   const auto json = readJson(dir + "/fit.json");
   const auto& cap = json["jitter_cap"];

@@ -6,6 +6,7 @@
 
 #include "eval/synthetic.hpp"
 #include "solve/jitter_cap.hpp"
+#include "solve/jitter_search.hpp"
 #include "solve/sequence_fit.hpp"
 #include "test_support.hpp"
 
@@ -98,6 +99,33 @@ TEST_F(JitterCapTest, TheCapMeetsTheRatioWithAStrongerAccelerationPrior) {
   EXPECT_EQ(met.jitter_cap.acceleration, 0);
   EXPECT_EQ(met.jitter_cap.before, met.jitter_cap.after);
   EXPECT_EQ(met.qpos, plain.qpos);
+}
+
+TEST_F(JitterCapTest, ALongSequenceSearchesOnStretchesAndMeetsTheCapOnTheWhole) {
+  // From kProbeFrames frames on, the weight is searched on three stretches of 100 frames and the
+  // whole sequence refined once (or a few times, doubling): the cap holds on the whole.
+  const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
+  SyntheticOptions synth;
+  synth.frames = kProbeFrames;
+  synth.seed = 5;
+  const KeypointSequence keypoints = withWanderingElbows(*model, synthesizeMotion(*model, synth).keypoints, 0.05);
+  SequenceFitOptions options;
+  options.algorithm = Algorithm::FastSequence;
+  options.quiet = true;
+  options.scale = 1;
+  options.jitter_cap = 1.0;
+  std::ostringstream log;
+  const SequenceFit capped = fitSequence(*model, keypoints, options, log);
+  const JitterCap& cap = capped.jitter_cap;
+  EXPECT_EQ(cap.target, 1.0);
+  EXPECT_EQ(cap.stretch_frames, 300);
+  EXPECT_GT(cap.before, 1.0);  // on the stretches, at the automatic weights
+  EXPECT_GE(cap.stretch_runs, 2);
+  EXPECT_GE(cap.whole_runs, 1);
+  EXPECT_LE(cap.after, 1.0);
+  EXPECT_GT(cap.acceleration, 1e-3);
+  Workspace ws(*model);
+  EXPECT_NEAR(measureRoughness(*model, ws, keypoints, capped.qpos, 1.0).ratio(), cap.after, 1e-9);
 }
 
 }  // namespace

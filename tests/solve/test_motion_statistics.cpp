@@ -5,6 +5,7 @@
 #include <string>
 
 #include "eval/corruption.hpp"
+#include "eval/lowpass.hpp"
 #include "model/layout.hpp"
 #include "solve/motion_statistics.hpp"
 #include "eval/synthetic.hpp"
@@ -83,6 +84,39 @@ TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
     KeypointSequence noisy = clean.keypoints;
     addKeypointNoise(noisy, sigma, 11);
     EXPECT_LT(measureMotion(*model, noisy).length_wobble, 0.25 * w.length_wobble) << sigma;
+  }
+}
+
+TEST_F(MotionStatisticsTest, LengthSpreadMarksSmoothKeypointsThatAreNoRigidSkeleton) {
+  const SyntheticMotion clean = motion();
+  const MotionStatistics rigid = measureMotion(*model, clean.keypoints);
+  EXPECT_LT(rigid.length_spread, 1e-9);
+  EXPECT_EQ(automaticJitterCap(rigid), 0.0);
+  // The whole skeleton breathing about its pelvis by +-6% over 40 frames, as a lifter's scale
+  // drifts: every bone's length spreads by 0.06 sin(pi / 4) / 0.6745 = 0.063, nothing is noise.
+  KeypointSequence breathing = clean.keypoints;
+  const int pelvis = model->layout.keypointIndex("pelvis");
+  for (int f = 0; f < breathing.frames; ++f) {
+    const double factor = 1 + 0.06 * std::sin(2 * M_PI * f / 40.0);
+    const Eigen::Vector3d centre = clean.keypoints.point(f, pelvis);
+    for (int k = 0; k < breathing.keypoints; ++k) {
+      breathing.point(f, k) = centre + factor * (clean.keypoints.point(f, k) - centre);
+    }
+  }
+  const MotionStatistics breathes = measureMotion(*model, breathing);
+  EXPECT_NEAR(breathes.length_spread, 0.06 * std::sin(M_PI / 4) / 0.6745, 0.006);
+  EXPECT_LT(breathes.length_spread_noise, 0.005);
+  EXPECT_EQ(automaticJitterCap(breathes), 1.0);
+  // White noise spreads the lengths as much as it shakes the directions: no cap. Low-passed
+  // after the fact, the spread stays and the noise the fourth differences see goes: a cap.
+  for (double sigma : {0.005, 0.01, 0.02}) {
+    KeypointSequence noisy = clean.keypoints;
+    addKeypointNoise(noisy, sigma, 11);
+    const MotionStatistics raw = measureMotion(*model, noisy);
+    EXPECT_NEAR(raw.length_spread, raw.length_spread_noise, 0.3 * raw.length_spread_noise) << sigma;
+    EXPECT_EQ(automaticJitterCap(raw), 0.0) << sigma;
+    lowpassKeypoints(&noisy, 6);
+    EXPECT_EQ(automaticJitterCap(measureMotion(*model, noisy)), 1.0) << sigma;
   }
 }
 

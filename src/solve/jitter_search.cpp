@@ -1,0 +1,180 @@
+#include "solve/jitter_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solve/root_placement.hpp"
+
+namespace kinefit::internal {
+namespace {
+
+constexpr int kStretches = 3, kStretchFrames = 100;
+// The stretches aim this far below the cap: the whole sequence differs a little from them.
+constexpr double kStretchAim = 0.97;
+
+// Frames [first, first + count) of keypoints.
+KeypointSequence framesOf(const KeypointSequence& keypoints, int first, int count) {
+  KeypointSequence part = keypoints;
+  part.frames = count;
+  part.first_frame = keypoints.first_frame + first;
+  const size_t row = static_cast<size_t>(keypoints.keypoints);
+  part.xyz.assign(keypoints.xyz.begin() + first * row * 3, keypoints.xyz.begin() + (first + count) * row * 3);
+  if (!keypoints.confidence.empty()) {
+    part.confidence.assign(keypoints.confidence.begin() + first * row,
+                           keypoints.confidence.begin() + (first + count) * row);
+  }
+  return part;
+}
+
+// The roughness of qpos once its roots are placed on the keypoints (a constant shift changes no
+// acceleration).
+Roughness placedRoughness(const Model& model, Workspace& ws, const KeypointSequence& keypoints, double scale,
+                          QposTrajectory qpos) {
+  placeRoots(model, ws, keypoints, scale, &qpos);
+  return measureRoughness(model, ws, keypoints, qpos, scale);
+}
+
+struct Trial {
+  double weight = 0, ratio = 0;
+};
+
+// Up a ladder of factor from low (whose ratio is over target) until a weight meets target or
+// reaches largest, then up to three regula-falsi steps on log(weight) towards 0.995 target
+// while the best ratio is under 0.99 target. run(weight) refines and returns the ratio; keep()
+// makes the last run the result: every rung of the ladder (the strongest tried when none meets
+// the cap), and each regula-falsi run that meets it. Returns the weight and ratio kept.
+template <class Run, class Keep>
+Trial searchWeight(Trial low, double target, double factor, double largest, Run run, Keep keep) {
+  Trial high = low;
+  while (high.ratio > target && high.weight < largest) {
+    low = high;
+    high.weight *= factor;
+    high.ratio = run(high.weight);
+    keep();
+  }
+  for (int step = 0; step < 3 && high.ratio <= target && high.ratio < 0.99 * target; ++step) {
+    const double t = (low.ratio - 0.995 * target) / (low.ratio - high.ratio);
+    const Trial middle{std::exp(std::log(low.weight) + t * (std::log(high.weight) - std::log(low.weight))), 0.0};
+    const double ratio = run(middle.weight);
+    if (ratio > target) {
+      low = {middle.weight, ratio};
+    } else {
+      high = {middle.weight, ratio};
+      keep();
+    }
+  }
+  return high;
+}
+
+}  // namespace
+
+double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
+                           const FitColumns& columns, const FastFitOptions& windows, const TemporalTerms& temporal,
+                           const JitterSearch& search, FastScratch& scratch, QposTrajectory* qpos,
+                           std::vector<int>* iterations, JitterCap* cap) {
+  const int frames = keypoints.frames;
+  *cap = JitterCap();
+  cap->target = search.target;
+  // The capped windows: second differences in every window (not only near straight limbs) and
+  // on every joint.
+  FastFitOptions everywhere = windows;
+  everywhere.straight_bend = M_PI;
+  everywhere.bend_acceleration = true;
+  everywhere.exact_acceleration_solve = true;
+  // After their first steps the capped windows creep along what the keypoints barely see, each
+  // iteration gaining well under 0.1% of the cost: stopping there takes a third of the
+  // iterations and moves no measure (docs/decisions/2026-12-24-automatic-jitter-cap.md).
+  everywhere.tolerance = 1e-3;
+  const double automatic = std::max(temporal.acceleration, 1e-6), largest = 1e4 * automatic;
+  auto refine = [&](const KeypointSequence& part, double acceleration, QposTrajectory* refined,
+                    std::vector<int>* counts) {
+    TemporalTerms stronger = temporal;
+    stronger.acceleration = acceleration;
+    counts->assign(part.frames, 0);
+    refineSequenceFast(model, ws, part, columns, everywhere, stronger, scratch, refined, counts);
+    return placedRoughness(model, ws, part, search.scale, *refined).ratio(search.floor);
+  };
+  const QposTrajectory start = *qpos;
+  std::vector<int> counts(frames, 0);
+  QposTrajectory result = start, trial;
+  std::vector<int> trial_counts;
+  Trial found;
+
+  if (frames >= kProbeFrames) {
+    // Three stretches of the frame-by-frame result, evenly spaced.
+    std::vector<KeypointSequence> parts;
+    std::vector<QposTrajectory> starts;
+    for (int i = 0; i < kStretches; ++i) {
+      const int first = static_cast<int>((i + 0.5) * frames / kStretches) - kStretchFrames / 2;
+      parts.push_back(framesOf(keypoints, first, kStretchFrames));
+      starts.push_back(start.middleRows(first, kStretchFrames));
+    }
+    auto stretchRatio = [&](double acceleration, bool capped) {
+      Roughness sum;
+      for (int i = 0; i < kStretches; ++i) {
+        QposTrajectory refined = starts[i];
+        TemporalTerms stronger = temporal;
+        stronger.acceleration = acceleration;
+        std::vector<int> part_counts(kStretchFrames, 0);
+        refineSequenceFast(model, ws, parts[i], columns, capped ? everywhere : windows, stronger, scratch, &refined,
+                           &part_counts);
+        const Roughness part = placedRoughness(model, ws, parts[i], search.scale, refined);
+        sum.sites += part.sites;
+        sum.points += part.points;
+        sum.frames += part.frames;
+      }
+      ++cap->stretch_runs;
+      return sum.ratio(search.floor);
+    };
+    cap->stretch_frames = kStretches * kStretchFrames;
+    cap->before = stretchRatio(temporal.acceleration, false);
+    if (cap->before > search.target) {
+      found = searchWeight({automatic, cap->before}, kStretchAim * search.target, 10.0, largest,
+                           [&](double weight) { return stretchRatio(weight, true); }, [] {});
+      // The whole sequence at the weight found; doubled while it is rougher than the cap.
+      for (;;) {
+        result = start;
+        found.ratio = refine(keypoints, found.weight, &result, &counts);
+        ++cap->whole_runs;
+        if (found.ratio <= search.target || found.weight >= largest) break;
+        found.weight *= 2;
+      }
+      cap->after = found.ratio;
+      cap->acceleration = found.weight;
+      *qpos = std::move(result);
+      iterations->swap(counts);
+      return found.weight;
+    }
+  }
+  // The windows as they are, on the whole sequence.
+  const int with_acceleration =
+      refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &result, &counts);
+  ++cap->whole_runs;
+  const double ratio = placedRoughness(model, ws, keypoints, search.scale, result).ratio(search.floor);
+  if (frames < kProbeFrames) cap->before = ratio;
+  cap->after = ratio;
+  *qpos = result;
+  iterations->swap(counts);
+  if (ratio <= search.target) return with_acceleration > 0 ? temporal.acceleration : 0.0;
+  // Too rough: the search on the whole sequence, each rung from the one below (the first from
+  // the windows' result), each regula-falsi run from the best result that met the cap: starting
+  // near the answer halves the iterations.
+  std::vector<int> kept_counts;
+  found = searchWeight(
+      {automatic, ratio}, search.target, 10.0, largest,
+      [&](double weight) {
+        trial = *qpos;
+        ++cap->whole_runs;
+        return refine(keypoints, weight, &trial, &trial_counts);
+      },
+      [&] {
+        qpos->swap(trial);
+        kept_counts.swap(trial_counts);
+      });
+  for (size_t f = 0; f < kept_counts.size(); ++f) (*iterations)[f] += kept_counts[f];
+  cap->after = found.ratio;
+  cap->acceleration = found.weight;
+  return found.weight;
+}
+
+}  // namespace kinefit::internal
