@@ -9,8 +9,9 @@ namespace kinefit::internal {
 namespace {
 
 constexpr int kStretches = 3, kStretchFrames = 100;
-// The stretches aim this far below the cap: the whole sequence differs a little from them.
-constexpr double kStretchAim = 0.97;
+// The stretches aim this far below the cap: the whole sequence differs a little from them. A
+// whole sequence still too rough aims lower again.
+constexpr double kStretchAim = 0.985, kWholeAim = 0.97;
 
 // Frames [first, first + count) of keypoints.
 KeypointSequence framesOf(const KeypointSequence& keypoints, int first, int count) {
@@ -34,6 +35,12 @@ Roughness placedRoughness(const Model& model, Workspace& ws, const KeypointSeque
   return measureRoughness(model, ws, keypoints, qpos, scale);
 }
 
+void add(Roughness* sum, const Roughness& part) {
+  sum->sites += part.sites;
+  sum->points += part.points;
+  sum->frames += part.frames;
+}
+
 struct Trial {
   double weight = 0, ratio = 0;
 };
@@ -42,9 +49,11 @@ struct Trial {
 // reaches largest, then up to three regula-falsi steps on log(weight) towards 0.995 target
 // while the best ratio is under 0.99 target. run(weight) refines and returns the ratio; keep()
 // makes the last run the result: every rung of the ladder (the strongest tried when none meets
-// the cap), and each regula-falsi run that meets it. Returns the weight and ratio kept.
+// the cap), and each regula-falsi run that meets it. Returns the weight and ratio kept; *under
+// (if given) receives the strongest weight tried that missed the cap.
 template <class Run, class Keep>
-Trial searchWeight(Trial low, double target, double factor, double largest, Run run, Keep keep) {
+Trial searchWeight(Trial low, double target, double factor, double largest, Run run, Keep keep,
+                   Trial* under = nullptr) {
   Trial high = low;
   while (high.ratio > target && high.weight < largest) {
     low = high;
@@ -63,6 +72,7 @@ Trial searchWeight(Trial low, double target, double factor, double largest, Run 
       keep();
     }
   }
+  if (under) *under = low;
   return high;
 }
 
@@ -109,6 +119,14 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
       parts.push_back(framesOf(keypoints, first, kStretchFrames));
       starts.push_back(start.middleRows(first, kStretchFrames));
     }
+    // The stretches' ratios count as many times the whole's as the frame pass's are (measured
+    // on both for a few kinematics passes): three stretches see some phases of a motion more
+    // than others.
+    Roughness raw;
+    for (int i = 0; i < kStretches; ++i) add(&raw, placedRoughness(model, ws, parts[i], search.scale, starts[i]));
+    const double raw_stretches = raw.ratio(search.floor);
+    const double raw_whole = placedRoughness(model, ws, keypoints, search.scale, start).ratio(search.floor);
+    const double calibration = raw_stretches > 0 && raw_whole > 0 ? raw_whole / raw_stretches : 1.0;
     auto stretchRatio = [&](double acceleration, bool capped) {
       Roughness sum;
       for (int i = 0; i < kStretches; ++i) {
@@ -118,26 +136,29 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
         std::vector<int> part_counts(kStretchFrames, 0);
         refineSequenceFast(model, ws, parts[i], columns, capped ? everywhere : windows, stronger, scratch, &refined,
                            &part_counts);
-        const Roughness part = placedRoughness(model, ws, parts[i], search.scale, refined);
-        sum.sites += part.sites;
-        sum.points += part.points;
-        sum.frames += part.frames;
+        add(&sum, placedRoughness(model, ws, parts[i], search.scale, refined));
       }
       ++cap->stretch_runs;
-      return sum.ratio(search.floor);
+      return calibration * sum.ratio(search.floor);
     };
     cap->stretch_frames = kStretches * kStretchFrames;
     cap->before = stretchRatio(temporal.acceleration, false);
     if (cap->before > search.target) {
+      Trial missed;
       found = searchWeight({automatic, cap->before}, kStretchAim * search.target, 10.0, largest,
-                           [&](double weight) { return stretchRatio(weight, true); }, [] {});
-      // The whole sequence at the weight found; doubled while it is rougher than the cap.
+                           [&](double weight) { return stretchRatio(weight, true); }, [] {}, &missed);
+      // How fast the ratio falls with log(weight) on the stretches: the step for a whole
+      // sequence that is still too rough.
+      const double slope = (missed.ratio - found.ratio) / std::log(found.weight / missed.weight);
+      // The whole sequence at the weight found; while it is rougher than the cap, the weight
+      // rises by the stretches' slope to kWholeAim (by 1.1 to 10 times; twice without a slope).
       for (;;) {
         result = start;
         found.ratio = refine(keypoints, found.weight, &result, &counts);
         ++cap->whole_runs;
         if (found.ratio <= search.target || found.weight >= largest) break;
-        found.weight *= 2;
+        const double step = slope > 0 ? (found.ratio - kWholeAim * search.target) / slope : std::log(2.0);
+        found.weight = std::min(largest, found.weight * std::exp(std::clamp(step, std::log(1.1), std::log(10.0))));
       }
       cap->after = found.ratio;
       cap->acceleration = found.weight;

@@ -26,11 +26,12 @@ struct JitterSearch {
 // prior: up a tenfold ladder from the automatic weight until the cap is met (at most 1e4 times
 // it), then by regula falsi on log(weight) towards the weakest weight whose ratio is within 1%
 // below the cap (the ratio falls about evenly with log(weight)). On a long sequence (at least
-// kProbeFrames frames) the ladder and regula falsi run on three evenly spaced stretches of
-// 100 frames, and the whole sequence once at the weight found there, aiming 3% below the cap
-// for what the stretches do not see; if the whole is still too rough, the weight doubles until
-// it is not. Returns the acceleration weight of the second differences of the result's windows
-// (0: none used them); *cap says what the cap did.
+// kProbeFrames frames) the ladder and regula falsi run on three evenly spaced stretches of 100
+// frames instead, their ratios scaled by the frame pass's on the whole over theirs, aiming 1.5%
+// below the cap, and the whole sequence is refined once at the weight found there; while the
+// whole is still too rough, the weight rises by the stretches' slope. Returns the acceleration
+// weight of the second differences of the result's windows (0: none used them); *cap says what
+// the cap did.
 double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                            const FitColumns& columns, const FastFitOptions& windows, const TemporalTerms& temporal,
                            const JitterSearch& search, FastScratch& scratch, QposTrajectory* qpos,

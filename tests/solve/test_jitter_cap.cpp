@@ -113,16 +113,16 @@ TEST_F(JitterCapTest, ALongSequenceSearchesOnStretchesAndMeetsTheCapOnTheWhole) 
   options.algorithm = Algorithm::FastSequence;
   options.quiet = true;
   options.scale = 1;
-  options.jitter_cap = 1.0;
+  options.jitter_cap = 0.9;
   std::ostringstream log;
   const SequenceFit capped = fitSequence(*model, keypoints, options, log);
   const JitterCap& cap = capped.jitter_cap;
-  EXPECT_EQ(cap.target, 1.0);
+  EXPECT_EQ(cap.target, 0.9);
   EXPECT_EQ(cap.stretch_frames, 300);
-  EXPECT_GT(cap.before, 1.0);  // on the stretches, at the automatic weights
+  EXPECT_GT(cap.before, 0.9);  // on the stretches, at the automatic weights
   EXPECT_GE(cap.stretch_runs, 2);
   EXPECT_GE(cap.whole_runs, 1);
-  EXPECT_LE(cap.after, 1.0);
+  EXPECT_LE(cap.after, 0.9);
   EXPECT_GT(cap.acceleration, 1e-3);
   Workspace ws(*model);
   EXPECT_NEAR(measureRoughness(*model, ws, keypoints, capped.qpos, 1.0).ratio(), cap.after, 1e-9);
