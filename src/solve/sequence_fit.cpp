@@ -236,7 +236,10 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
                                                    options.fast.noise_stop_share, options.fast.noise_stop_cap);
     const double cap = jitterCapFor(options, motion);
     if (cap > 0) {
-      const JitterSearch search{cap, options.jitter_floor, fit->scale};
+      const double floor = options.jitter_floor >= 0
+                               ? options.jitter_floor
+                               : CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
+      const JitterSearch search{cap, floor, fit->scale};
       fit->temporal_acceleration = refineWithJitterCap(model, ws, keypoints, columns, windows, temporal, search, scratch,
                                                        &fit->qpos, &iterations, &fit->jitter_cap);
     } else {

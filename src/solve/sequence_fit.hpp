@@ -59,7 +59,8 @@ struct SequenceFitOptions {
   // the weakest that meets the cap (jitter_search.hpp). kAutomaticJitterCap: automaticJitterCap
   // of the keypoints' statistics (motion_statistics.hpp). 0: off.
   double jitter_cap = kAutomaticJitterCap;
-  double jitter_floor = 0;
+  // < 0: validate's default floor (CheckThresholds::jitter_floor, m/s^2) at the keypoints' rate.
+  double jitter_floor = -1;
 };
 
 struct FrameReport {
