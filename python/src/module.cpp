@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -210,8 +211,19 @@ FitResult fitKeypoints(const py::object& keypoints, const std::string& model_pat
   options.neutral_weight = neutral_weight;
   options.max_evaluations = max_evaluations;
   options.keep_spikes = keep_spikes;
-  options.jitter_cap = py::isinstance<py::str>(jitter_cap) ? parseJitterCap(jitter_cap.cast<std::string>())
-                                                           : jitter_cap.cast<double>();
+  if (py::isinstance<py::str>(jitter_cap)) {
+    options.jitter_cap = parseJitterCap(jitter_cap.cast<std::string>());
+  } else {
+    // A number (numpy's too); not None, not a bool, and a negative one is not "auto" in disguise.
+    const char* expected = "jitter_cap: expected \"auto\", 0 (off) or a positive ratio";
+    if (jitter_cap.is_none() || py::isinstance<py::bool_>(jitter_cap)) throw Error(expected);
+    try {
+      options.jitter_cap = jitter_cap.cast<double>();
+    } catch (const py::cast_error&) {
+      throw Error(expected);
+    }
+    if (!(options.jitter_cap >= 0) || !std::isfinite(options.jitter_cap)) throw Error(expected);
+  }
   options.record = {{"keypoints", input.keypoints.source}, {"model", model_path},      {"layout", layout},
                     {"format", format},                   {"up", up},                 {"units", units},
                     {"units_used", input.units},          {"min_confidence", min_confidence},

@@ -73,8 +73,9 @@ def test_a_real_recording_in_camera_axes_fits_like_the_cli(tmp_path):
     assert uncapped.report["jitter_cap"] is None
     given = kinefit.fit(BASEBALL, up="-y", jitter_cap="1.1")
     assert given.report["jitter_cap"]["automatic"] is False and given.report["jitter_cap"]["max_ratio"] == 1.1
-    with pytest.raises(kinefit.Error, match="jitter-cap"):
-        kinefit.fit(BASEBALL, up="-y", jitter_cap="often")
+    for bad in ["often", -1, None, True]:
+        with pytest.raises(kinefit.Error, match="jitter.cap"):
+            kinefit.fit(BASEBALL, up="-y", jitter_cap=bad)
 
 
 def test_layout_auto_reads_a_pose2sim_trc():

@@ -42,7 +42,8 @@ namespace {
 using internal::FrameReport;
 
 // The whole sequence is needed by the contact stage (each frame from the refined one before it),
-// by smoothing, by the jitter cap (one weight for the whole) and by the motion exports.
+// by smoothing, by a given jitter cap (one weight for the whole; the automatic one decides per
+// chunk) and by the motion exports.
 bool needsWholeSequence(const FileFitOptions& options) {
   const ExportOptions& e = options.exports;
   return options.fit.contacts || options.fit.smooth_window > 0 || options.fit.jitter_cap > 0 || e.mot ||
@@ -298,6 +299,7 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   internal::FitTotals totals;
   std::vector<double> fitted_lowest, keypoint_soles, link_angles;
   Eigen::VectorXd carried;  // the pose, from the chunk before, of the next chunk's first frame
+  nlohmann::json chunk_caps = nlohmann::json::array();  // what the automatic jitter cap did per chunk
   internal::Progress fitting("fit", c.frames, quiet, log);
   for (int k = 0; k < c.chunks; ++k) {
     throwIfStopRequested();
@@ -315,6 +317,13 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     if (k + 1 < c.chunks) carried = fit.qpos.row(c.fitBegin(k + 1) - offset).transpose();
 
     totals.addFrames(fit, own_begin, own_end, offset);
+    internal::JitterCapOutput cap_output;
+    cap_output.wanted = fit.jitter_cap.target;
+    nlohmann::json cap = internal::jitterCapJson(options.fit, fit, cap_output);
+    if (!cap.is_null()) {
+      cap["first_frame"] = offset;
+      chunk_caps.push_back(std::move(cap));
+    }
     totals.seconds += fit.seconds;
     totals.limb_restarts += fit.limb_restarts;
     if (k == 0) {  // the automatic weights of the first chunk stand for all (each chunk has its own)
@@ -437,6 +446,7 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
   sections["derived_keypoints"] = derived;
   sections["initial_qpos"] = internal::initialQposJson(sequence);
   sections["chunks"] = {{"chunks", c.chunks}, {"chunk_frames", c.size}, {"overlap_frames", c.overlap}};
+  sections["jitter_cap"] = chunk_caps.empty() ? nlohmann::json(nullptr) : nlohmann::json{{"chunks", chunk_caps}};
   result.report = internal::fitReport(*model, described, totals,
                                       internal::optionsJson(described, recorded, sequence, scale_report), sections);
   addSections(options.sections, &result.report);

@@ -161,7 +161,9 @@ nlohmann::json jitterCapJson(const FitOptions& options, const SequenceFit& fit, 
   json["before"] = cap.before;
   json["after"] = cap.after;
   json["acceleration"] = cap.acceleration;
-  json["searched_on_frames"] = cap.stretch_frames > 0 ? cap.stretch_frames : static_cast<int>(fit.qpos.rows());
+  if (cap.acceleration > 0) {
+    json["searched_on_frames"] = cap.stretch_frames > 0 ? cap.stretch_frames : static_cast<int>(fit.qpos.rows());
+  }
   json["stretch_runs"] = cap.stretch_runs;
   json["whole_runs"] = cap.whole_runs;
   if (options.contacts) {

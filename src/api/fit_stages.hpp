@@ -28,8 +28,6 @@ std::shared_ptr<const Model> scaledModel(const Model& model, const KeypointSeque
 // The solver's options for a fit with options; quiet: no progress.
 SequenceFitOptions sequenceOptions(const Model& model, const FitOptions& options, bool quiet);
 
-// With --contacts and --jitter-cap: the roughness ratio of the written trajectory, the cap the
-// last fit aimed at and how many times the fit ran again with a lower one (fit()).
 // The jitter cap around the contact stage: the cap the result must hold (the options', or the
 // automatic rule's choice; 0: none), the ratio after contacts, the cap of the last fit's
 // search and how many times the fit ran again.

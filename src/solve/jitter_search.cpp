@@ -12,6 +12,8 @@ constexpr int kStretches = 3, kStretchFrames = 100;
 // The stretches aim this far below the cap: the whole sequence differs a little from them. A
 // whole sequence still too rough aims lower again.
 constexpr double kStretchAim = 0.985, kWholeAim = 0.97;
+// Whole-sequence runs at the stretches' weight and its corrections, at most.
+constexpr int kWholeRuns = 3;
 
 // Frames [first, first + count) of keypoints.
 KeypointSequence framesOf(const KeypointSequence& keypoints, int first, int count) {
@@ -109,6 +111,26 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
   QposTrajectory result = start, trial;
   std::vector<int> trial_counts;
   Trial found;
+  // The search on the whole sequence from low (too rough; *qpos its result): each rung from the
+  // one below, each regula-falsi run from the best result that met the cap (starting near the
+  // answer halves the iterations). The iterations of the result kept add to *iterations.
+  auto searchWhole = [&](Trial low) {
+    std::vector<int> kept_counts;
+    const Trial kept = searchWeight(
+        low, search.target, 10.0, largest,
+        [&](double weight) {
+          trial = *qpos;
+          ++cap->whole_runs;
+          return refine(keypoints, weight, &trial, &trial_counts);
+        },
+        [&] {
+          qpos->swap(trial);
+          kept_counts.swap(trial_counts);
+        });
+    for (size_t f = 0; f < kept_counts.size(); ++f) (*iterations)[f] += kept_counts[f];
+    cap->after = kept.ratio;
+    cap->acceleration = kept.weight;
+  };
 
   if (frames >= kProbeFrames) {
     // Three stretches of the frame-by-frame result, evenly spaced.
@@ -147,24 +169,36 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
       Trial missed;
       found = searchWeight({automatic, cap->before}, kStretchAim * search.target, 10.0, largest,
                            [&](double weight) { return stretchRatio(weight, true); }, [] {}, &missed);
-      // How fast the ratio falls with log(weight) on the stretches: the step for a whole
-      // sequence that is still too rough.
-      const double slope = (missed.ratio - found.ratio) / std::log(found.weight / missed.weight);
-      // The whole sequence at the weight found; while it is rougher than the cap, the weight
-      // rises by the stretches' slope to kWholeAim (by 1.1 to 10 times; twice without a slope).
-      for (;;) {
-        result = start;
+      // How fast the ratio falls with log(weight) on the stretches.
+      const double stretch_slope = (missed.ratio - found.ratio) / std::log(found.weight / missed.weight);
+      // The whole sequence at the weight found, each run from the one before. While it is
+      // rougher than the cap the weight rises towards kWholeAim by the slope of the last two
+      // whole runs (the stretches' after the first; by 1.1 to 10 times, twice without a slope);
+      // after kWholeRuns the search goes on on the whole sequence from the last run.
+      result = start;
+      Trial last_miss;
+      for (int run = 0; run < kWholeRuns; ++run) {
         found.ratio = refine(keypoints, found.weight, &result, &counts);
         ++cap->whole_runs;
-        if (found.ratio <= search.target || found.weight >= largest) break;
+        if (found.ratio <= search.target || found.weight >= largest) {
+          cap->after = found.ratio;
+          cap->acceleration = found.weight;
+          *qpos = std::move(result);
+          iterations->swap(counts);
+          return found.weight;
+        }
+        double slope = stretch_slope;
+        if (last_miss.weight > 0 && last_miss.ratio > found.ratio) {
+          slope = (last_miss.ratio - found.ratio) / std::log(found.weight / last_miss.weight);
+        }
+        last_miss = found;
         const double step = slope > 0 ? (found.ratio - kWholeAim * search.target) / slope : std::log(2.0);
         found.weight = std::min(largest, found.weight * std::exp(std::clamp(step, std::log(1.1), std::log(10.0))));
       }
-      cap->after = found.ratio;
-      cap->acceleration = found.weight;
       *qpos = std::move(result);
       iterations->swap(counts);
-      return found.weight;
+      searchWhole(last_miss);
+      return cap->acceleration;
     }
   }
   // The windows as they are, on the whole sequence.
@@ -172,30 +206,14 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
       refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &result, &counts);
   ++cap->whole_runs;
   const double ratio = placedRoughness(model, ws, keypoints, search.scale, result).ratio(search.floor);
-  if (frames < kProbeFrames) cap->before = ratio;
-  cap->after = ratio;
+  // The stretches said the windows meet the cap, or there were none: the whole sequence decides.
+  cap->before = cap->after = ratio;
+  cap->stretch_frames = 0;
   *qpos = result;
   iterations->swap(counts);
   if (ratio <= search.target) return with_acceleration > 0 ? temporal.acceleration : 0.0;
-  // Too rough: the search on the whole sequence, each rung from the one below (the first from
-  // the windows' result), each regula-falsi run from the best result that met the cap: starting
-  // near the answer halves the iterations.
-  std::vector<int> kept_counts;
-  found = searchWeight(
-      {automatic, ratio}, search.target, 10.0, largest,
-      [&](double weight) {
-        trial = *qpos;
-        ++cap->whole_runs;
-        return refine(keypoints, weight, &trial, &trial_counts);
-      },
-      [&] {
-        qpos->swap(trial);
-        kept_counts.swap(trial_counts);
-      });
-  for (size_t f = 0; f < kept_counts.size(); ++f) (*iterations)[f] += kept_counts[f];
-  cap->after = found.ratio;
-  cap->acceleration = found.weight;
-  return found.weight;
+  searchWhole({automatic, ratio});
+  return cap->acceleration;
 }
 
 }  // namespace kinefit::internal

@@ -29,7 +29,8 @@ struct JitterSearch {
 // kProbeFrames frames) the ladder and regula falsi run on three evenly spaced stretches of 100
 // frames instead, their ratios scaled by the frame pass's on the whole over theirs, aiming 1.5%
 // below the cap, and the whole sequence is refined once at the weight found there; while the
-// whole is still too rough, the weight rises by the stretches' slope. Returns the acceleration
+// whole is still too rough, the weight rises by the slope of the ratio (at most three whole runs,
+// then the search goes on on the whole sequence). Returns the acceleration
 // weight of the second differences of the result's windows (0: none used them); *cap says what
 // the cap did.
 double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequence& keypoints,

@@ -133,6 +133,19 @@ TEST_F(FitFileTest, AChunkedFitIsCloseToTheWholeFitAndSmoothAcrossItsSeams) {
   EXPECT_EQ(json["chunks"]["chunk_frames"], 400);
   EXPECT_EQ(json["chunks"]["overlap_frames"], 60);
   ASSERT_EQ(json["totals"]["root_shift_m"].size(), 3u) << "the first chunk's shift, used by every chunk";
+  // The automatic jitter cap decides per chunk, and says so per chunk: the model's own motion is
+  // a rigid skeleton's, so no chunk is capped.
+  const auto& caps = json["jitter_cap"]["chunks"];
+  ASSERT_EQ(caps.size(), 3u) << json["jitter_cap"].dump();
+  int previous_first = -1;
+  for (const auto& cap : caps) {
+    EXPECT_TRUE(cap["automatic"].get<bool>());
+    EXPECT_EQ(cap["max_ratio"].get<double>(), 0.0);
+    EXPECT_LT(cap["length_spread"].get<double>(), 1e-6);
+    EXPECT_GT(cap["first_frame"].get<int>(), previous_first);
+    previous_first = cap["first_frame"].get<int>();
+  }
+  EXPECT_EQ(caps[0]["first_frame"].get<int>(), 0);
   EXPECT_EQ(readCsvColumns(out + "/frames.csv")["frame"].size(), 1200u);
   EXPECT_TRUE(temporaryFiles(out).empty());
 }
