@@ -2,7 +2,9 @@
 // composed from the layers below (kinefit/fit.hpp).
 #include "kinefit/fit.hpp"
 
+#include <iomanip>
 #include <memory>
+#include <sstream>
 
 #include "api/fit_stages.hpp"
 #include "api/reports.hpp"
@@ -74,6 +76,17 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
     sequence.jitter_cap = cap_output.target * cap_output.wanted / cap_output.ratio;
   }
   const internal::JitterCap& cap = fit.jitter_cap;
+  if (cap.target > 0 && cap.acceleration > 0) {
+    std::ostringstream line;
+    line << "jitter cap " << cap.target << std::fixed;
+    if (options.jitter_cap == kAutomaticJitterCap) {
+      line << " (automatic: bone lengths spread " << std::setprecision(1) << 100 * fit.length_spread
+           << "% against noise " << std::setprecision(2) << 100 * fit.length_spread_noise << "%)";
+    }
+    line << std::setprecision(3) << ": jitter ratio " << cap.before << " -> " << cap.after
+         << std::defaultfloat << " with acceleration weight " << cap.acceleration << "\n";
+    log << line.str();
+  }
   if (cap.target > 0 && cap.after > cap.target) {
     log << "kinefit: jitter cap " << cap.target << " not reached: jitter ratio " << cap.after
         << " at the strongest acceleration prior tried (" << cap.acceleration << ")\n";

@@ -438,7 +438,8 @@ bool anyLimbStraight(const Model& model, const QposTrajectory& qpos, int frames,
 
 int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
-                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations) {
+                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations,
+                       Progress* progress) {
   int with_acceleration = 0;
   const int total = static_cast<int>(qpos->rows());
   const int window = std::min<int>(options.window, static_cast<int>(scratch.targets.size()));
@@ -471,6 +472,7 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
     previous = qpos->row(start + keep - 1).transpose();
     if (start + keep >= 2) earlier = qpos->row(start + keep - 2).transpose();
     start += keep;
+    if (progress) progress->update(start);
   }
   return with_acceleration;
 }

@@ -19,6 +19,7 @@
 #include "solve/temporal_terms.hpp"
 #include "kinefit/trajectory.hpp"
 #include "model/workspace.hpp"
+#include "util/progress.hpp"
 
 namespace kinefit::internal {
 
@@ -145,10 +146,12 @@ double windowCost(const Model& model, Workspace& ws, const FitColumns& columns, 
                   const double* previous, const double* earlier, bool with_gradient);
 
 // Refines rows of *qpos (a frame-by-frame result) with the temporal terms, window by window;
-// iterations[f] receives the iterations of the window that committed frame f. Returns how many
-// windows used the second differences (see FastFitOptions::straight_bend).
+// iterations[f] receives the iterations of the window that committed frame f; progress (if
+// given) hears of the frames committed after each window. Returns how many windows used the
+// second differences (see FastFitOptions::straight_bend).
 int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence& keypoints,
-                        const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
-                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations);
+                       const FitColumns& columns, const FastFitOptions& options, const TemporalTerms& temporal,
+                       FastScratch& scratch, QposTrajectory* qpos, std::vector<int>* iterations,
+                       Progress* progress = nullptr);
 
 }  // namespace kinefit::internal

@@ -98,12 +98,17 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
   // iterations and moves no measure (docs/decisions/2026-12-24-automatic-jitter-cap.md).
   everywhere.tolerance = 1e-3;
   const double automatic = std::max(temporal.acceleration, 1e-6), largest = 1e4 * automatic;
+  std::ostream silent(nullptr);
+  std::ostream& log = search.log ? *search.log : silent;
+  // A capped run on the whole sequence, with progress; returns the ratio.
   auto refine = [&](const KeypointSequence& part, double acceleration, QposTrajectory* refined,
                     std::vector<int>* counts) {
     TemporalTerms stronger = temporal;
     stronger.acceleration = acceleration;
     counts->assign(part.frames, 0);
-    refineSequenceFast(model, ws, part, columns, everywhere, stronger, scratch, refined, counts);
+    Progress progress("fit sequence, jitter cap", part.frames, search.quiet, log);
+    refineSequenceFast(model, ws, part, columns, everywhere, stronger, scratch, refined, counts, &progress);
+    progress.finish();
     return placedRoughness(model, ws, part, search.scale, *refined).ratio(search.floor);
   };
   const QposTrajectory start = *qpos;
@@ -202,8 +207,10 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
     }
   }
   // The windows as they are, on the whole sequence.
+  Progress progress("fit sequence", frames, search.quiet, log);
   const int with_acceleration =
-      refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &result, &counts);
+      refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &result, &counts, &progress);
+  progress.finish();
   ++cap->whole_runs;
   const double ratio = placedRoughness(model, ws, keypoints, search.scale, result).ratio(search.floor);
   // The stretches said the windows meet the cap, or there were none: the whole sequence decides.

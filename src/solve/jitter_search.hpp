@@ -3,6 +3,7 @@
 // accelerate at most target times as much as the keypoints (jitter_cap.hpp's measure).
 #pragma once
 
+#include <ostream>
 #include <vector>
 
 #include "kinefit/keypoints.hpp"
@@ -19,6 +20,9 @@ struct JitterSearch {
   double target = 1;  // the cap: highest roughness ratio
   double floor = 0;   // Roughness::ratio's floor [model m/frame^2]
   double scale = 1;   // keypoints to model
+  // Progress of each run on the whole sequence ("fit sequence", "fit sequence, jitter cap").
+  bool quiet = true;
+  std::ostream* log = nullptr;
 };
 
 // Refines *qpos (a frame-by-frame result) as refineSequenceFast does with windows and temporal,

@@ -89,10 +89,11 @@ LimbWatch::LimbWatch(const Model& model) : limbs(findLimbs(model)), previous(lim
 
 void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
                       const FastFitOptions& options, FastScratch& scratch, const LimbWatch& watch, int f, int first,
-                      bool stop_when_agreeing, QposTrajectory* qpos) {
+                      bool stop_when_agreeing, QposTrajectory* qpos, Progress* progress) {
   FrameTargets targets;
   Eigen::VectorXd solved, old;
   for (int g = f - 1; g >= first; --g) {
+    if (progress) progress->update(f - g);
     observedTargets(model, keypoints, g, &targets);
     if (targets.empty()) {
       if (stop_when_agreeing) break;

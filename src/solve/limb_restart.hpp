@@ -76,9 +76,10 @@ int recoverStuckLimbs(const Model& model, Workspace& ws, const KeypointSequence&
 // minimum stop, not another basin). What the keypoints leave open in a frame (an extended
 // limb's twist) then comes from the frame after it rather than the one before. With
 // stop_when_agreeing the pass ends at the first frame it does not improve or barely changes
-// (recoverStuckLimbs); without, it runs through (a whole backward pass).
+// (recoverStuckLimbs); without, it runs through (a whole backward pass). progress (if given)
+// hears of the frames solved.
 void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence& keypoints, const FitColumns& columns,
                       const FastFitOptions& options, FastScratch& scratch, const LimbWatch& watch, int f, int first,
-                      bool stop_when_agreeing, QposTrajectory* qpos);
+                      bool stop_when_agreeing, QposTrajectory* qpos, Progress* progress = nullptr);
 
 }  // namespace kinefit::internal

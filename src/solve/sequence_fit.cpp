@@ -217,8 +217,10 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
   if (options.algorithm == Algorithm::FastSequence && static_cast<int>(fit->empty_frames.size()) < keypoints.frames) {
     // A backward pass: twist the opening frames could not see comes from the first frames that
     // show it, before the windows refine (SPEC.md, boundary case 2).
+    Progress backward("fit backwards", keypoints.frames - 1, options.quiet, log);
     resolveBackwards(model, ws, keypoints, columns, options.fast, scratch, watch, keypoints.frames - 1, 0, false,
-                     &fit->qpos);
+                     &fit->qpos, &backward);
+    backward.finish();
     // The automatic terms, each replaced by the options' value where that is set.
     TemporalTerms temporal = autoTemporalTerms(model, motion);
     if (options.fast.lambda >= 0) temporal.lambda = options.fast.lambda;
@@ -230,7 +232,6 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     fit->lambda = temporal.lambda;
     fit->temporal_threshold = temporal.threshold;
     fit->temporal_penalty = temporal.threshold > 0 ? penaltyName(temporal.penalty) : "quadratic";
-    Progress refine("fit sequence", keypoints.frames, options.quiet, log);
     FastFitOptions windows = options.fast;
     windows.window_cost_tolerance = windowStopCost(motion, options.fast.window_cost_tolerance,
                                                    options.fast.noise_stop_share, options.fast.noise_stop_cap);
@@ -239,15 +240,16 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
       const double floor = options.jitter_floor >= 0
                                ? options.jitter_floor
                                : CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
-      const JitterSearch search{cap, floor, fit->scale};
+      const JitterSearch search{cap, floor, fit->scale, options.quiet, &log};
       fit->temporal_acceleration = refineWithJitterCap(model, ws, keypoints, columns, windows, temporal, search, scratch,
                                                        &fit->qpos, &iterations, &fit->jitter_cap);
     } else {
-      const int with_acceleration =
-          refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch, &fit->qpos, &iterations);
+      Progress refine("fit sequence", keypoints.frames, options.quiet, log);
+      const int with_acceleration = refineSequenceFast(model, ws, keypoints, columns, windows, temporal, scratch,
+                                                       &fit->qpos, &iterations, &refine);
+      refine.finish();
       fit->temporal_acceleration = with_acceleration > 0 ? temporal.acceleration : 0.0;
     }
-    refine.finish();
     for (int f = 0; f < keypoints.frames; ++f) fit->frames[f].fit.evaluations += iterations[f];
   }
   // Report the paper's frame loss and mean link angle of the result.

@@ -404,7 +404,7 @@ TEST(CommandsTest, TheAutomaticJitterCapMakesTheRealSwingNoRougherThanItsKeypoin
   const std::string dir = test::makeTempDir();
   const std::string input = q(test::sharedPath("data/motionbert_baseball_277f_h36m17.npy"));
   const CliRun plain = kinefit("fit " + input + " --up -y --quiet --jitter-cap 0 --out " + q(dir + "/plain"));
-  const CliRun capped = kinefit("fit " + input + " --up -y --quiet --out " + q(dir + "/capped"));
+  const CliRun capped = kinefit("fit " + input + " --up -y --out " + q(dir + "/capped"));
   ASSERT_NE(plain.status, 2) << plain.output;
   ASSERT_NE(capped.status, 2) << capped.output;
   const auto before = readJson(dir + "/plain/fit.json");
@@ -420,6 +420,10 @@ TEST(CommandsTest, TheAutomaticJitterCapMakesTheRealSwingNoRougherThanItsKeypoin
   EXPECT_GT(cap["acceleration"].get<double>(), before["totals"]["temporal_acceleration"].get<double>());
   EXPECT_EQ(after["totals"]["temporal_acceleration"], cap["acceleration"]);
   EXPECT_EQ(after["options"]["jitter_cap"].get<std::string>(), "auto");
+  // It says so on stderr, with the progress of each capped run.
+  EXPECT_NE(capped.output.find("jitter cap 1 (automatic: bone lengths spread 6.9% against noise 0.13%): jitter ratio 1.13"),
+            std::string::npos) << capped.output;
+  EXPECT_NE(capped.output.find("fit sequence, jitter cap: 277/277 frames"), std::string::npos) << capped.output;
   EXPECT_LE(meanOf(after, "link_angle"), meanOf(before, "link_angle") + 0.5 * M_PI / 180);
   const CliRun validate = kinefit("validate --model " + q(test::repoPath("mjcf/scene.xml")) + " --qpos " +
                                   q(dir + "/capped/qpos.npy") + " --keypoints " + input + " --up -y");
