@@ -8,7 +8,6 @@
 
 #include "api/fit_stages.hpp"
 #include "api/reports.hpp"
-#include "kinefit/validate.hpp"
 #include "physics/contact_fit.hpp"
 #include "physics/fit_physics.hpp"
 #include "model/workspace.hpp"
@@ -33,7 +32,6 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   result.model = Model(model);
 
   internal::SequenceFitOptions sequence = internal::sequenceOptions(*model, options, quiet);
-  sequence.jitter_floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
   std::unique_ptr<internal::FitPhysics> physics;
   if (options.checks || options.contacts || options.ground.mode == GroundSpec::Mode::Auto) {
     physics = std::make_unique<internal::FitPhysics>(model);
@@ -70,7 +68,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
     if (!(cap_output.wanted > 0 && options.contacts)) break;
     internal::Workspace ws(*model);
     cap_output.target = fit.jitter_cap.target;
-    cap_output.ratio = internal::measureRoughness(*model, ws, seen, fit.qpos, fit.scale).ratio(sequence.jitter_floor);
+    cap_output.ratio = internal::measureRoughness(*model, ws, seen, fit.qpos, fit.scale).ratio(internal::jitterFloor(sequence, seen));
     if (cap_output.ratio <= cap_output.wanted || cap_output.refits == 2) break;
     ++cap_output.refits;
     sequence.jitter_cap = cap_output.target * cap_output.wanted / cap_output.ratio;

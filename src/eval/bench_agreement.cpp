@@ -12,7 +12,6 @@
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
 #include "model/virtual_keypoints.hpp"
-#include "kinefit/validate.hpp"
 #include "options/algorithm_options.hpp"
 #include "solve/jitter_cap.hpp"
 #include "solve/sequence_fit.hpp"
@@ -99,7 +98,7 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
         result.curves[c][i].push_back(curveAgreement(fit.qpos.col(address), motions[i].qpos.col(address)));
       }
       Workspace ws(*model);
-      const double floor = CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
+      const double floor = jitterFloor(fit_options, keypoints);
       result.jitter_ratios[c][i] = measureRoughness(*model, ws, keypoints, fit.qpos, fit.scale).ratio(floor);
     } catch (const Error& e) {
       result.errors[c][i] = e.what();

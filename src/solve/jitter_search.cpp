@@ -100,16 +100,22 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
   const double automatic = std::max(temporal.acceleration, 1e-6), largest = 1e4 * automatic;
   std::ostream silent(nullptr);
   std::ostream& log = search.log ? *search.log : silent;
-  // A capped run on the whole sequence, with progress; returns the ratio.
-  auto refine = [&](const KeypointSequence& part, double acceleration, QposTrajectory* refined,
-                    std::vector<int>* counts) {
+  // The windows (options, acceleration weight) over part from *refined; its roughness.
+  auto runWindows = [&](const KeypointSequence& part, const FastFitOptions& options, double acceleration,
+                        QposTrajectory* refined, std::vector<int>* counts, Progress* progress) {
     TemporalTerms stronger = temporal;
     stronger.acceleration = acceleration;
     counts->assign(part.frames, 0);
+    refineSequenceFast(model, ws, part, columns, options, stronger, scratch, refined, counts, progress);
+    return placedRoughness(model, ws, part, search.scale, *refined);
+  };
+  // A capped run on the whole sequence, with progress; returns the ratio.
+  auto refine = [&](const KeypointSequence& part, double acceleration, QposTrajectory* refined,
+                    std::vector<int>* counts) {
     Progress progress("fit sequence, jitter cap", part.frames, search.quiet, log);
-    refineSequenceFast(model, ws, part, columns, everywhere, stronger, scratch, refined, counts, &progress);
+    const Roughness roughness = runWindows(part, everywhere, acceleration, refined, counts, &progress);
     progress.finish();
-    return placedRoughness(model, ws, part, search.scale, *refined).ratio(search.floor);
+    return roughness.ratio(search.floor);
   };
   const QposTrajectory start = *qpos;
   std::vector<int> counts(frames, 0);
@@ -154,16 +160,13 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
     const double raw_stretches = raw.ratio(search.floor);
     const double raw_whole = placedRoughness(model, ws, keypoints, search.scale, start).ratio(search.floor);
     const double calibration = raw_stretches > 0 && raw_whole > 0 ? raw_whole / raw_stretches : 1.0;
+    QposTrajectory refined;
+    std::vector<int> part_counts;
     auto stretchRatio = [&](double acceleration, bool capped) {
       Roughness sum;
       for (int i = 0; i < kStretches; ++i) {
-        QposTrajectory refined = starts[i];
-        TemporalTerms stronger = temporal;
-        stronger.acceleration = acceleration;
-        std::vector<int> part_counts(kStretchFrames, 0);
-        refineSequenceFast(model, ws, parts[i], columns, capped ? everywhere : windows, stronger, scratch, &refined,
-                           &part_counts);
-        add(&sum, placedRoughness(model, ws, parts[i], search.scale, refined));
+        refined = starts[i];
+        add(&sum, runWindows(parts[i], capped ? everywhere : windows, acceleration, &refined, &part_counts, nullptr));
       }
       ++cap->stretch_runs;
       return calibration * sum.ratio(search.floor);

@@ -65,20 +65,20 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
       direction_wiggles.push_back(wiggle);
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
+    // A bone's direction noise, where it has enough fourth differences (-1: not measured).
+    const double direction_noise = direction_wiggles.size() >= 3
+                                       ? upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0))
+                                       : -1.0;
     if (link.bone && lengths.size() >= kSpreadFrames) {
       std::vector<double> deviations(lengths.size());
       for (size_t i = 0; i < lengths.size(); ++i) deviations[i] = std::abs(lengths[i] - typical);
       spreads.push_back(upperMedian(deviations) / (kMedianAbs1 * typical));
-      // The bone's own direction noise where it has fourth differences, else the sequence's.
-      spread_noises.push_back(direction_wiggles.size() >= 3
-                                  ? upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0))
-                                  : -1.0);
+      spread_noises.push_back(direction_noise);  // unmeasured: the sequence's, below
     }
     if (length_wiggles.size() < 3) continue;
     // White position noise moves a bone's relative length as much as its direction (sigma
     // sqrt(2) / length along the bone and across it); a lifter's length estimate only the first.
     const double length_noise = upperMedian(length_wiggles) / (kMedianAbs1 * std::sqrt(70.0));
-    const double direction_noise = upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0));
     excess.push_back(length_noise * length_noise - direction_noise * direction_noise);
   }
   stats.samples = wiggles.size();

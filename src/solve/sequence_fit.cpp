@@ -237,10 +237,7 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
                                                    options.fast.noise_stop_share, options.fast.noise_stop_cap);
     const double cap = jitterCapFor(options, motion);
     if (cap > 0) {
-      const double floor = options.jitter_floor >= 0
-                               ? options.jitter_floor
-                               : CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
-      const JitterSearch search{cap, floor, fit->scale, options.quiet, &log};
+      const JitterSearch search{cap, jitterFloor(options, keypoints), fit->scale, options.quiet, &log};
       fit->temporal_acceleration = refineWithJitterCap(model, ws, keypoints, columns, windows, temporal, search, scratch,
                                                        &fit->qpos, &iterations, &fit->jitter_cap);
     } else {
@@ -263,6 +260,11 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
 }
 
 }  // namespace
+
+double jitterFloor(const SequenceFitOptions& options, const KeypointSequence& keypoints) {
+  if (options.jitter_floor >= 0) return options.jitter_floor;
+  return CheckThresholds().jitter_floor / (keypoints.fps * keypoints.fps);
+}
 
 std::string algorithmName(const SequenceFitOptions& options) {
   return kinefit::algorithmName(options.algorithm, options.patch_frames);

@@ -98,6 +98,10 @@ double estimateKeypointScale(const Model& model, const KeypointSequence& keypoin
 // The same with the kinematics run in ws (one mjData less to clear).
 double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSequence& keypoints);
 
+// The jitter floor a fit of keypoints uses [model m/frame^2]: options.jitter_floor, or where it
+// is negative validate's default (CheckThresholds::jitter_floor, m/s^2) at the keypoints' rate.
+double jitterFloor(const SequenceFitOptions& options, const KeypointSequence& keypoints);
+
 // "frame", "sequence", "1a", "1b" or "2_M".
 std::string algorithmName(const SequenceFitOptions& options);
 
