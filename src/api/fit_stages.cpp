@@ -27,14 +27,6 @@ struct TemporaryFile {
   }
 };
 
-std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot read the scaled model");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The shortest of %.15g and %.17g that reads back as the same double.
 std::string numberText(double value) {
   char text[32];

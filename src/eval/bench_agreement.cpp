@@ -9,6 +9,7 @@
 #include "eval/corruption.hpp"
 #include "eval/lowpass.hpp"
 #include "eval/synthetic.hpp"
+#include "io/coordinate_map.hpp"
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
 #include "model/virtual_keypoints.hpp"
@@ -47,13 +48,10 @@ AgreementResult runAgreementBench(const BenchCommand& command, std::ostream& err
   result.threads = command.threads;
   result.frames = std::max(30, static_cast<int>(std::lround(300 * command.batch_scale)));
   result.conditions = {{0.0, 0}, {0.005, 0}, {0.01, 0}, {0.01, 6}};
-  const mjModel* m = model->mj.get();
   std::vector<int> addresses;
   for (const char* joint : kJoints) {
-    const int id = mj_name2id(m, mjOBJ_JOINT, joint);
-    if (id < 0) throw Error(std::string("bench agreement: mjcf/humanoid.xml has no joint ") + joint);
     result.joints.push_back(joint);
-    addresses.push_back(m->jnt_qposadr[id]);
+    addresses.push_back(hingeQpos(*model, joint, "bench agreement: "));
   }
 
   std::vector<SyntheticMotion> motions(kSequences);

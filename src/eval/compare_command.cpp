@@ -133,30 +133,28 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
     return curve;
   };
 
+  // Without --joints every matched joint, less those flat in both trajectories.
   std::vector<size_t> chosen;
-  int left_out = 0;
   if (command.joints.empty()) {
-    for (size_t j = 0; j < curves.matches.size(); ++j) {
-      const Eigen::VectorXd a = curveOf(fit, curves.matches[j].qpos), b = curveOf(curves.values, j);
-      const bool both_flat = a.maxCoeff() - a.minCoeff() < 1e-9 && b.maxCoeff() - b.minCoeff() < 1e-9;
-      if (both_flat) ++left_out;
-      else chosen.push_back(j);
-    }
-    if (chosen.empty()) throw Error("compare: no joint moves in either trajectory over the frames compared");
+    for (size_t j = 0; j < curves.matches.size(); ++j) chosen.push_back(j);
   } else {
     chosen = chosenMatches(curves, command.joints, command.reference);
   }
-
   std::vector<JointResult> results;
-  int passed = 0;
+  int passed = 0, left_out = 0;
   for (size_t j : chosen) {
     JointResult result;
     result.match = &curves.matches[j];
     result.agreement = curveAgreement(curveOf(fit, result.match->qpos), curveOf(curves.values, j));
+    if (command.joints.empty() && result.agreement.fit_range < 1e-9 && result.agreement.reference_range < 1e-9) {
+      ++left_out;
+      continue;
+    }
     result.pass = curvesAgree(result.agreement, command.min_correlation, command.max_sd_deg / kDegrees);
     passed += result.pass;
     results.push_back(result);
   }
+  if (results.empty()) throw Error("compare: no joint moves in either trajectory over the frames compared");
 
   if (!command.quiet) {
     for (const std::string& note : curves.notes) err << "compare: " << note << "\n";

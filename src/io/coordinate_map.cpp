@@ -8,9 +8,6 @@
 
 namespace kinefit::internal {
 
-namespace {
-
-// The qpos address of the model's hinge joint called name; throws with where for anything else.
 int hingeQpos(const Model& model, const std::string& name, const std::string& where) {
   const mjModel* m = model.mj.get();
   const int id = mj_name2id(m, mjOBJ_JOINT, name.c_str());
@@ -20,8 +17,6 @@ int hingeQpos(const Model& model, const std::string& name, const std::string& wh
   }
   return m->jnt_qposadr[id];
 }
-
-}  // namespace
 
 std::vector<CoordinateMatch> readCoordinateMap(const std::string& path, const Model& model) {
   std::ifstream in(path);

@@ -16,6 +16,10 @@ struct CoordinateMatch {
   double sign = 1;        // the model's angle is sign x the reference's (+1 or -1)
 };
 
+// The qpos address of the model's hinge joint called name; throws with where (a message prefix)
+// for a joint the model lacks or one that is not a hinge.
+int hingeQpos(const Model& model, const std::string& name, const std::string& where);
+
 // Reads a map: one "reference,joint[,sign]" per line (sign 1 or -1, default 1); blank lines and
 // text after '#' are ignored. Throws kinefit::Error naming the file and line for a joint the
 // model lacks or that is not a hinge, a sign other than +-1, a reference or joint named twice,

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kinefit/error.hpp"
+#include "util/atomic_file.hpp"
 #include "util/text.hpp"
 
 namespace kinefit::internal {
@@ -156,13 +157,6 @@ StorageTable parseStorageText(const std::string& text, const std::string& source
   return table;
 }
 
-StorageTable readStorageFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open for reading (no such file, or permissions?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return parseStorageText(text.str(), path);
-}
+StorageTable readStorageFile(const std::string& path) { return parseStorageText(readWholeFile(path), path); }
 
 }  // namespace kinefit::internal

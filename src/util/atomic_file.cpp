@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "kinefit/error.hpp"
 
@@ -66,6 +68,15 @@ void writeWholeFile(const std::string& path, const std::string& bytes, const std
   FileWriter file(path, shown_as);
   file.write(bytes);
   file.close();
+}
+
+std::string readWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading (no such file, or permissions?)");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw Error(path + ": read error");
+  return bytes.str();
 }
 
 void writeFileAtomically(const std::string& path, const std::string& bytes) {

@@ -24,6 +24,9 @@ std::string temporaryPathBeside(const std::string& path);
 // system's reason, leaving whatever part was written for the caller to remove.
 void writeWholeFile(const std::string& path, const std::string& bytes, const std::string& shown_as);
 
+// The bytes of the file at path; throws kinefit::Error naming it when it cannot be opened or read.
+std::string readWholeFile(const std::string& path);
+
 // A file written in pieces (an output too long to hold in memory), through POSIX calls so that a
 // failure names the system's reason; errors name shown_as (the file the user asked for).
 class FileWriter {
