@@ -326,14 +326,8 @@ FileFit fitInChunks(const Model& given, const std::string& path, const std::stri
     }
     totals.seconds += fit.seconds;
     totals.limb_restarts += fit.limb_restarts;
-    if (k == 0) {  // the automatic weights of the first chunk stand for all (each chunk has its own)
-      totals.scale = fit.scale;
-      totals.lambda = fit.lambda;
-      totals.temporal_threshold = fit.temporal_threshold;
-      totals.temporal_penalty = fit.temporal_penalty;
-      totals.temporal_acceleration = fit.temporal_acceleration;
-      totals.unsteady_link_weight = fit.unsteady_link_weight;
-    }
+    // The automatic weights of the first chunk stand for all (each chunk has its own).
+    if (k == 0) totals.takeWeights(fit);
     // As the scale: one root shift for every chunk, the first fitted chunk's.
     if (!sequence.root_shift.allFinite() && fit.empty_frames.size() < fit.frames.size()) {
       sequence.root_shift = totals.root_shift = fit.root_shift;

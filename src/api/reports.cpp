@@ -48,17 +48,21 @@ void nameScaledModel(const std::string& given_mjcf, nlohmann::json* report) {
   (*report)["model_given"] = given_mjcf;
 }
 
+void FitTotals::takeWeights(const SequenceFit& fit) {
+  scale = fit.scale;
+  lambda = fit.lambda;
+  temporal_threshold = fit.temporal_threshold;
+  temporal_penalty = fit.temporal_penalty;
+  temporal_acceleration = fit.temporal_acceleration;
+  unsteady_link_weight = fit.unsteady_link_weight;
+}
+
 FitTotals fitTotals(const SequenceFit& fit) {
   FitTotals totals;
   totals.addFrames(fit, 0, static_cast<int>(fit.frames.size()), 0);
   totals.seconds = fit.seconds;
-  totals.scale = fit.scale;
+  totals.takeWeights(fit);
   totals.root_shift = fit.root_shift;
-  totals.lambda = fit.lambda;
-  totals.temporal_threshold = fit.temporal_threshold;
-  totals.temporal_penalty = fit.temporal_penalty;
-  totals.temporal_acceleration = fit.temporal_acceleration;
-  totals.unsteady_link_weight = fit.unsteady_link_weight;
   totals.limb_restarts = fit.limb_restarts;
   return totals;
 }

@@ -41,6 +41,9 @@ struct FitTotals {
   // Frames [begin, end) of fit's frame reports; frame numbers in the totals are shifted by offset.
   void addFrames(const SequenceFit& fit, int begin, int end, int offset);
   void addFrame(const FrameReport& frame);
+  // The weights fit chose for itself (scale, lambda, the temporal penalty and its scale, the
+  // acceleration weight, the unsteady links' weight).
+  void takeWeights(const SequenceFit& fit);
 };
 
 // The totals of a whole fit: every frame, its empty frames, spikes and settings.

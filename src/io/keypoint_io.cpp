@@ -22,20 +22,6 @@ namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string trim(const std::string& text) {
-  const char* space = " \t\r\n\v\f";
-  const size_t first = text.find_first_not_of(space);
-  if (first == std::string::npos) return "";
-  return text.substr(first, text.find_last_not_of(space) - first + 1);
-}
-
-// Tokens are echoed in messages, which must stay on one readable line.
-std::string quoted(const std::string& token) {
-  std::string out;
-  for (char c : token.substr(0, 40)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  return "'" + out + (token.size() > 40 ? "...'" : "'");
-}
-
 std::string where(const std::string& path, size_t line) { return path + ":" + std::to_string(line); }
 
 void requireRegularFile(const std::string& path) {

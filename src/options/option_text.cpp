@@ -12,22 +12,10 @@
 
 namespace kinefit {
 using internal::lowercase;
+using internal::quoted;
+using internal::trim;
 
 namespace {
-
-std::string trim(const std::string& text) {
-  const char* space = " \t\r\n\v\f";
-  const size_t first = text.find_first_not_of(space);
-  if (first == std::string::npos) return "";
-  return text.substr(first, text.find_last_not_of(space) - first + 1);
-}
-
-// Echoed values stay on one readable line.
-std::string quoted(const std::string& token) {
-  std::string out;
-  for (char c : token.substr(0, 40)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  return "'" + out + (token.size() > 40 ? "...'" : "'");
-}
 
 // An optional sign and digits, nothing else; false for anything else or a value beyond int.
 bool parseFrameIndex(const std::string& text, long long* value) {

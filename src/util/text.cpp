@@ -8,9 +8,10 @@
 namespace kinefit::internal {
 
 std::string trim(const std::string& text) {
-  const size_t begin = text.find_first_not_of(" \t\r");
+  const char* space = " \t\r\n\v\f";
+  const size_t begin = text.find_first_not_of(space);
   if (begin == std::string::npos) return "";
-  const size_t end = text.find_last_not_of(" \t\r");
+  const size_t end = text.find_last_not_of(space);
   return text.substr(begin, end - begin + 1);
 }
 
@@ -56,5 +57,7 @@ std::string printableCell(const std::string& cell) {
   if (cell.size() > kLimit) out += "...";
   return out;
 }
+
+std::string quoted(const std::string& token) { return "'" + printableCell(token) + "'"; }
 
 }  // namespace kinefit::internal

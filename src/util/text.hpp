@@ -7,7 +7,8 @@
 
 namespace kinefit::internal {
 
-// text without leading and trailing spaces, tabs and carriage returns (files written on Windows).
+// text without leading and trailing white space (also the carriage returns of files written on
+// Windows).
 std::string trim(const std::string& text);
 
 // The trimmed cells of a line split at separator; a trailing separator gives a last empty cell,
@@ -28,5 +29,8 @@ std::string nameList(const std::vector<std::string>& names, size_t limit = 12);
 
 // The cell as it may appear in a one-line message: control characters as '?', at most 40 characters.
 std::string printableCell(const std::string& cell);
+
+// printableCell in single quotes, for a token echoed in a message.
+std::string quoted(const std::string& token);
 
 }  // namespace kinefit::internal
