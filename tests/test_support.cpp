@@ -120,6 +120,13 @@ std::shared_ptr<const Model> loadH36m17Model(const std::string& mjcf) {
   return loadModel(repoPath(mjcf), readLayout(repoPath("models/h36m17.xml")));
 }
 
+SyntheticMotion synthesize(const Model& model, int frames, uint64_t seed) {
+  SyntheticOptions options;
+  options.frames = frames;
+  options.seed = seed;
+  return synthesizeMotion(model, options);
+}
+
 void MujocoFixture::SetUp() { warnings_at_start_ = mujocoWarningCount(); }
 
 void MujocoFixture::TearDown() {

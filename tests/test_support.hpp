@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/synthetic.hpp"
 #include "kinefit/error.hpp"
 #include "model/model.hpp"
 
@@ -36,6 +37,9 @@ std::string cliPath();
 // The repository's MJCF model at mjcf (relative to the repository) with models/h36m17.xml, the
 // layout most tests fit.
 std::shared_ptr<const Model> loadH36m17Model(const std::string& mjcf);
+
+// synthesizeMotion with this many frames and this seed, every other SyntheticOptions default.
+SyntheticMotion synthesize(const Model& model, int frames, uint64_t seed = 1);
 
 // An MJCF model with every joint type MuJoCo has: a free root, a ball and a slide (with ref)
 // joint off their bodies' origins, and two hinges with ref, tilted and off the origin, below

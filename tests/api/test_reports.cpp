@@ -17,9 +17,7 @@ class FitReportTest : public test::MujocoFixture {
   void SetUp() override {
     test::MujocoFixture::SetUp();
     model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
-    SyntheticOptions synth;
-    synth.frames = 6;
-    motion = synthesizeMotion(*model, synth);
+    motion = test::synthesize(*model, 6);
     motion.keypoints.fps = 50;
     SequenceFitOptions options;
     options.quiet = true;

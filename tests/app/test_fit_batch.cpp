@@ -354,10 +354,7 @@ class StopTest : public test::MujocoFixture {
     // A long take, one a quarter as long and a short one: with two threads the longest starts on
     // one, and the other fits the quarter and then the short one while the longest runs on.
     for (const auto& [name, frames] : {std::make_pair("long1", 1000), std::make_pair("long2", 4000), std::make_pair("short", 40)}) {
-      SyntheticOptions options;
-      options.frames = frames;
-      options.seed = frames + name[4];
-      writeKeypoints(*dir_ + "/" + name + ".csv", synthesizeMotion(*model, options).keypoints, model->layout.inputNames());
+      writeKeypoints(*dir_ + "/" + name + ".csv", test::synthesize(*model, frames, frames + name[4]).keypoints, model->layout.inputNames());
     }
   }
   static void TearDownTestSuite() { delete dir_; }

@@ -22,9 +22,7 @@ class FitRequestTest : public test::MujocoFixture {
     test::MujocoFixture::SetUp();
     dir_ = test::makeTempDir();
     const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
-    SyntheticOptions options;
-    options.frames = 20;
-    writeKeypoints(dir_ + "/walk.csv", synthesizeMotion(*model, options).keypoints, model->layout.inputNames());
+    writeKeypoints(dir_ + "/walk.csv", test::synthesize(*model, 20).keypoints, model->layout.inputNames());
     command_.keypoints = dir_ + "/walk.csv";
     command_.out = dir_ + "/out";
     command_.model = test::repoPath("mjcf/humanoid.xml");

@@ -15,9 +15,7 @@ class BenchRobustnessTest : public test::MujocoFixture {};
 
 TEST_F(BenchRobustnessTest, CleanIsUntouchedAndEachRowCorruptsOnlyItsWay) {
   const auto model = loadModelAndLayout(test::repoPath("mjcf/kinepose_imvip22.xml"), "h36m17");
-  SyntheticOptions options;
-  options.frames = 50;
-  const KeypointSequence clean = synthesizeMotion(*model, options).keypoints;
+  const KeypointSequence clean = test::synthesize(*model, 50).keypoints;
   const auto& conditions = robustnessConditions();
   ASSERT_EQ(conditions.size(), 8u);
   const KeypointSequence same = corruptKeypoints(*model, clean, conditions[0], 1);

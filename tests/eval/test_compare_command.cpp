@@ -24,10 +24,7 @@ class CompareCommandTest : public test::MujocoFixture {
   void SetUp() override {
     test::MujocoFixture::SetUp();
     model_ = test::loadH36m17Model("mjcf/humanoid.xml");
-    SyntheticOptions options;
-    options.frames = 40;
-    options.seed = 5;
-    qpos_ = synthesizeMotion(*model_, options).qpos;
+    qpos_ = test::synthesize(*model_, 40, 5).qpos;
     dir_ = test::makeTempDir();
     writeQposNpy(dir_ + "/qpos.npy", qpos_);
     mot_ = motText(*model_, qpos_, 30);

@@ -18,9 +18,7 @@ class CorruptionTest : public test::MujocoFixture {
   void SetUp() override {
     test::MujocoFixture::SetUp();
     model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
-    SyntheticOptions options;
-    options.frames = 200;
-    clean = synthesizeMotion(*model, options).keypoints;
+    clean = test::synthesize(*model, 200).keypoints;
   }
   int keypoint(const std::string& name) const { return model->layout.keypointIndex(name); }
   std::shared_ptr<const Model> model;

@@ -84,9 +84,7 @@ class ScoreTest : public test::MujocoFixture {
     test::MujocoFixture::SetUp();
     layout_ = readLayout(test::repoPath("models/h36m17.xml"));
     model_ = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), layout_);
-    SyntheticOptions options;
-    options.frames = 12;
-    motion_ = synthesizeMotion(*model_, options);
+    motion_ = test::synthesize(*model_, 12);
   }
   int body(const char* name) const { return mj_name2id(model_->mj.get(), mjOBJ_BODY, name); }
   int qposOf(const char* joint) const {

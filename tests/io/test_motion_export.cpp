@@ -94,9 +94,7 @@ TEST(CardanXyz, AnglesOfSingleAxisRotationsAreThoseAngles) {
 }
 
 TEST_F(MotionExportTest, MotHasOpenSimHeaderAndOneColumnPerCoordinate) {
-  SyntheticOptions options;
-  options.frames = 5;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 5);
   const std::vector<std::string> lines = splitLines(motText(*model, motion.qpos, 25.0, "baseball"));
   ASSERT_GE(lines.size(), 7u + 5u);
   EXPECT_EQ(lines[0], "baseball");
@@ -145,9 +143,7 @@ TEST_F(MotionExportTest, MotRootYawIsContinuousOverTwoTurns) {
 }
 
 TEST_F(MotionExportTest, GlobalPoseIsParentGlobalPoseComposedWithLocalPose) {
-  SyntheticOptions options;
-  options.frames = 4;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 4);
   const BodyTrajectory poses = bodyTrajectory(*model, motion.qpos);
   const mjModel* m = model->mj.get();
   for (int f = 0; f < poses.frames; ++f) {
@@ -166,9 +162,7 @@ TEST_F(MotionExportTest, GlobalPoseIsParentGlobalPoseComposedWithLocalPose) {
 }
 
 TEST_F(MotionExportTest, PosesCsvHasOneRowPerFrameAndBodyWithMatchingQuaternionAndMatrix) {
-  SyntheticOptions options;
-  options.frames = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 3);
   const BodyTrajectory poses = bodyTrajectory(*model, motion.qpos);
   const mjModel* m = model->mj.get();
   for (PoseFrame frame : {PoseFrame::Global, PoseFrame::Local}) {
@@ -268,9 +262,7 @@ TEST(Velocity, SingleFrameGivesZerosAndBadFpsIsAnError) {
 }
 
 TEST_F(MotionExportTest, KeyframeReadsBackBitForBitWithTinyxml2) {
-  SyntheticOptions options;
-  options.frames = 8;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 8);
   const int frame = 5;
   const std::string xml = keyframeXml(*model, motion.qpos, frame);
   tinyxml2::XMLDocument document;
@@ -288,9 +280,7 @@ TEST_F(MotionExportTest, KeyframeReadsBackBitForBitWithTinyxml2) {
 }
 
 TEST_F(MotionExportTest, KeyframeIncludedInTheModelIsTheSameQposInMujoco) {
-  SyntheticOptions options;
-  options.frames = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 3);
   const std::string dir = test::makeTempDir();
   std::filesystem::copy_file(test::repoPath("mjcf/humanoid.xml"), dir + "/humanoid.xml");
   std::ofstream(dir + "/key.xml") << keyframeXml(*model, motion.qpos, 2);

@@ -31,10 +31,7 @@ class StorageFileTest : public test::MujocoFixture {};
 
 TEST_F(StorageFileTest, ReadsKinefitsOwnMotExportBack) {
   const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
-  SyntheticOptions options;
-  options.frames = 7;
-  options.seed = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, options);
+  const SyntheticMotion motion = test::synthesize(*model, 7, 3);
   const StorageTable table = parseStorageText(motText(*model, motion.qpos, 30), "fit.mot");
   EXPECT_TRUE(table.in_degrees);
   EXPECT_TRUE(table.declares_units);

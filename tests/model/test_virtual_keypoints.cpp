@@ -132,10 +132,7 @@ TEST(VirtualKeypointsTest, ALayoutWithoutVirtualKeypointsLeavesTheSequenceAsItIs
 double recoveredError(const std::string& mjcf, const std::string& layout_name, double* link_error_deg) {
   const Layout layout = readLayout(test::repoPath("models/" + layout_name + ".xml"));
   const auto model = loadModel(test::repoPath(mjcf), layout);
-  SyntheticOptions synth;
-  synth.frames = 20;
-  synth.seed = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SyntheticMotion motion = test::synthesize(*model, 20, 3);
   KeypointSequence keypoints = motion.keypoints;
   dropVirtualKeypoints(layout, keypoints);
   addVirtualKeypoints(layout, keypoints);

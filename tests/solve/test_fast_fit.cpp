@@ -49,12 +49,6 @@ class FastFitTest : public test::MujocoFixture {
     }
     return chosen;
   }
-  // The model's own synthetic motion (default options but the length).
-  SyntheticMotion ownMotion(const Model& model, int frames) {
-    SyntheticOptions synth;
-    synth.frames = frames;
-    return synthesizeMotion(model, synth);
-  }
   // MPJAS over bodies (empty: the rotating bodies) at the listed frames (empty: all).
   // Boundary case 2's first bent frame (3): the error of the sequence fit with adjust applied.
   double firstBentError(const Model& model, const ProtocolSequence& s,
@@ -74,7 +68,7 @@ class FastFitTest : public test::MujocoFixture {
 
 TEST_F(FastFitTest, FrameModeRecoversTheHumanoidsOwnMotionBelowOneDegree) {
   const auto model = load("mjcf/humanoid.xml");
-  const SyntheticMotion motion = ownMotion(*model, 40);
+  const SyntheticMotion motion = test::synthesize(*model, 40);
   const SequenceFit result = fit(*model, motion.keypoints, "frame");
   EXPECT_LT(mpjas(*model, result.qpos, motion.qpos, rotatingBodies(*model)) * 180 / M_PI, 1.0);
   for (const FrameReport& r : result.frames) EXPECT_LT(r.fit.mean_angle * 180 / M_PI, 0.1);
@@ -173,7 +167,7 @@ TEST_F(FastFitTest, WindowGradientMatchesFiniteDifferences) {
   // Cauchy's, with two committed frames before the window, against central differences of the
   // window's cost.
   const auto model = load("mjcf/humanoid.xml");
-  const SyntheticMotion motion = ownMotion(*model, 8);
+  const SyntheticMotion motion = test::synthesize(*model, 8);
   const FitColumns columns = fitColumns(*model);
   const int frames = 6;
   FastScratch scratch(*model, columns, frames);
@@ -224,7 +218,7 @@ TEST_F(FastFitTest, SecondDifferencesOnlyWhereALimbIsStraight) {
   // The model's own motion keeps every knee and elbow bent by at least 0.35 rad: no window has a
   // straight limb, so the second differences are left out and the fit is the first-order one.
   const auto model = load("mjcf/humanoid.xml");
-  const SyntheticMotion motion = ownMotion(*model, 40);
+  const SyntheticMotion motion = test::synthesize(*model, 40);
   for (const ScalarJoint& joint : model->scalar_joints) {
     if (joint.bend) EXPECT_GT(motion.qpos.col(joint.qpos).cwiseAbs().minCoeff(), 0.3) << model->jointName(joint.joint);
   }
@@ -241,7 +235,7 @@ TEST_F(FastFitTest, WindowsStopEarlierAndKeepTheLimbs) {
   // is where the fit settles along what h36m17 barely sees (the head's roll against the neck's
   // bend and turn, the lumbar twist), whose error is of the order of their whole motion anyway.
   const auto model = load("mjcf/humanoid.xml");
-  const SyntheticMotion motion = ownMotion(*model, 200);
+  const SyntheticMotion motion = test::synthesize(*model, 200);
   // Without the rule that raises the tolerance with the keypoints' noise (windowStopCost).
   const SequenceFit standard = fitWith(*model, motion.keypoints, "sequence",
                                        [](SequenceFitOptions* o) { o->fast.noise_stop_share = 0; });

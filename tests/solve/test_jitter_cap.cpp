@@ -16,10 +16,7 @@ namespace {
 class JitterCapTest : public test::MujocoFixture {};
 
 SyntheticMotion smoothMotion(const Model& model) {
-  SyntheticOptions synth;
-  synth.frames = 60;
-  synth.seed = 5;
-  return synthesizeMotion(model, synth);
+  return test::synthesize(model, 60, 5);
 }
 
 // The keypoints with each elbow thrown out of its arm's plane by +-share of the forearm on
@@ -105,10 +102,7 @@ TEST_F(JitterCapTest, ALongSequenceSearchesOnStretchesAndMeetsTheCapOnTheWhole) 
   // From kProbeFrames frames on, the weight is searched on three stretches of 100 frames and the
   // whole sequence refined once (or a few times, doubling): the cap holds on the whole.
   const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
-  SyntheticOptions synth;
-  synth.frames = kProbeFrames;
-  synth.seed = 5;
-  const KeypointSequence keypoints = withWanderingElbows(*model, synthesizeMotion(*model, synth).keypoints, 0.05);
+  const KeypointSequence keypoints = withWanderingElbows(*model, test::synthesize(*model, kProbeFrames, 5).keypoints, 0.05);
   SequenceFitOptions options;
   options.algorithm = Algorithm::FastSequence;
   options.quiet = true;

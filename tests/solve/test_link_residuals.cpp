@@ -19,9 +19,7 @@ class LinkResidualsTest : public test::MujocoFixture {
   void SetUp() override {
     test::MujocoFixture::SetUp();
     model = test::loadH36m17Model("mjcf/humanoid.xml");
-    SyntheticOptions synth;
-    synth.frames = 2;
-    motion = synthesizeMotion(*model, synth);
+    motion = test::synthesize(*model, 2);
     observedTargets(*model, motion.keypoints, 1, &targets);
   }
   std::shared_ptr<const Model> model;
@@ -91,9 +89,7 @@ TEST_F(LinkResidualsTest, HuberCostGrowsLinearlyBeyondItsThreshold) {
 // chains summed in one tree pass) on a workspace that only the fast solver's kinematics
 // filled, at poses of the model's own motion. columns: fitColumns(model) when empty.
 void expectNormalEquationsAgree(const Model& model, int frames, FitColumns columns = {}) {
-  SyntheticOptions synth;
-  synth.frames = frames;
-  const SyntheticMotion motion = synthesizeMotion(model, synth);
+  const SyntheticMotion motion = test::synthesize(model, frames);
   if (columns.dofs.empty()) columns = fitColumns(model);
   Workspace ws(model);
   ResidualBuffers buffers(model, columns);

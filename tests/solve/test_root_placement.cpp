@@ -31,10 +31,7 @@ TEST_F(RootPlacementTest, PlaceRootPutsTheRootSiteOnTheTarget) {
 
 TEST_F(RootPlacementTest, TheShiftIsTheMedianOfEachFramesMeanKeypointOffset) {
   const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
-  SyntheticOptions synth;
-  synth.frames = 9;
-  synth.seed = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SyntheticMotion motion = test::synthesize(*model, 9, 3);
   Workspace ws(*model);
   // The model's own keypoints: every site is on its keypoint.
   EXPECT_LT(keypointShift(*model, ws, motion.keypoints, motion.qpos, 1.0).norm(), 1e-12);

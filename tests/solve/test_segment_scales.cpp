@@ -39,10 +39,7 @@ class SegmentScalesTest : public test::MujocoFixture {
   // generating model's.
   double recoveryError(const std::string& mjcf, const BodyScale& generating, bool truth_poses, uint64_t seed) {
     const auto generator = scaled(mjcf, generating);
-    SyntheticOptions synth;
-    synth.frames = 40;
-    synth.seed = seed;
-    const SyntheticMotion motion = synthesizeMotion(*generator, synth);
+    const SyntheticMotion motion = test::synthesize(*generator, 40, seed);
     const auto base = loadModel(test::repoPath(mjcf), layout);
     const ScaleEstimate estimate = truth_poses ? estimateSegmentScales(*base, motion.keypoints, motion.qpos)
                                                : estimateSegmentScales(*base, motion.keypoints);
@@ -126,10 +123,7 @@ TEST_F(SegmentScalesTest, FootHeightComesBackOnAScaledSubject) {
   const BodyScale subject = {{"thigh_r", 0.9}, {"thigh_l", 0.9}, {"foot_r", 1.5}, {"foot_l", 1.5},
                              {"sole_r", 0.9},  {"sole_l", 0.9}};
   const auto generator = scaled("mjcf/humanoid.xml", subject);
-  SyntheticOptions synth;
-  synth.frames = 40;
-  synth.seed = 9;
-  const SyntheticMotion motion = synthesizeMotion(*generator, synth);
+  const SyntheticMotion motion = test::synthesize(*generator, 40, 9);
   const auto base = loadModel(test::repoPath("mjcf/humanoid.xml"), layout);
   const ScaleEstimate estimate = estimateSegmentScales(*base, motion.keypoints);
   for (const char* side : {"r", "l"}) {
@@ -147,9 +141,7 @@ TEST_F(SegmentScalesTest, FootHeightComesBackOnAScaledSubject) {
 TEST_F(SegmentScalesTest, MissingKeypointsAndOutlierFramesAreIgnored) {
   const auto base = loadModel(test::repoPath("mjcf/humanoid.xml"), layout);
   const auto generator = scaled("mjcf/humanoid.xml", uniformBodyScale(*base, 0.9));
-  SyntheticOptions synth;
-  synth.frames = 40;
-  SyntheticMotion motion = synthesizeMotion(*generator, synth);
+  SyntheticMotion motion = test::synthesize(*generator, 40);
   KeypointSequence& kp = motion.keypoints;
   const int knee = layout.keypointIndex("knee_r"), ankle = layout.keypointIndex("ankle_r");
   for (int f = 0; f < kp.frames; f += 5) {

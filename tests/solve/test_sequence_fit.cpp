@@ -24,10 +24,7 @@ std::shared_ptr<const Model> load(const std::string& mjcf) {
 class SequenceFitTest : public test::MujocoFixture {};
 
 double recoveredError(const Model& model, uint64_t seed, double* link_error_deg) {
-  SyntheticOptions synth;
-  synth.frames = 40;
-  synth.seed = seed;
-  const SyntheticMotion motion = synthesizeMotion(model, synth);
+  const SyntheticMotion motion = test::synthesize(model, 40, seed);
   SequenceFitOptions options;
   options.quiet = true;
   // No initial pose: the first frame starts from the rest pose, as a user's fit does.
@@ -70,10 +67,7 @@ TEST_F(SequenceFitTest, RecoversHiddenOrientationsOfTheHumanoidBelowOneDegree) {
 TEST_F(SequenceFitTest, TwoThreeIsNoWorseAtTheEndOfAPatchThanAtItsStart) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
   for (uint64_t seed : {1, 2}) {
-    SyntheticOptions synth;
-    synth.frames = 30;
-    synth.seed = seed;
-    const SyntheticMotion motion = synthesizeMotion(*model, synth);
+    const SyntheticMotion motion = test::synthesize(*model, 30, seed);
     SequenceFitOptions options;
     options.algorithm = Algorithm::Patches;
     options.patch_frames = 3;
@@ -84,7 +78,7 @@ TEST_F(SequenceFitTest, TwoThreeIsNoWorseAtTheEndOfAPatchThanAtItsStart) {
     // Patch ends inside the sequence: the last frame of each patch, and the first of the next.
     double last = 0, first = 0;
     int patches = 0;
-    for (int f = 2; f + 2 < synth.frames; f += 3) {
+    for (int f = 2; f + 2 < motion.keypoints.frames; f += 3) {
       last += mpjas(*model, fit.qpos.middleRows(f, 1), motion.qpos.middleRows(f, 1), bodies);
       first += mpjas(*model, fit.qpos.middleRows(f + 1, 1), motion.qpos.middleRows(f + 1, 1), bodies);
       ++patches;
@@ -92,13 +86,6 @@ TEST_F(SequenceFitTest, TwoThreeIsNoWorseAtTheEndOfAPatchThanAtItsStart) {
     EXPECT_LT(last / patches, 1.5 * first / patches + 1e-3) << "seed " << seed;
     EXPECT_LT(mpjas(*model, fit.qpos, motion.qpos, bodies), 0.01) << "seed " << seed;
   }
-}
-
-SyntheticMotion shortMotion(const Model& model, int frames, uint64_t seed) {
-  SyntheticOptions synth;
-  synth.frames = frames;
-  synth.seed = seed;
-  return synthesizeMotion(model, synth);
 }
 
 SequenceFit quietFit(const Model& model, const KeypointSequence& keypoints) {
@@ -117,10 +104,7 @@ void setMissing(KeypointSequence& kp, int frame, int keypoint) {
 // the same fit to the bit.
 TEST_F(SequenceFitTest, WindowsStopWithinTheNoiseAtTheSameAccuracy) {
   const auto model = load("mjcf/humanoid.xml");
-  SyntheticOptions synth;
-  synth.frames = 120;
-  synth.seed = 11;
-  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SyntheticMotion motion = test::synthesize(*model, 120, 11);
   KeypointSequence noisy = motion.keypoints;
   addKeypointNoise(noisy, 0.0005, 5);  // link directions' noise about 1.5e-3 rad, as a lifter's
   auto fitWith = [&](const KeypointSequence& keypoints, double share, int* evaluations) {
@@ -153,7 +137,7 @@ TEST_F(SequenceFitTest, WindowsStopWithinTheNoiseAtTheSameAccuracy) {
 
 TEST_F(SequenceFitTest, ScaleIsModelSizeOverKeypointSize) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticMotion motion = shortMotion(*model, 5, 4);
+  SyntheticMotion motion = test::synthesize(*model, 5, 4);
   // Links that span a joint (spine to shoulder over the clavicle) change length with the pose, so
   // the model's own motion gives about 1, and halving the keypoints exactly doubles it.
   const double own = estimateKeypointScale(*model, motion.keypoints);
@@ -164,7 +148,7 @@ TEST_F(SequenceFitTest, ScaleIsModelSizeOverKeypointSize) {
 
 TEST_F(SequenceFitTest, RootSiteFollowsTheScaledRootKeypointShiftedToFitEveryKeypoint) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticMotion motion = shortMotion(*model, 8, 5);
+  SyntheticMotion motion = test::synthesize(*model, 8, 5);
   for (double& v : motion.keypoints.xyz) v *= 0.8;  // a smaller subject, or other units
   const SequenceFit fit = quietFit(*model, motion.keypoints);
   EXPECT_NEAR(fit.scale, 1.25, 0.0125);
@@ -193,7 +177,7 @@ TEST_F(SequenceFitTest, RootSiteFollowsTheScaledRootKeypointShiftedToFitEveryKey
 
 TEST_F(SequenceFitTest, MissingKeypointsDropOutAndTheFitCarriesOn) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticMotion motion = shortMotion(*model, 20, 6);
+  SyntheticMotion motion = test::synthesize(*model, 20, 6);
   const int elbow = model->layout.keypointIndex("elbow_r");
   const int knee = model->layout.keypointIndex("knee_l");
   for (int f = 5; f < 8; ++f) setMissing(motion.keypoints, f, elbow);
@@ -207,7 +191,7 @@ TEST_F(SequenceFitTest, MissingKeypointsDropOutAndTheFitCarriesOn) {
 
 TEST_F(SequenceFitTest, EmptyFrameKeepsThePreviousPoseAndIsReported) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticMotion motion = shortMotion(*model, 10, 7);
+  SyntheticMotion motion = test::synthesize(*model, 10, 7);
   for (int k = 0; k < motion.keypoints.keypoints; ++k) setMissing(motion.keypoints, 4, k);
   const SequenceFit fit = quietFit(*model, motion.keypoints);
   ASSERT_EQ(fit.empty_frames, std::vector<int>{4});
@@ -217,7 +201,7 @@ TEST_F(SequenceFitTest, EmptyFrameKeepsThePreviousPoseAndIsReported) {
 
 TEST_F(SequenceFitTest, NoFrameWithKeypointsIsAnError) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticMotion motion = shortMotion(*model, 3, 8);
+  SyntheticMotion motion = test::synthesize(*model, 3, 8);
   std::fill(motion.keypoints.xyz.begin(), motion.keypoints.xyz.end(), std::numeric_limits<double>::quiet_NaN());
   try {
     quietFit(*model, motion.keypoints);
@@ -288,10 +272,7 @@ TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheF
 // and are exact, the prior (weighed by the keypoints' noise) does not hold the toes back.
 TEST_F(SequenceFitTest, ToesFollowToeKeypointsThatDemandIt) {
   const auto model = loadBody25b();
-  SyntheticOptions synth;
-  synth.frames = 60;
-  synth.seed = 13;
-  const SyntheticMotion motion = synthesizeMotion(*model, synth);
+  const SyntheticMotion motion = test::synthesize(*model, 60, 13);
   const SequenceFit fit = fitWithPrior(*model, motion.keypoints, true);
   for (const char* joint : {"toes_r_flexion", "toes_l_flexion", "ankle_r_dorsiflexion", "ankle_l_dorsiflexion"}) {
     const double error = rmsErrorDeg(*model, fit.qpos, motion.qpos, joint);

@@ -100,9 +100,7 @@ TEST_F(VirtualSpikeTest, AMidpointOfADroppedKeypointIsMissingToo) {
   // coco17's pelvis is the hips' midpoint: it carries half of a hip's leap, and must go with it.
   const auto model = loadModelAndLayout(test::repoPath("mjcf/humanoid.xml"), "coco17");
   ASSERT_GT(static_cast<int>(model->layout.keypoints.size()), model->layout.input_keypoints);
-  SyntheticOptions synthetic;
-  synthetic.frames = 60;
-  KeypointSequence keypoints = synthesizeMotion(*model, synthetic).keypoints;
+  KeypointSequence keypoints = test::synthesize(*model, 60).keypoints;
   const int hip = model->layout.keypointIndex("hip_l"), pelvis = model->layout.keypointIndex("pelvis");
   ASSERT_GE(hip, 0);
   ASSERT_GE(pelvis, model->layout.input_keypoints);
@@ -122,10 +120,7 @@ class SpikeFitTest : public test::MujocoFixture {};
 
 TEST_F(SpikeFitTest, TheDefaultFitDoesNotReachForAGlitchedWrist) {
   const auto model = test::loadH36m17Model("mjcf/humanoid.xml");
-  SyntheticOptions synthetic;
-  synthetic.frames = 120;
-  synthetic.seed = 3;
-  const SyntheticMotion motion = synthesizeMotion(*model, synthetic);
+  const SyntheticMotion motion = test::synthesize(*model, 120, 3);
   KeypointSequence glitched = motion.keypoints;
   const int wrist = model->layout.keypointIndex("wrist_l");
   ASSERT_GE(wrist, 0);
