@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "util/angles.hpp"
 #include "util/median.hpp"
 
 namespace kinefit::internal {
@@ -17,8 +18,6 @@ nlohmann::json nameOrNull(const mjModel* m, mjtObj type, int id) {
   const char* name = mj_id2name(m, type, id);
   return name ? nlohmann::json(name) : nlohmann::json(id);
 }
-
-double degrees(double radians) { return radians * 180.0 / M_PI; }
 
 }  // namespace
 

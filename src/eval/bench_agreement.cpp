@@ -16,13 +16,13 @@
 #include "options/algorithm_options.hpp"
 #include "solve/jitter_cap.hpp"
 #include "solve/sequence_fit.hpp"
+#include "util/angles.hpp"
 #include "util/parallel.hpp"
 
 namespace kinefit::internal {
 
 namespace {
 
-constexpr double kDegrees = 180 / M_PI;
 // Issue 15 item 4's joints and criteria.
 const char* const kJoints[] = {"hip_r_flexion",    "hip_l_flexion",        "hip_r_adduction",     "hip_l_adduction",
                                "knee_r_flexion",   "knee_l_flexion",       "ankle_r_dorsiflexion", "ankle_l_dorsiflexion",
@@ -136,7 +136,7 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
       for (const std::vector<CurveAgreement>& sequence : result.curves[c]) {
         if (sequence.empty()) continue;  // the fit failed
         if (std::isfinite(sequence[j].correlation)) r.push_back(sequence[j].correlation);
-        sd.push_back(sequence[j].offset_free_sd * kDegrees);
+        sd.push_back(degrees(sequence[j].offset_free_sd));
       }
       const double lowest = r.empty() ? std::nan("") : *std::min_element(r.begin(), r.end());
       const double highest = sd.empty() ? std::nan("") : *std::max_element(sd.begin(), sd.end());
@@ -152,7 +152,7 @@ std::string agreementBenchMarkdown(const BenchCommand& command, const AgreementR
       if (!result.errors[c][i].empty()) ++failed;
       for (const CurveAgreement& a : result.curves[c][i]) {
         ++total;
-        passed += curvesAgree(a, kMinCorrelation, kMaxSdDeg / kDegrees);
+        passed += curvesAgree(a, kMinCorrelation, radians(kMaxSdDeg));
       }
     }
     md << " " << passed << " of " << total << (failed ? " (" + std::to_string(failed) + " fits failed)" : "")

@@ -15,6 +15,7 @@
 #include "kinefit/evaluation.hpp"
 #include "kinefit/model.hpp"
 #include "model/model.hpp"
+#include "util/angles.hpp"
 #include "util/atomic_file.hpp"
 #include "util/text.hpp"
 
@@ -22,8 +23,6 @@ namespace kinefit {
 using namespace internal;
 
 namespace {
-
-constexpr double kDegrees = 180 / M_PI;
 
 // The reference's curves, one column per match, in radians (the model's sign), frames x matches.
 struct ReferenceCurves {
@@ -54,7 +53,7 @@ ReferenceCurves storageCurves(const internal::Model& model, const CompareCommand
   if (!table.declares_units) {
     curves.notes.push_back(command.reference + " has no inDegrees line: its angles are read as radians, as OpenSim does");
   }
-  const double unit = table.in_degrees ? 1 / kDegrees : 1.0;
+  const double unit = table.in_degrees ? radians(1) : 1.0;
   curves.values.resize(table.rows(), static_cast<Eigen::Index>(curves.matches.size()));
   for (size_t j = 0; j < curves.matches.size(); ++j) {
     const CoordinateMatch& match = curves.matches[j];
@@ -150,7 +149,7 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
       ++left_out;
       continue;
     }
-    result.pass = curvesAgree(result.agreement, command.min_correlation, command.max_sd_deg / kDegrees);
+    result.pass = curvesAgree(result.agreement, command.min_correlation, radians(command.max_sd_deg));
     passed += result.pass;
     results.push_back(result);
   }
@@ -181,9 +180,9 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
                                                          : std::string("fit flat");
     table << "| " << result.match->joint << " | " << (result.match->sign < 0 ? "-" : "") << result.match->reference
           << " | " << r << " | "
-          << fixedText(a.offset_free_sd * kDegrees, 2) << " | " << fixedText(a.offset * kDegrees, 2) << " | "
-          << fixedText(a.rms * kDegrees, 2) << " | " << fixedText(a.fit_range * kDegrees, 1) << " / "
-          << fixedText(a.reference_range * kDegrees, 1) << " | " << verdict << " |\n";
+          << fixedText(degrees(a.offset_free_sd), 2) << " | " << fixedText(degrees(a.offset), 2) << " | "
+          << fixedText(degrees(a.rms), 2) << " | " << fixedText(degrees(a.fit_range), 1) << " / "
+          << fixedText(degrees(a.reference_range), 1) << " | " << verdict << " |\n";
   }
   table << "\n" << passed << " of " << results.size() << " joints pass.\n";
   out << table.str();
@@ -196,11 +195,11 @@ int runCompare(const CompareCommand& command, std::ostream& out, std::ostream& e
                         {"reference", result.match->reference},
                         {"sign", result.match->sign},
                         {"r", std::isfinite(a.correlation) ? nlohmann::json(a.correlation) : nlohmann::json(nullptr)},
-                        {"offset_free_sd_deg", a.offset_free_sd * kDegrees},
-                        {"offset_deg", a.offset * kDegrees},
-                        {"rms_deg", a.rms * kDegrees},
-                        {"fit_range_deg", a.fit_range * kDegrees},
-                        {"reference_range_deg", a.reference_range * kDegrees},
+                        {"offset_free_sd_deg", degrees(a.offset_free_sd)},
+                        {"offset_deg", degrees(a.offset)},
+                        {"rms_deg", degrees(a.rms)},
+                        {"fit_range_deg", degrees(a.fit_range)},
+                        {"reference_range_deg", degrees(a.reference_range)},
                         {"pass", result.pass}});
     }
     const nlohmann::json json = {

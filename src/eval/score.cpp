@@ -9,6 +9,7 @@
 
 #include "kinefit/error.hpp"
 #include "eval/metrics.hpp"
+#include "util/angles.hpp"
 #include "util/npy.hpp"
 #include "model/so3.hpp"
 #include "util/text.hpp"
@@ -17,8 +18,6 @@
 namespace kinefit::internal {
 
 namespace {
-
-constexpr double kDegrees = 180.0 / M_PI;
 
 std::string bodyList(const Model& model) {
   std::vector<std::string> names;
@@ -307,13 +306,13 @@ nlohmann::json scoreJson(const Score& score) {
     bodies.push_back({{"name", score.body_names[i]},
                       {"id", score.bodies[i]},
                       {"mpjas_rad", score.angles.per_body[i]},
-                      {"mpjas_deg", score.angles.per_body[i] * kDegrees}});
+                      {"mpjas_deg", degrees(score.angles.per_body[i])}});
   }
   nlohmann::json json = {{"model", score.model},
                          {"frames", score.frames},
                          {"bodies", bodies},
                          {"mpjas_rad", score.angles.mpjas},
-                         {"mpjas_deg", score.angles.mpjas * kDegrees},
+                         {"mpjas_deg", degrees(score.angles.mpjas)},
                          {"per_frame_mpjas_rad", score.angles.per_frame}};
   if (score.has_positions) {
     nlohmann::json pa = nlohmann::json::array(), root = nlohmann::json::array();
@@ -339,11 +338,11 @@ std::string scoreTable(const Score& score) {
   text += "| body | MPJAS [rad] | MPJAS [deg] |\n|---|---:|---:|\n";
   for (size_t i = 0; i < score.bodies.size(); ++i) {
     std::snprintf(line, sizeof line, "| %s | %.4f | %.2f |\n", score.body_names[i].c_str(), score.angles.per_body[i],
-                  score.angles.per_body[i] * kDegrees);
+                  degrees(score.angles.per_body[i]));
     text += line;
   }
   std::snprintf(line, sizeof line, "| **overall** | **%.4f** | **%.2f** |\n", score.angles.mpjas,
-                score.angles.mpjas * kDegrees);
+                degrees(score.angles.mpjas));
   text += line;
   if (score.has_positions) {
     const PositionScore& p = score.positions;

@@ -8,14 +8,13 @@
 
 #include <Eigen/Geometry>
 
+#include "util/angles.hpp"
 #include "util/atomic_file.hpp"
 #include "kinefit/error.hpp"
 #include "model/so3.hpp"
 
 namespace kinefit::internal {
 namespace {
-
-constexpr double kDegrees = 180.0 / M_PI;
 
 void checkTrajectory(const Model& model, const QposTrajectory& qpos, const char* what) {
   const int nq = model.mj->nq;
@@ -127,10 +126,10 @@ std::string motText(const Model& model, const QposTrajectory& qpos, double fps, 
       angles.z() = unwrapNear(angles.z(), previous.z());
     }
     previous = angles;
-    for (int k = 0; k < 3; ++k) append(&text, "\t%.12g", angles[k] * kDegrees);
+    for (int k = 0; k < 3; ++k) append(&text, "\t%.12g", degrees(angles[k]));
     for (const ScalarJoint& sj : model.scalar_joints) {
       const bool hinge = m->jnt_type[sj.joint] == mjJNT_HINGE;
-      append(&text, "\t%.12g", hinge ? row[sj.qpos] * kDegrees : row[sj.qpos]);
+      append(&text, "\t%.12g", hinge ? degrees(row[sj.qpos]) : row[sj.qpos]);
     }
     text += "\n";
   }

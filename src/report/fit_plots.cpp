@@ -7,11 +7,11 @@
 #include "model/workspace.hpp"
 #include "physics/ground.hpp"
 #include "physics/physics_checks.hpp"
+#include "util/angles.hpp"
 
 namespace kinefit::internal {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
 const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
 double thresholdOf(const FitFolder& folder, const std::string& check) {
@@ -44,7 +44,7 @@ std::vector<std::string> jointAnglePlots(const FitFolder& folder) {
   for (const JointInfo& joint : folder.model->joints()) {
     if (joint.type == "free") continue;
     const bool slide = joint.type == "slide";
-    const double k = slide ? 1.0 : kDeg;
+    const double k = slide ? 1.0 : kDegreesPerRadian;
     LinePlot plot;
     plot.title = joint.name;
     plot.unit = slide ? "m" : "deg";
@@ -67,9 +67,9 @@ std::string linkErrorPlot(const FitFolder& folder) {
   plot.title = "Link-direction error per frame";
   plot.unit = "deg";
   plot.x_step = 1 / folder.fps;
-  plot.series.push_back({"mean over links", scaled(perFrameValues(folder, "link_angle_rad"), kDeg), kColours[0]});
+  plot.series.push_back({"mean over links", scaled(perFrameValues(folder, "link_angle_rad"), kDegreesPerRadian), kColours[0]});
   const double threshold = thresholdOf(folder, "link_angle");
-  if (std::isfinite(threshold)) plot.lines.push_back({threshold * kDeg, "mean limit"});
+  if (std::isfinite(threshold)) plot.lines.push_back({degrees(threshold), "mean limit"});
   return svgLinePlot(plot);
 }
 
