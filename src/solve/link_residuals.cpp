@@ -400,19 +400,30 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
   return cost;
 }
 
-void setStiffnessPrior(const Model& model, double noise, ResidualOptions* options) {
+void setJointPrior(const Model& model, double noise, ResidualOptions* options) {
   const mjModel* m = model.mj.get();
   const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
   options->prior_weight.resize(0);
   options->prior_target.resize(0);
   for (const ScalarJoint& joint : model.scalar_joints) {
     const double stiffness = m->jnt_stiffness[joint.joint];
-    if (!(stiffness > 0)) continue;
+    const double half_range = 0.5 * (joint.upper - joint.lower);  // inf when not limited
+    double belief = 0, target = 0;  // within belief of target
+    if (stiffness > 0) {
+      belief = 1 / std::sqrt(stiffness);
+      target = m->qpos_spring[joint.qpos];
+    } else if (!joint.bend && std::isfinite(half_range) && half_range > 0) {
+      belief = half_range;
+      target = m->qpos0[joint.qpos];
+    } else {
+      continue;
+    }
     if (options->prior_weight.size() == 0) {
       options->prior_weight = Eigen::VectorXd::Zero(m->nq);
-      options->prior_target = Eigen::Map<const Eigen::VectorXd>(m->qpos_spring, m->nq);
+      options->prior_target = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
     }
-    options->prior_weight[joint.qpos] = link_weight * noise * noise * stiffness;
+    options->prior_weight[joint.qpos] = link_weight * noise * noise / (belief * belief);
+    options->prior_target[joint.qpos] = target;
   }
 }
 

@@ -50,9 +50,9 @@ struct ResidualOptions {
   // input; unsteadyLinkWeight lowers it when the keypoints' bone lengths wobble.
   double unsteady_link_weight = 1;
   // A pull of single joints towards a target, 0.5 prior_weight[a] (q_a - prior_target[a])^2 per
-  // qpos address a of a fitted joint (both of size nq, or empty: none): the humanoid's toes, which
-  // trade against the ankle for the same heel and toe keypoints, held at their springref as far
-  // as the keypoints' noise leaves them undecided (setStiffnessPrior).
+  // qpos address a of a fitted joint (both of size nq, or empty: none): for example the humanoid's
+  // toes, which trade against the ankle for the same heel and toe keypoints, held at their
+  // springref as far as the keypoints' noise leaves them undecided (setJointPrior).
   Eigen::VectorXd prior_weight, prior_target;
   // Per local / global link, a factor on its weight (empty: 1 for every link): see
   // setLinkLengthWeights.
@@ -69,13 +69,19 @@ struct ResidualOptions {
 // Runs forward kinematics at qpos0 in ws.
 void setLinkLengthWeights(const Model& model, Workspace& ws, double noise, ResidualOptions* options);
 
-// options->prior_weight and prior_target from the MJCF joints with a positive stiffness k
-// [N m/rad, N/m for slides], read as a MAP prior like the temporal terms (motion_statistics.hpp):
-// link directions of noise `noise` [rad] weigh c/2 |e|^2 each (c = 1 / local links), and such a
-// joint is believed within 1 / sqrt(k) rad of its springref (k = 10: 18 deg), so it is pulled
-// there with weight c noise^2 k. Exact keypoints leave the joint wholly to them; noisy ones move
-// it only as far as they agree on it. Both are left empty when no joint has a stiffness.
-void setStiffnessPrior(const Model& model, double noise, ResidualOptions* options);
+// options->prior_weight and prior_target: a MAP prior on single joints, read like the temporal
+// terms (motion_statistics.hpp). Link directions of noise `noise` [rad] weigh c/2 |e|^2 each
+// (c = 1 / local links), so a joint believed within s of a target is pulled there with weight
+// c noise^2 / s^2:
+// - a joint with an MJCF stiffness k [N m/rad, N/m for slides] within 1 / sqrt(k) of its
+//   springref (k = 10: 18 deg): the humanoid's toes;
+// - any other limited joint but a bend joint (ScalarJoint::bend) within half its range of the
+//   rest pose (qpos0). The joints that the keypoints barely see otherwise take up their noise and
+//   sit at a limit: 2 cm of noise held the paper's +-3 deg spine joints there. Knees and elbows
+//   are seen whenever their limb is and get none.
+// Exact keypoints leave every joint wholly to them; noisy ones move it only as far as they agree
+// on it. Both are left empty when no joint qualifies.
+void setJointPrior(const Model& model, double noise, ResidualOptions* options);
 
 // Preallocated buffers: rows = 3 * links + twice the fitted joints (the neutral pull, the prior).
 struct ResidualBuffers {

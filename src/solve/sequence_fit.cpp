@@ -307,8 +307,8 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     if (options.weigh_links_by_length && weighed.fast.residual.local_link_weight.empty()) {
       setLinkLengthWeights(model, ws, motion.noise, &weighed.fast.residual);
     }
-    if (options.stiffness_prior && weighed.fast.residual.prior_weight.size() == 0) {
-      setStiffnessPrior(model, motion.noise, &weighed.fast.residual);
+    if (options.joint_prior && weighed.fast.residual.prior_weight.size() == 0) {
+      setJointPrior(model, motion.noise, &weighed.fast.residual);
     }
     fitFast(model, keypoints, motion, weighed, ws, &fit, log);
   } else {

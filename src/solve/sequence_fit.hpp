@@ -49,10 +49,11 @@ struct SequenceFitOptions {
   bool weigh_links_by_length = true;
   // frame and sequence: fit without the keypoint tracks' single-frame spikes (spike_filter.hpp).
   bool drop_spikes = true;
-  // frame and sequence: pull the joints that have an MJCF stiffness towards their springref as
-  // far as the keypoints' noise leaves them undecided (setStiffnessPrior, link_residuals.hpp),
-  // unless fast.residual already has a prior.
-  bool stiffness_prior = true;
+  // frame and sequence: pull the joints that have an MJCF stiffness towards their springref, and
+  // the other limited joints but knees and elbows towards the rest pose, as far as the keypoints'
+  // noise leaves them undecided (setJointPrior, link_residuals.hpp), unless fast.residual already
+  // has a prior.
+  bool joint_prior = true;
   // sequence: when > 0, the fitted sites may accelerate at most this many times as much as the
   // keypoints (both at model scale; the keypoints' counted as at least jitter_floor [model
   // m/frame^2] per frame): a rougher result is refined again with a stronger acceleration prior,

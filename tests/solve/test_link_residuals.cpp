@@ -97,7 +97,7 @@ void expectNormalEquationsAgree(const Model& model, int frames, FitColumns colum
   options.neutral_weight = 1e-2;
   options.huber = 0.02;  // some links beyond it: the rows are reweighted the same way
   options.unsteady_link_weight = 0.3;
-  setStiffnessPrior(model, 0.3, &options);  // a strong pull where the model has springs
+  setJointPrior(model, 0.3, &options);  // a strong pull on springs and narrow ranges
   std::mt19937 rng(5);
   std::normal_distribution<double> normal(0.0, 0.05);
   for (int f = 0; f < frames; ++f) {
@@ -125,30 +125,48 @@ void expectNormalEquationsAgree(const Model& model, int frames, FitColumns colum
   }
 }
 
-// The toes' spring as a MAP prior: weight c sigma^2 k (c = 1 / local links) at the toes only, and
-// none for exact keypoints; the normal equations keep agreeing with the residual Jacobian.
-TEST_F(LinkResidualsTest, TheStiffnessPriorWeighsTheSpringsByTheKeypointNoise) {
+// The joint prior as MAP: weight c sigma^2 k (c = 1 / local links) towards springref where a joint
+// has a stiffness k (the toes), c sigma^2 / (half range)^2 towards qpos0 for the other limited
+// joints, none for knees and elbows, and none at all for exact keypoints.
+TEST_F(LinkResidualsTest, TheJointPriorWeighsSpringsAndRangesByTheKeypointNoise) {
   const auto feet = loadModel(test::repoPath("mjcf/humanoid.xml"), readLayout(test::repoPath("models/body25b.xml")));
   const mjModel* m = feet->mj.get();
   ResidualOptions options;
-  setStiffnessPrior(*feet, 0.05, &options);
+  setJointPrior(*feet, 0.05, &options);
   ASSERT_EQ(options.prior_weight.size(), m->nq);
   const double c = 1.0 / feet->local_links.size();
-  for (int j = 0; j < m->njnt; ++j) {
-    const int a = m->jnt_qposadr[j];
+  int springs = 0, ranges = 0, bends = 0;
+  for (const ScalarJoint& joint : feet->scalar_joints) {
+    const int j = joint.joint, a = joint.qpos;
     const std::string name = mj_id2name(m, mjOBJ_JOINT, j);
-    if (m->jnt_type[j] == mjJNT_FREE) continue;
-    EXPECT_NEAR(options.prior_weight[a], name.rfind("toes_", 0) == 0 ? c * 0.05 * 0.05 * m->jnt_stiffness[j] : 0.0,
-                1e-15)
-        << name;
-    EXPECT_EQ(options.prior_target[a], m->qpos_spring[a]) << name;
+    const double half = 0.5 * (m->jnt_range[2 * j + 1] - m->jnt_range[2 * j]);
+    if (m->jnt_stiffness[j] > 0) {
+      ++springs;
+      EXPECT_NEAR(options.prior_weight[a], c * 0.05 * 0.05 * m->jnt_stiffness[j], 1e-15) << name;
+      EXPECT_EQ(options.prior_target[a], m->qpos_spring[a]) << name;
+    } else if (joint.bend) {
+      ++bends;
+      EXPECT_EQ(options.prior_weight[a], 0.0) << name;
+    } else {
+      ASSERT_TRUE(m->jnt_limited[j]) << name;
+      ++ranges;
+      EXPECT_NEAR(options.prior_weight[a], c * 0.05 * 0.05 / (half * half), 1e-12) << name;
+      EXPECT_EQ(options.prior_target[a], m->qpos0[a]) << name;
+    }
   }
-  setStiffnessPrior(*feet, 0.0, &options);
+  EXPECT_EQ(springs, 2);  // the toes
+  EXPECT_EQ(bends, 4);    // knees and elbows
+  EXPECT_GT(ranges, 20);
+  setJointPrior(*feet, 0.0, &options);
   EXPECT_EQ(options.prior_weight.maxCoeff(), 0.0);
-  setStiffnessPrior(*model, 0.05, &options);  // the humanoid's springs, whatever the layout sees
-  EXPECT_GT(options.prior_weight.maxCoeff(), 0.0);
-  setStiffnessPrior(*test::loadH36m17Model("mjcf/kinepose_imvip22.xml"), 0.05, &options);
-  EXPECT_EQ(options.prior_weight.size(), 0) << "no spring, no prior";
+  // The paper's model has no springs: its spine's +-2.9 deg joints weigh most.
+  const auto paper = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
+  setJointPrior(*paper, 0.05, &options);
+  ASSERT_EQ(options.prior_weight.size(), paper->mj->nq);
+  const int spine = paper->mj->jnt_qposadr[mj_name2id(paper->mj.get(), mjOBJ_JOINT, "SpineUp_z")];
+  const int knee = paper->mj->jnt_qposadr[mj_name2id(paper->mj.get(), mjOBJ_JOINT, "KneeR_y")];
+  EXPECT_EQ(options.prior_weight.maxCoeff(), options.prior_weight[spine]);
+  EXPECT_EQ(options.prior_weight[knee], 0.0);
 }
 
 TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {

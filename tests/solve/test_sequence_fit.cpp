@@ -237,7 +237,7 @@ SequenceFit fitWithPrior(const Model& model, const KeypointSequence& keypoints, 
   SequenceFitOptions options;
   options.algorithm = Algorithm::FastSequence;
   options.quiet = true;
-  options.stiffness_prior = prior;
+  options.joint_prior = prior;
   std::ostringstream log;
   return fitSequence(model, keypoints, options, log);
 }
@@ -266,6 +266,43 @@ TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheF
   EXPECT_LT(toes_held, 0.9 * toes_free);
   EXPECT_LT(ankle_held, 8.0);
   EXPECT_LE(ankle_held, ankle_free + 0.25);
+}
+
+// The paper's model lets its spine turn +-3 deg per joint, which the keypoints barely see: under
+// 2 cm of noise the spine joints took up the noise's pull and sat at a limit for whole sequences.
+// The range prior (weighed by the measured noise) holds them near rest and lowers the error of
+// every body.
+TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticOptions synth;
+  synth.frames = 60;
+  synth.seed = 4;
+  synth.max_step = M_PI / 200;
+  SyntheticMotion motion = synthesizeMotion(*model, synth);
+  addKeypointNoise(motion.keypoints, 0.02, 9);
+  const SequenceFit held = fitWithPrior(*model, motion.keypoints, true);
+  const SequenceFit free = fitWithPrior(*model, motion.keypoints, false);
+  // Mean share of their half range by which the spine joints miss the truth.
+  auto spineMiss = [&](const SequenceFit& fit) {
+    double sum = 0;
+    int count = 0;
+    for (const ScalarJoint& joint : model->scalar_joints) {
+      const std::string name = mj_id2name(model->mj.get(), mjOBJ_JOINT, joint.joint);
+      if (name.rfind("Spine", 0) != 0) continue;
+      const double half = 0.5 * (joint.upper - joint.lower);
+      sum += (fit.qpos.col(joint.qpos) - motion.qpos.col(joint.qpos)).cwiseAbs().mean() / half;
+      ++count;
+    }
+    return sum / count;
+  };
+  const std::vector<int> bodies = rotatingBodies(*model);
+  const double error_held = mpjas(*model, held.qpos, motion.qpos, bodies);
+  const double error_free = mpjas(*model, free.qpos, motion.qpos, bodies);
+  std::cout << "2 cm noise: MPJAS " << error_held << " rad with the joint prior, " << error_free
+            << " without; spine joints miss by " << spineMiss(held) << " / " << spineMiss(free)
+            << " of their half range\n";
+  EXPECT_LT(spineMiss(held), 0.7 * spineMiss(free));
+  EXPECT_LT(error_held, 0.95 * error_free);
 }
 
 // Where the toe keypoints do move (the generator swings the toes through most of their range)
