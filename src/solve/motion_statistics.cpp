@@ -83,7 +83,9 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   }
   stats.samples = wiggles.size();
   if (wiggles.empty()) return stats;
-  stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+  if (stats.samples >= MotionStatistics::kNoiseSamples) {
+    stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
+  }
   if (!spreads.empty()) {
     for (double& noise : spread_noises) noise = noise < 0 ? stats.noise : noise;
     stats.length_spread = upperMedian(spreads);
@@ -102,7 +104,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
 
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats) {
   TemporalTerms terms;
-  if (stats.samples < 3) {
+  if (stats.samples < MotionStatistics::kNoiseSamples) {
     terms.lambda = 1e-3;  // too short to tell a jump from motion: weak and quadratic
     return terms;
   }

@@ -19,9 +19,12 @@ struct MotionStatistics {
   // three frames with the noise's share taken out, so that noise alone does not pass for motion.
   double step = 0;
   // Deviation of one link direction's noise per tangent component [rad], from fourth
-  // differences: white noise has 70 times its variance there, smooth motion almost nothing.
+  // differences: white noise has 70 times its variance there, smooth motion almost nothing. 0
+  // (not measured) from fewer than kNoiseSamples of them: one or two may span a knee snapping
+  // straight and read as 0.36 rad of noise, which would weigh the joint priors and links as such.
   double noise = 0;
   size_t samples = 0;  // 5-frame stretches in which a local link was seen
+  static constexpr size_t kNoiseSamples = 3;
   // Relative frame-to-frame wobble of the bones' lengths (SiteLink::bone) beyond what the noise
   // explains (fourth differences, the same way): a monocular lifter's bone lengths, not noise.
   double length_wobble = 0;

@@ -73,6 +73,26 @@ TEST_F(MotionStatisticsTest, StepIsTheMotionEvenUnderNoise) {
   EXPECT_NEAR(measureMotion(*model, noisier).noise / n.noise, 2.0, 0.2);
 }
 
+// One or two 5-frame stretches say nothing reliable about noise (across a knee snapping straight
+// they read as tenths of a radian): the noise stays unmeasured, 0, as for exact keypoints.
+TEST_F(MotionStatisticsTest, TooFewFourthDifferencesMeasureNoNoise) {
+  SyntheticMotion noisy = motion(1, 12);
+  addKeypointNoise(noisy.keypoints, 0.02, 3);
+  EXPECT_GT(measureMotion(*model, noisy.keypoints).noise, 0.01);
+  // Keep one bone's keypoints in 6 frames: two stretches of one link.
+  const SiteLink& kept = model->local_links.front();
+  KeypointSequence sparse = noisy.keypoints;
+  for (int f = 0; f < sparse.frames; ++f) {
+    for (int k = 0; k < sparse.keypoints; ++k) {
+      if (f < 6 && (k == kept.keypoint_from || k == kept.keypoint_to)) continue;
+      sparse.point(f, k).setConstant(std::nan(""));
+    }
+  }
+  const MotionStatistics few = measureMotion(*model, sparse);
+  EXPECT_EQ(few.samples, 2u);
+  EXPECT_EQ(few.noise, 0.0);
+}
+
 TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
   const SyntheticMotion clean = motion();
   KeypointSequence wobbly = clean.keypoints;
