@@ -104,7 +104,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
 
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats) {
   TemporalTerms terms;
-  if (stats.samples < MotionStatistics::kNoiseSamples) {
+  if (stats.samples == 0) {
     terms.lambda = 1e-3;  // too short to tell a jump from motion: weak and quadratic
     return terms;
   }

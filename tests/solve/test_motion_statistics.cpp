@@ -188,6 +188,15 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   EXPECT_EQ(short_terms.lambda, 1e-3);
   EXPECT_EQ(short_terms.threshold, 0.0);
   EXPECT_EQ(short_terms.acceleration, 0.0);
+  // Two stretches (keypoints missing around them): the noise is unmeasured, the step is not, and
+  // the Cauchy term of clean motion applies, which lets a knee snap straight inside a gap.
+  s = MotionStatistics();
+  s.samples = 2;
+  s.step = 0.01;
+  t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.penalty, TemporalPenalty::Cauchy);
+  EXPECT_EQ(t.lambda, 3e-5);
+  EXPECT_NEAR(t.threshold, 0.06, 1e-15);
 }
 
 TEST_F(MotionStatisticsTest, WindowStopCostIsAShareOfTheSquaredNoiseUpToTheCap) {
