@@ -16,6 +16,12 @@
 #include "solve/smoothing.hpp"
 
 namespace kinefit {
+namespace {
+
+// With --contacts and a jitter cap: refits at most when the contact stage leaves it rougher.
+constexpr int kContactCapRefits = 4;
+
+}  // namespace
 
 FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOptions& options, std::ostream* progress) {
   internal::checkFitOptions(given.impl(), keypoints, options);
@@ -41,7 +47,8 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   std::vector<int> contact_iterations;
   // With --contacts the jitter cap must hold for what is written: when the contact stage makes
   // the result rougher than the cap, the fit runs again aiming lower by the overshoot (at most
-  // twice; the contact stage adds about the same roughness each time).
+  // kContactCapRefits times: the contact stage adds about the same roughness each time, but not
+  // exactly, and on the swing one refit was not always enough).
   internal::JitterCapOutput cap_output;
   for (;;) {
     fit = internal::fitSequence(*model, keypoints, sequence, log);
@@ -69,7 +76,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
     internal::Workspace ws(*model);
     cap_output.target = fit.jitter_cap.target;
     cap_output.ratio = internal::measureRoughness(*model, ws, seen, fit.qpos, fit.scale).ratio(internal::jitterFloor(sequence, seen));
-    if (cap_output.ratio <= cap_output.wanted || cap_output.refits == 2) break;
+    if (cap_output.ratio <= cap_output.wanted || cap_output.refits == kContactCapRefits) break;
     ++cap_output.refits;
     sequence.jitter_cap = cap_output.target * cap_output.wanted / cap_output.ratio;
   }

@@ -49,8 +49,12 @@ struct FastFitOptions {
   double step_tolerance = 1e-10;
   // The sequence mode raises window_cost_tolerance with the keypoints' noise sigma to
   // noise_stop_share sigma^2, at most noise_stop_cap per frame (windowStopCost,
-  // motion_statistics.hpp); a share of 0 never raises it.
+  // motion_statistics.hpp); a share of 0 never raises it. Its frame and backward passes, which
+  // only start the windows, raise cost_tolerance the same way with frame_noise_stop_share (a
+  // hundredth of the windows' share: their frames start the windows); frame mode, whose frame
+  // pass is its result, keeps cost_tolerance.
   double noise_stop_share = 0.1;
+  double frame_noise_stop_share = 0.001;
   double noise_stop_cap = 1e-6;
   // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
   // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)

@@ -174,7 +174,14 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
   FrameTargets targets;
   bool aligned = false, started = false;
   // The first fitted frame starts from no estimate of its own pose: no pull towards its start.
-  FastFitOptions cold = options.fast;
+  // The frame solver's options for the frame and backward passes: in sequence mode they stop
+  // within a small share of the keypoints' noise (FastFitOptions::frame_noise_stop_share).
+  FastFitOptions frames_fast = options.fast;
+  if (options.algorithm == Algorithm::FastSequence) {
+    frames_fast.cost_tolerance = windowStopCost(motion, options.fast.cost_tolerance,
+                                                options.fast.frame_noise_stop_share, options.fast.noise_stop_cap);
+  }
+  FastFitOptions cold = frames_fast;
   cold.start_pull = 0;
   std::vector<int> iterations(keypoints.frames, 0);
   LimbWatch watch(model);
@@ -196,7 +203,7 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
       aligned = true;
     }
     const FastFrameResult result =
-        solveFrameFast(model, ws, targets, columns, started ? options.fast : cold, scratch, &qpos);
+        solveFrameFast(model, ws, targets, columns, started ? frames_fast : cold, scratch, &qpos);
     started = started || !targets.empty();
     FrameReport& report = fit->frames[f];
     report.links = targets.local_count + targets.global_count;
@@ -218,7 +225,7 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     // A backward pass: twist the opening frames could not see comes from the first frames that
     // show it, before the windows refine (SPEC.md, boundary case 2).
     Progress backward("fit backwards", keypoints.frames - 1, options.quiet, log);
-    resolveBackwards(model, ws, keypoints, columns, options.fast, scratch, watch, keypoints.frames - 1, 0, false,
+    resolveBackwards(model, ws, keypoints, columns, frames_fast, scratch, watch, keypoints.frames - 1, 0, false,
                      &fit->qpos, &backward);
     backward.finish();
     // The automatic terms, each replaced by the options' value where that is set.

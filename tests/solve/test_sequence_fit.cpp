@@ -305,6 +305,31 @@ TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
   EXPECT_LT(error_held, 0.95 * error_free);
 }
 
+// Under noise the sequence mode's frame and backward passes stop within a small share of it
+// (FastFitOptions::frame_noise_stop_share): fewer iterations, and the windows end where they did.
+TEST_F(SequenceFitTest, TheFramePassStopsWithinTheNoiseAndTheWindowsFinishTheFit) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticMotion motion = test::synthesize(*model, 90, 6);
+  addKeypointNoise(motion.keypoints, 0.002, 8);
+  auto fitWithShare = [&](double share, long* evaluations) {
+    SequenceFitOptions options;
+    options.algorithm = Algorithm::FastSequence;
+    options.quiet = true;
+    options.fast.frame_noise_stop_share = share;
+    std::ostringstream log;
+    const SequenceFit fit = fitSequence(*model, motion.keypoints, options, log);
+    *evaluations = 0;
+    for (const FrameReport& frame : fit.frames) *evaluations += frame.fit.evaluations;
+    return mpjas(*model, fit.qpos, motion.qpos, rotatingBodies(*model));
+  };
+  long loose = 0, strict = 0;
+  const double error_loose = fitWithShare(0.001, &loose), error_strict = fitWithShare(0, &strict);
+  std::cout << "2 mm noise: " << loose << " evaluations with the noise stop, " << strict << " without; MPJAS "
+            << error_loose << " / " << error_strict << " rad\n";
+  EXPECT_LT(loose, 0.9 * strict);
+  EXPECT_NEAR(error_loose, error_strict, 0.03 * error_strict);
+}
+
 // Where the toe keypoints do move (the generator swings the toes through most of their range)
 // and are exact, the prior (weighed by the keypoints' noise) does not hold the toes back.
 TEST_F(SequenceFitTest, ToesFollowToeKeypointsThatDemandIt) {
