@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "model/so3.hpp"
 #include "model/observable_joints.hpp"
@@ -92,6 +93,20 @@ ResidualBuffers::ResidualBuffers(const Model& model, const FitColumns& columns) 
   std::vector<std::vector<char>> local_moves, global_moves;
   touched(model.local_links, &local_columns, &local_moves);
   touched(model.global_links, &global_columns, &global_moves);
+  local_sees.resize(model.local_links.size());
+  for (size_t i = 0; i < model.local_links.size(); ++i) {
+    for (size_t k = 0; k < local_columns[i].size(); ++k) {
+      const char sites = local_moves[i][k];
+      const int jnt = m->dof_jntid[columns.dofs[local_columns[i][k]]];
+      const int site = sites == kMovesTo ? model.local_links[i].site_to : model.local_links[i].site_from;
+      const bool through_site = sites != (kMovesTo | kMovesFrom) && m->jnt_type[jnt] == mjJNT_HINGE &&
+                                m->site_bodyid[site] == m->jnt_bodyid[jnt] &&
+                                (Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * site) -
+                                 Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * jnt)).norm() < 1e-9;
+      local_sees[i].push_back(!through_site);
+    }
+  }
+  seen.assign(columns.size(), 0);
   std::vector<int> column_of_dof(m->nv, -1);
   for (int c = 0; c < columns.size(); ++c) column_of_dof[columns.dofs[c]] = c;
   column_parent.assign(columns.size(), -1);
@@ -298,16 +313,25 @@ void addSharedColumns(ResidualBuffers& buffers, Eigen::MatrixXd* hessian, Eigen:
 }
 
 // The prior's terms 0.5 w_a (q_a - target_a)^2 of the fitted joints: one call per term with the
-// column, sqrt(w) and the weighted residual sqrt(w) d, after adding the cost.
+// column, sqrt(w) and the weighted residual sqrt(w) d, after adding the cost. Only the columns
+// that a present local link of targets sees (buffers.local_sees) get the prior.
 template <typename AddTerm>
 double priorTerms(const ResidualOptions& options, const FitColumns& columns, const Eigen::VectorXd& qpos,
-                  AddTerm add_term) {
+                  const FrameTargets& targets, ResidualBuffers* buffers, AddTerm add_term) {
   double cost = 0;
   if (options.prior_weight.size() == 0) return cost;
+  std::vector<char>& seen = buffers->seen;
+  std::fill(seen.begin(), seen.end(), 0);
+  for (size_t i = 0; i < buffers->local_columns.size(); ++i) {
+    if (!targets.local_present[i]) continue;
+    for (size_t k = 0; k < buffers->local_columns[i].size(); ++k) {
+      if (buffers->local_sees[i][k]) seen[buffers->local_columns[i][k]] = 1;
+    }
+  }
   for (int c = 3; c < columns.size(); ++c) {
     const int a = columns.qpos[c];
     const double w = options.prior_weight[a];
-    if (!(w > 0)) continue;
+    if (!(w > 0) || !seen[c]) continue;
     const double d = qpos[a] - options.prior_target[a];
     cost += 0.5 * w * d * d;
     add_term(c, std::sqrt(w), std::sqrt(w) * d);
@@ -352,7 +376,7 @@ double linkNormalEquations(const Model& model, const Workspace& ws, const FrameT
       (*gradient)[c] += options.neutral_weight * d;
     }
   }
-  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+  cost += priorTerms(options, columns, ws.qpos, targets, buffers, [&](int c, double root_w, double r) {
     if (!hessian) return;
     (*hessian)(c, c) += root_w * root_w;
     (*gradient)[c] += root_w * r;
@@ -390,7 +414,10 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
       buffers->J(row, c) = w;
     }
   }
-  cost += priorTerms(options, columns, ws.qpos, [&](int c, double root_w, double r) {
+  // Without buffers (a cost alone) the prior still needs to know which columns the frame sees.
+  std::unique_ptr<ResidualBuffers> own;
+  if (!buffers && options.prior_weight.size() > 0) own = std::make_unique<ResidualBuffers>(model, columns);
+  cost += priorTerms(options, columns, ws.qpos, targets, buffers ? buffers : own.get(), [&](int c, double root_w, double r) {
     if (!buffers) return;
     const int row = buffers->rows++;
     buffers->r[row] = r;

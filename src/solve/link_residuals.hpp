@@ -80,7 +80,10 @@ void setLinkLengthWeights(const Model& model, Workspace& ws, double noise, Resid
 //   sit at a limit: 2 cm of noise held the paper's +-3 deg spine joints there. Knees and elbows
 //   are seen whenever their limb is and get none.
 // Exact keypoints leave every joint wholly to them; noisy ones move it only as far as they agree
-// on it. Both are left empty when no joint qualifies.
+// on it. The residuals apply the pull in a frame only where a present local link turns or moves
+// the joint: a joint that no keypoint of the frame shows (an arm without its elbow keypoint) is
+// left to the temporal terms and the frame's start, which carry it from the frames that do.
+// Both are left empty when no joint qualifies.
 void setJointPrior(const Model& model, double noise, ResidualOptions* options);
 
 // Preallocated buffers: rows = 3 * links + twice the fitted joints (the neutral pull, the prior).
@@ -94,6 +97,11 @@ struct ResidualBuffers {
   // a zero Jacobian there).
   std::vector<std::vector<int>> local_columns, global_columns;
   static constexpr char kMovesTo = 1, kMovesFrom = 2;
+  // Per local link, per entry of local_columns: whether that column turns or moves the link. A
+  // hinge through the only site of the link that it carries does not (a shoulder joint and the
+  // thorax-to-shoulder link).
+  std::vector<std::vector<char>> local_sees;
+  std::vector<char> seen;  // per column, scratch: seen by a present local link in this frame
   // The same split for linkNormalEquations' assembly: the columns that move both sites of a
   // link are a chain of the column tree (those above both sites' bodies), named by its deepest
   // column (-1: none), summed in its tree pass; the rest move one site. Where the columns are

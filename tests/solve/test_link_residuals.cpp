@@ -169,6 +169,45 @@ TEST_F(LinkResidualsTest, TheJointPriorWeighsSpringsAndRangesByTheKeypointNoise)
   EXPECT_EQ(options.prior_weight[knee], 0.0);
 }
 
+// The prior pulls a joint only in frames where a present local link turns it: without the elbow
+// keypoint nothing shows the shoulder (the thorax-to-shoulder link passes through its hinges), and
+// the shoulder is left to the frames around it.
+TEST_F(LinkResidualsTest, TheJointPriorSkipsJointsThatNoPresentLinkShows) {
+  const auto paper = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
+  const mjModel* m = paper->mj.get();
+  const FitColumns columns = fitColumns(*paper);
+  ResidualOptions options;
+  setJointPrior(*paper, 0.05, &options);
+  SyntheticMotion motion = test::synthesize(*paper, 2);
+  Workspace ws(*paper);
+  ws.qpos = motion.qpos.row(1).transpose();
+  const int shoulder_qpos = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "ShoulderL_y")];
+  ws.qpos[shoulder_qpos] += 0.3;  // off the truth and off rest: the prior and the links both pull
+  updateLinkSitePositions(*paper, ws);
+  int shoulder = -1;
+  for (int c = 0; c < columns.size(); ++c) shoulder = columns.qpos[c] == shoulder_qpos ? c : shoulder;
+  ASSERT_GE(shoulder, 0);
+  ResidualBuffers buffers(*paper, columns);
+  Eigen::MatrixXd hessian(columns.size(), columns.size());
+  Eigen::VectorXd gradient(columns.size());
+  auto shoulderGradient = [&](const KeypointSequence& keypoints) {
+    FrameTargets frame;
+    observedTargets(*paper, keypoints, 1, &frame);
+    linkNormalEquations(*paper, ws, frame, columns, options, &buffers, &hessian, &gradient);
+    return gradient[shoulder];
+  };
+  EXPECT_GT(std::abs(shoulderGradient(motion.keypoints)), 1e-6);
+  KeypointSequence without_elbow = motion.keypoints;
+  without_elbow.point(1, paper->layout.keypointIndex("elbow_l")).setConstant(std::nan(""));
+  without_elbow.point(1, paper->layout.keypointIndex("wrist_l")).setConstant(std::nan(""));
+  EXPECT_EQ(shoulderGradient(without_elbow), 0.0) << "no link shows the shoulder, so neither may the prior";
+  // The cost agrees with and without buffers.
+  FrameTargets frame;
+  observedTargets(*paper, without_elbow, 1, &frame);
+  EXPECT_NEAR(linkResiduals(*paper, ws, frame, columns, options, nullptr),
+              linkNormalEquations(*paper, ws, frame, columns, options, &buffers, nullptr, nullptr), 1e-15);
+}
+
 TEST_F(LinkResidualsTest, NormalEquationsAgreeWithTheResidualJacobian) {
   expectNormalEquationsAgree(*model, 5);
   expectNormalEquationsAgree(*test::loadH36m17Model("mjcf/kinepose_imvip22.xml"), 5);
