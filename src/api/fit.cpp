@@ -48,7 +48,7 @@ FitResult fit(const Model& given, const KeypointSequence& keypoints, const FitOp
   // With --contacts the jitter cap must hold for what is written: when the contact stage makes
   // the result rougher than the cap, the fit runs again aiming lower by the overshoot (at most
   // kContactCapRefits times: the contact stage adds about the same roughness each time, but not
-  // exactly, and on the swing one refit was not always enough).
+  // exactly: on the swing two refits were not always enough).
   internal::JitterCapOutput cap_output;
   for (;;) {
     fit = internal::fitSequence(*model, keypoints, sequence, log);

@@ -322,7 +322,7 @@ double priorTerms(const ResidualOptions& options, const FitColumns& columns, con
   if (options.prior_weight.size() == 0) return cost;
   std::vector<char>& seen = buffers->seen;
   std::fill(seen.begin(), seen.end(), 0);
-  for (size_t i = 0; i < buffers->local_columns.size(); ++i) {
+  for (size_t i = 0; i < buffers->local_columns.size() && i < targets.local_present.size(); ++i) {
     if (!targets.local_present[i]) continue;
     for (size_t k = 0; k < buffers->local_columns[i].size(); ++k) {
       if (buffers->local_sees[i][k]) seen[buffers->local_columns[i][k]] = 1;
