@@ -185,16 +185,12 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
       // after kWholeRuns the search goes on on the whole sequence from the last run.
       result = start;
       Trial last_miss;
+      bool met = false;
       for (int run = 0; run < kWholeRuns; ++run) {
         found.ratio = refine(keypoints, found.weight, &result, &counts);
         ++cap->whole_runs;
-        if (found.ratio <= search.target || found.weight >= largest) {
-          cap->after = found.ratio;
-          cap->acceleration = found.weight;
-          *qpos = std::move(result);
-          iterations->swap(counts);
-          return found.weight;
-        }
+        met = found.ratio <= search.target || found.weight >= largest;
+        if (met) break;
         double slope = stretch_slope;
         if (last_miss.weight > 0 && last_miss.ratio > found.ratio) {
           slope = (last_miss.ratio - found.ratio) / std::log(found.weight / last_miss.weight);
@@ -205,7 +201,12 @@ double refineWithJitterCap(const Model& model, Workspace& ws, const KeypointSequ
       }
       *qpos = std::move(result);
       iterations->swap(counts);
-      searchWhole(last_miss);
+      if (met) {
+        cap->after = found.ratio;
+        cap->acceleration = found.weight;
+      } else {
+        searchWhole(last_miss);
+      }
       return cap->acceleration;
     }
   }
