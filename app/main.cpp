@@ -300,6 +300,8 @@ int main(int argc, char** argv) {
   std::string speed_case;  // internal: the speed suite re-runs kinefit with one case to measure it alone
   bench_app->add_option("--speed-case", speed_case)->group("");
   bench_app->add_option("--out", bench.out, "Also write the Markdown to this file");
+  bench_app->add_option("--sequences-csv", bench.sequences_csv,
+                        "robustness: also write every fit's MPJAS (mode, corruption, sequence) to this CSV");
   bench_app->add_flag("--quiet", bench.quiet, "No progress on stderr");
 
   try {

@@ -82,6 +82,7 @@ struct BenchCommand {
   int opening_frames = 3;  // ProtocolOptions::opening_frames: extended frames opening each extbent sequence
   double lambda = -1;  // temporal weight of 2_M; negative = the paper's per speed (0.7 a, 0.5 b, 0.3 c)
   std::string out;     // optional: also write the Markdown to this file (atomically)
+  std::string sequences_csv;  // robustness, optional: every fit's MPJAS as CSV (atomically)
   bool quiet = false;  // no progress on stderr
   // False: each suite fits its own default algorithms (speed: frame, sequence, 1b, 2_5;
   // robustness: 1b, frame, sequence); true: every suite fits `algorithms`.

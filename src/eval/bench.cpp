@@ -174,7 +174,10 @@ std::vector<std::string> suiteAlgorithms(const BenchCommand& command, const std:
 }
 
 void validateBenchCommand(const BenchCommand& command) {
-  benchSuites(command);
+  const std::vector<std::string> suites = benchSuites(command);
+  if (!command.sequences_csv.empty() && std::find(suites.begin(), suites.end(), "robustness") == suites.end()) {
+    throw Error("bench: --sequences-csv needs the robustness suite (--suite robustness)");
+  }
   validateThreadCount("bench", command.threads);
   if (command.repeats < 1) throw Error("bench: --repeats must be at least 1, got " + std::to_string(command.repeats));
   if (command.real_frames < 2) {
@@ -581,7 +584,12 @@ int runBench(const BenchCommand& command, std::ostream& out, std::ostream& err) 
     } else if (suite == "agreement") {
       text = internal::agreementBenchMarkdown(command, internal::runAgreementBench(command, err));
     } else {
-      text = internal::robustnessBenchMarkdown(command, internal::runRobustnessBench(command, err));
+      const internal::RobustnessResult result = internal::runRobustnessBench(command, err);
+      text = internal::robustnessBenchMarkdown(command, result);
+      if (!command.sequences_csv.empty()) {
+        internal::writeFileAtomically(command.sequences_csv, internal::robustnessSequencesCsv(result));
+        if (!command.quiet) err << "bench: wrote " << command.sequences_csv << "\n";
+      }
     }
     out << text << std::flush;
     markdown += text;

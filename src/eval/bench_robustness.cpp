@@ -27,6 +27,8 @@ const std::vector<RobustnessCondition>& robustnessConditions() {
       {"missing 30%", 0, 0.3, 0},
       {"bone lengths +-10%", 0, 0, 0.1},
       {"outliers 1% (20-40 cm, one frame)", 0, 0, 0, 0.01},
+      // Last, so that the rows above keep their seeds: an estimator's output is noisy and has gaps.
+      {"noise 2 cm + missing 30%", 0.02, 0.3, 0},
   };
   return conditions;
 }
@@ -73,6 +75,7 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
     if (s.boundary_case == 0) sequences.push_back(std::move(s));
   }
   result.sequences = static_cast<int>(sequences.size());
+  for (const ProtocolSequence& s : sequences) result.sequence_names.push_back(s.name);
   result.frames_per_sequence = protocol_options.frames;
   const std::vector<int> bodies = rotatingBodies(*model);
   std::vector<RotationTrajectory> truth;
@@ -124,6 +127,7 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
   });
 
   result.cells.assign(nconditions, std::vector<RobustnessCell>(nalgorithms));
+  for (const Outcome& o : outcomes) result.sequence_mpjas.push_back(o.error.empty() ? o.mpjas : std::nan(""));
   for (int a = 0; a < nalgorithms; ++a) {
     for (int c = 0; c < nconditions; ++c) {
       RobustnessCell& cell = result.cells[c][a];
@@ -166,7 +170,7 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
      << result.frames_per_sequence << " frames (seed " << result.seed << "), keypoints corrupted per row, seeded "
      << "(the same corrupted input for every mode). E = MPJAS in rad over the paper's rotating bodies, pooled over "
      << "frames, against the hidden truth, as the protocol bench scores it. Noise: independent Gaussian per "
-     << "coordinate (keypoints in metres). Missing: each keypoint NaN with the given probability, per frame. "
+     << "coordinate (keypoints in metres). Missing: each keypoint NaN with the given probability, per frame (after the noise where a row has both). "
      << "Bone lengths: per frame, each link vector scaled about its parent keypoint by its own factor in "
      << "[0.9, 1.1], propagated down the chain. 2_5 is left out by default (about 7 frames/s: 5,000 fits would "
      << "take over 10 minutes); --algorithms 1b,frame,sequence,2_5 adds it. Suite time "
@@ -193,7 +197,7 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
   }
   md << "\n";
 
-  md << "## Targets (issue 4)\n\n| target |";
+  md << "## Targets (issues 4 and 15)\n\n| target |";
   for (const std::string& a : result.algorithms) md << " " << a << " |";
   md << "\n|---|";
   for (size_t a = 0; a < result.algorithms.size(); ++a) md << "---|";
@@ -216,6 +220,12 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
   row("noise 2 cm: MPJAS <= 0.10 rad", [&](size_t a) {
     return fixedText(cells[noise2][a].mpjas, 4) + " " + mark(cells[noise2][a].mpjas <= 0.10);
   });
+  row("noise 2 cm: MPJAS <= 0.050 rad (issue 15)", [&](size_t a) {
+    return fixedText(cells[noise2][a].mpjas, 4) + " " + mark(cells[noise2][a].mpjas <= 0.050);
+  });
+  row("missing 30%: MPJAS <= 0.020 rad (issue 15)", [&](size_t a) {
+    return fixedText(cells[missing30][a].mpjas, 4) + " " + mark(cells[missing30][a].mpjas <= 0.020);
+  });
   row("bone lengths +-10%: <= 1.2x clean", [&](size_t a) {
     const double ratio = cells[bones][a].mpjas / cells[clean][a].mpjas;
     return fixedText(ratio, 2) + "x " + mark(ratio <= 1.2);
@@ -227,6 +237,19 @@ std::string robustnessBenchMarkdown(const BenchCommand& command, const Robustnes
   });
   md << "\n";
   return md.str();
+}
+
+std::string robustnessSequencesCsv(const RobustnessResult& result) {
+  std::ostringstream csv;
+  csv << "algorithm,condition,sequence,mpjas_rad\n";
+  const size_t nconditions = result.conditions.size(), nsequences = result.sequence_names.size();
+  for (size_t job = 0; job < result.sequence_mpjas.size(); ++job) {
+    const size_t a = job / (nconditions * nsequences), c = (job / nsequences) % nconditions, i = job % nsequences;
+    csv << result.algorithms[a] << "," << result.conditions[c].name << "," << result.sequence_names[i] << ",";
+    if (std::isfinite(result.sequence_mpjas[job])) csv << fixedText(result.sequence_mpjas[job], 6);
+    csv << "\n";
+  }
+  return csv.str();
 }
 
 }  // namespace kinefit::internal

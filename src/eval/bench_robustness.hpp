@@ -24,7 +24,7 @@ struct RobustnessCondition {
 };
 
 // The suite's rows: clean, noise 1 / 2 / 5 cm, missing 10% / 30%, bone lengths +-10%, one-frame
-// outliers on 1% of the keypoints.
+// outliers on 1% of the keypoints, and 2 cm of noise with 30% missing.
 const std::vector<RobustnessCondition>& robustnessConditions();
 
 // A copy of clean with condition applied to the estimator's keypoints (the layout's input
@@ -50,6 +50,9 @@ struct RobustnessResult {
   std::vector<std::string> algorithms;
   std::vector<RobustnessCondition> conditions;
   std::vector<std::vector<RobustnessCell>> cells;  // [condition][algorithm]
+  std::vector<std::string> sequence_names;         // the protocol's main sequences, in order
+  // Per fit, [algorithm][condition][sequence] flattened in that order: MPJAS, NaN where it failed.
+  std::vector<double> sequence_mpjas;
   double seconds = 0;                              // wall time of the suite [s]
 };
 
@@ -62,5 +65,9 @@ RobustnessResult runRobustnessBench(const BenchCommand& command, std::ostream& e
 // The MPJAS table (rows: conditions, columns: modes), completion per condition, and the issue's
 // targets checked per mode.
 std::string robustnessBenchMarkdown(const BenchCommand& command, const RobustnessResult& result);
+
+// Every fit's MPJAS as CSV (algorithm, condition, sequence, mpjas_rad; empty where the fit
+// failed): which sequences a pooled row comes from.
+std::string robustnessSequencesCsv(const RobustnessResult& result);
 
 }  // namespace kinefit::internal
