@@ -362,7 +362,9 @@ int solveWindow(const Model& model, Workspace& ws, const FitColumns& columns, co
   while (iterations < options.max_iterations) {
     ++iterations;
     buildWindowSystem(columns, options, temporal, scratch, qpos, frames, fixed_frames);
-    const bool exactly = options.exact_acceleration_solve && temporal.acceleration > 0;
+    // A strong acceleration term leaves the gradients' preconditioner far from the system.
+    const bool exactly =
+        (options.exact_acceleration_solve || temporal.acceleration_everywhere) && temporal.acceleration > 0;
     if ((exactly ? system.solveExactly(frames)
                  : system.solve(frames, options.linear_iterations, options.linear_tolerance)) < 0) {
       break;
@@ -462,7 +464,9 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
     // the conjugate gradients would only add time
     // (docs/decisions/2026-12-15-second-differences-near-straight-limbs.md).
     TemporalTerms window_terms = temporal;
-    if (!anyLimbStraight(model, block, frames, options.straight_bend)) window_terms.acceleration = 0;
+    if (!temporal.acceleration_everywhere && !anyLimbStraight(model, block, frames, options.straight_bend)) {
+      window_terms.acceleration = 0;
+    }
     with_acceleration += window_terms.acceleration > 0;
     const int used = solveWindow(model, ws, columns, options, window_terms, scratch, block, frames, fixed);
     // The frames past keep are solved again by the next window: start it from this window's

@@ -76,7 +76,8 @@ struct FastFitOptions {
   double max_step = 0.5;
   // Weight (per squared radian) of the second difference of every variable over three frames
   // (with the first differences' penalty and threshold); < 0: automatic, 0: none. Applied in the windows
-  // where some bend joint starts within straight_bend [rad] of straight.
+  // where some bend joint starts within straight_bend [rad] of straight (the automatic term under
+  // noise: in every window, TemporalTerms::acceleration_everywhere).
   double acceleration = -1;
   double straight_bend = 0.1;
   // The second differences also on the bend joints (knees, elbows). Off for the automatic term,

@@ -13,10 +13,6 @@
 
 namespace kinefit::internal {
 
-// How far keypoint directions stray from a rigid model where no noise explains it [rad]: fits of
-// real recordings leave mean link angles of 2.6-3.7 deg (0.045-0.065 rad).
-constexpr double kRigidMismatch = 0.05;
-
 FitColumns fitColumns(const Model& model) {
   FitColumns columns;
   const double inf = std::numeric_limits<double>::infinity();

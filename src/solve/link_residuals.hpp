@@ -14,6 +14,10 @@
 
 namespace kinefit::internal {
 
+// How far keypoint directions stray from a rigid model where no noise explains it [rad]: fits of
+// real recordings leave mean link angles of 2.6-3.7 deg (0.045-0.065 rad).
+inline constexpr double kRigidMismatch = 0.05;
+
 // The variables a Gauss-Newton solver moves: first the root's rotation (3 body-frame tangent
 // columns), then scalar qpos entries: the joints that some link can see for the fit (the others
 // keep their value), also the root position and every joint for the contact stage.

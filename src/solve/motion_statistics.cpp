@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "solve/link_residuals.hpp"
 #include "util/median.hpp"
 
 namespace kinefit::internal {
@@ -15,6 +16,9 @@ namespace {
 constexpr double kMedianAbs1 = 0.6745;
 constexpr double kMedianNorm2 = 1.177;
 constexpr int kStepLag = 3;
+// The acceleration term's weight over lambda under noise: (typical step / typical change of
+// step)^2 (autoTemporalTerms).
+constexpr double kAccelerationPerStep = 30;
 // The temporal penalty's scale over the typical step (autoTemporalTerms).
 constexpr double kCauchyScale = 3;
 // A bone's length spread counts from this many frames in which it is seen.
@@ -124,6 +128,17 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
                                        : std::numeric_limits<double>::infinity();
   const double slope_bound = 3 * link_weight * sigma / h;
   terms.lambda = std::clamp(std::min(gaussian, slope_bound), 3e-5, 10.0);
+  // Under noise the second differences smooth best: ordinary motion changes its speed by about
+  // s / sqrt(30) per frame (a period of about 34 frames), so mu = 30 lambda, weighed by the share
+  // of the links' misfit that white noise explains (a lifter's smooth output has little noise
+  // and its misfit is the rigid model's). Once that is above the straight limbs' 1e-3 it goes
+  // into every window.
+  const double explained = sigma * sigma / (sigma * sigma + kRigidMismatch * kRigidMismatch);
+  const double smoothing = kAccelerationPerStep * terms.lambda * explained;
+  if (smoothing > terms.acceleration) {
+    terms.acceleration = smoothing;
+    terms.acceleration_everywhere = true;
+  }
   return terms;
 }
 

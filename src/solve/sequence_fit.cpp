@@ -235,7 +235,10 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
       temporal.penalty = TemporalPenalty::Huber;
       temporal.threshold = temporal.acceleration_threshold = options.fast.temporal_huber;
     }
-    if (options.fast.acceleration >= 0) temporal.acceleration = options.fast.acceleration;
+    if (options.fast.acceleration >= 0) {
+      temporal.acceleration = options.fast.acceleration;
+      temporal.acceleration_everywhere = false;  // a weight set by hand keeps its documented windows
+    }
     fit->lambda = temporal.lambda;
     fit->temporal_threshold = temporal.threshold;
     fit->temporal_penalty = temporal.threshold > 0 ? penaltyName(temporal.penalty) : "quadratic";

@@ -21,6 +21,10 @@ struct TemporalTerms {
   double acceleration = 0;            // per squared radian (per squared frame)
   double acceleration_threshold = 0;  // [rad]
   TemporalPenalty penalty = TemporalPenalty::Huber;
+  // The acceleration term in every window, solved exactly, instead of only where a limb is
+  // straight: under noise it is the prior that averages the noise out, not only what carries a
+  // straight limb's unseen twist.
+  bool acceleration_everywhere = false;
 };
 
 // "huber" or "cauchy".

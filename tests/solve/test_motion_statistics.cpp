@@ -168,9 +168,22 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   EXPECT_NEAR(t.threshold, 0.09, 1e-15);
   EXPECT_NEAR(t.acceleration_threshold, 0.09, 1e-15);
   EXPECT_EQ(t.acceleration, 1e-3);
-  // Some noise, motion well above it: Gaussian, c sigma^2 / s^2 = (1/16) 0.01^2 / 0.03^2.
+  EXPECT_FALSE(t.acceleration_everywhere);
+  // Some noise, motion well above it: Gaussian, c sigma^2 / s^2 = (1/16) 0.01^2 / 0.03^2; the
+  // second differences 30 lambda, times the share 0.01^2 / (0.01^2 + 0.05^2) = 1/26 of the
+  // misfit the noise explains, in every window.
   s.noise = 0.01;
-  EXPECT_NEAR(autoTemporalTerms(*model, s).lambda, 0.0625 / 9, 1e-15);
+  t = autoTemporalTerms(*model, s);
+  EXPECT_NEAR(t.lambda, 0.0625 / 9, 1e-15);
+  EXPECT_NEAR(t.acceleration, 30 * 0.0625 / 9 / 26, 1e-15);
+  EXPECT_TRUE(t.acceleration_everywhere);
+  // A lifter's smooth output (noise 0.001 rad): 30 lambda / 2501 is far below 1e-3, which stays,
+  // near straight limbs only.
+  s.noise = 0.001;
+  t = autoTemporalTerms(*model, s);
+  EXPECT_EQ(t.acceleration, 1e-3);
+  EXPECT_FALSE(t.acceleration_everywhere);
+  s.noise = 0.01;
   // Slow motion under the same noise: the Gaussian weight (1/16) 1e-4 / 1e-6 = 6.25 would give a
   // slope of 0.125 at h = 0.02; held at 3 c sigma = 0.001875, lambda = 0.09375.
   s.step = 0.001;

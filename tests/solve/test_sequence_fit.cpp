@@ -305,6 +305,36 @@ TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
   EXPECT_LT(error_held, 0.95 * error_free);
 }
 
+// Under noise the second differences are the smoother, in every window (autoTemporalTerms):
+// white noise on slow motion is averaged better by a prior on the change of speed than by one on
+// the speed alone. The same fit with the weight the straight limbs use (1e-3, set by hand, so
+// only near straight limbs) is the comparison.
+TEST_F(SequenceFitTest, UnderNoiseTheSecondDifferencesSmoothEveryWindow) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  SyntheticOptions synth;
+  synth.frames = 120;
+  synth.seed = 12;
+  synth.max_step = M_PI / 200;
+  SyntheticMotion motion = synthesizeMotion(*model, synth);
+  addKeypointNoise(motion.keypoints, 0.02, 5);
+  auto fitWith = [&](double acceleration) {
+    SequenceFitOptions options;
+    options.algorithm = Algorithm::FastSequence;
+    options.quiet = true;
+    options.fast.acceleration = acceleration;
+    std::ostringstream log;
+    return fitSequence(*model, motion.keypoints, options, log);
+  };
+  const SequenceFit automatic = fitWith(-1), near_straight = fitWith(1e-3);
+  const std::vector<int> bodies = rotatingBodies(*model);
+  const double error_automatic = mpjas(*model, automatic.qpos, motion.qpos, bodies);
+  const double error_near_straight = mpjas(*model, near_straight.qpos, motion.qpos, bodies);
+  std::cout << "2 cm noise: MPJAS " << error_automatic << " rad with mu " << automatic.temporal_acceleration
+            << " in every window, " << error_near_straight << " with 1e-3 near straight limbs\n";
+  EXPECT_GT(automatic.temporal_acceleration, 0.01);
+  EXPECT_LT(error_automatic, 0.95 * error_near_straight);
+}
+
 // Under noise the sequence mode's frame and backward passes stop within a small share of it
 // (FastFitOptions::frame_noise_stop_share): fewer iterations, and the windows end where they did.
 TEST_F(SequenceFitTest, TheFramePassStopsWithinTheNoiseAndTheWindowsFinishTheFit) {
