@@ -14,6 +14,7 @@ namespace kinefit::internal {
 double guessMetresPerUnit(const Model& model, const KeypointSequence& keypoints) {
   std::vector<double> lengths;
   for (const SiteLink& link : model.local_links) {
+    if (link.bridge()) continue;
     for (int f = 0; f < keypoints.frames; ++f) {
       if (keypoints.present(f, link.keypoint_from) && keypoints.present(f, link.keypoint_to)) {
         lengths.push_back((keypoints.point(f, link.keypoint_to) - keypoints.point(f, link.keypoint_from)).norm());

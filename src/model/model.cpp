@@ -98,6 +98,64 @@ const LayoutMapping& chooseMapping(const mjModel* m, const std::string& model_na
               ", and every one names sites this model lacks; the model's sites are: " + siteList(m));
 }
 
+// Bridges between every two keypoints two or three bones apart in the keypoint tree (bone_parent),
+// from one's site to the other's, unless some link already joins them or their sites lie on two
+// branches of the body tree (a knee and the spine): such a link would couple the branches and cost
+// every frame's system its tree-sparse factorisation (FastScratch::tree_sparse).
+void addBridges(const std::vector<int>& bone_parent, Model* model) {
+  const mjModel* m = model->mj.get();
+  auto ancestorOrSelf = [m](int body, int of) {
+    for (int b = of; b >= 0; b = b > 0 ? m->body_parentid[b] : -1) {
+      if (b == body) return true;
+    }
+    return false;
+  };
+  auto oneChain = [&](int site_a, int site_b) {
+    const int a = m->site_bodyid[site_a], b = m->site_bodyid[site_b];
+    return ancestorOrSelf(a, b) || ancestorOrSelf(b, a);
+  };
+  const int count = static_cast<int>(bone_parent.size());
+  std::vector<std::vector<int>> neighbours(count);
+  for (int k = 0; k < count; ++k) {
+    if (bone_parent[k] < 0) continue;
+    neighbours[k].push_back(bone_parent[k]);
+    neighbours[bone_parent[k]].push_back(k);
+  }
+  auto linked = [&](int a, int c) {
+    for (const auto* links : {&model->local_links, &model->global_links}) {
+      for (const SiteLink& link : *links) {
+        if ((link.keypoint_from == a && link.keypoint_to == c) || (link.keypoint_from == c && link.keypoint_to == a)) {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  auto add = [&](int a, int c, std::array<int, 2> over) {
+    if (c <= a || model->keypoint_site[a] < 0 || model->keypoint_site[c] < 0 || linked(a, c)) return;
+    if (!oneChain(model->keypoint_site[a], model->keypoint_site[c])) return;
+    SiteLink bridge;
+    bridge.site_from = model->keypoint_site[a];
+    bridge.site_to = model->keypoint_site[c];
+    bridge.keypoint_from = a;
+    bridge.keypoint_to = c;
+    bridge.over = over;
+    model->local_links.push_back(bridge);
+  };
+  // Paths a - k - c and a - k - l - c of distinct keypoints (a tree has one path between two).
+  for (int a = 0; a < count; ++a) {
+    for (int k : neighbours[a]) {
+      for (int c : neighbours[k]) {
+        if (c == a) continue;
+        add(a, c, {k, -1});
+        for (int d : neighbours[c]) {
+          if (d != k) add(a, d, {k, c});
+        }
+      }
+    }
+  }
+}
+
 SiteLink resolveLink(const mjModel* m, const LayoutLink& link) {
   SiteLink resolved;
   resolved.site_from = mj_name2id(m, mjOBJ_SITE, link.site_from.c_str());
@@ -243,6 +301,8 @@ std::shared_ptr<const Model> modelWithLayout(std::shared_ptr<const mjModel> mj, 
   for (auto* links : {&model->local_links, &model->global_links}) {
     for (SiteLink& link : *links) link.bone = bone_parent[link.keypoint_to] == link.keypoint_from;
   }
+  model->layout_local_links = model->local_links.size();
+  addBridges(bone_parent, model.get());
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const auto& link : *links) {
       for (int site : {link.site_from, link.site_to}) {

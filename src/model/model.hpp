@@ -9,6 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,13 @@ struct SiteLink {
   // bone longer or shorter (ResidualOptions::unsteady_link_weight). Only the first one makes
   // the keypoint tree (keypointTree).
   bool bone = false;
+  // A bridge over these keypoints (-1: none; a link of the layout has none): it joins two
+  // keypoints two or three bones apart in the keypoint tree whose sites lie along one chain of
+  // bodies (hip to ankle over the knee; the right hip to the left knee over the pelvis and the
+  // left hip) and counts only in frames that miss every keypoint between them, where it still
+  // shows where the limb points.
+  std::array<int, 2> over = {-1, -1};
+  bool bridge() const { return over[0] >= 0; }
 };
 
 // One scalar (hinge or slide) joint the fit drives.
@@ -54,7 +62,9 @@ struct Model {
   Layout layout;
   LayoutMapping mapping;          // the layout's mapping chosen for this model
   std::vector<int> keypoint_site; // per keypoint: site id, or -1 when the layout leaves it unmapped
+  // The layout's local links, then the bridges derived from them (SiteLink::over).
   std::vector<SiteLink> local_links;
+  size_t layout_local_links = 0;  // how many of local_links the layout gives
   std::vector<SiteLink> global_links;
   std::vector<int> link_sites;    // distinct sites used by any link, for Jacobians
   // linkKinematics can place link_sites (link_kinematics.hpp): the fast solver's evaluations

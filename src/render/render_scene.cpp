@@ -168,7 +168,9 @@ RenderScene makeRenderScene(std::shared_ptr<const Model> model, const QposTrajec
                                                                  : medianRootOffset(*model, qpos, *keypoints, scale);
     scene.keypoint_count = keypoints->keypoints;
     scene.keypoints = placeKeypoints(*keypoints, scale, offset);
-    for (const SiteLink& link : model->local_links) scene.links.emplace_back(link.keypoint_from, link.keypoint_to);
+    for (const SiteLink& link : model->local_links) {
+      if (!link.bridge()) scene.links.emplace_back(link.keypoint_from, link.keypoint_to);
+    }
   }
   return scene;
 }

@@ -13,6 +13,11 @@ void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& key
   for (size_t i = 0; i < links.size(); ++i) {
     const SiteLink& link = links[i];
     if (!keypoints.present(frame, link.keypoint_from) || !keypoints.present(frame, link.keypoint_to)) continue;
+    // A bridge only where every keypoint it spans is missing: the bones it spans say more.
+    if (link.bridge() && (keypoints.present(frame, link.over[0]) ||
+                          (link.over[1] >= 0 && keypoints.present(frame, link.over[1])))) {
+      continue;
+    }
     const Eigen::Vector3d v = keypoints.point(frame, link.keypoint_to) - keypoints.point(frame, link.keypoint_from);
     const double length = v.norm();
     if (!(length > 1e-9)) continue;  // coincident keypoints carry no direction

@@ -425,7 +425,7 @@ double linkResiduals(const Model& model, const Workspace& ws, const FrameTargets
 
 void setJointPrior(const Model& model, double noise, ResidualOptions* options) {
   const mjModel* m = model.mj.get();
-  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  const double link_weight = 1.0 / std::max<size_t>(model.layout_local_links, 1);
   options->prior_weight.resize(0);
   options->prior_target.resize(0);
   for (const ScalarJoint& joint : model.scalar_joints) {
@@ -454,25 +454,29 @@ void setLinkLengthWeights(const Model& model, Workspace& ws, double noise, Resid
   const mjModel* m = model.mj.get();
   ws.qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
   updateSitePositions(model, ws);
-  auto weigh = [&](const std::vector<SiteLink>& links, std::vector<double>* weights) {
+  // The mean length and the normalisation count the layout's links (the first `own`); bridges
+  // are weighed on the same scale.
+  auto weigh = [&](const std::vector<SiteLink>& links, size_t own, std::vector<double>* weights) {
     weights->assign(links.size(), 1.0);
     double sum = 0;
     Eigen::Vector3d unit;
     for (size_t i = 0; i < links.size(); ++i) {
       modelLinkVector(ws, links[i], &unit, &(*weights)[i]);
-      sum += (*weights)[i];
+      if (i < own) sum += (*weights)[i];
     }
     if (!(sum > 0)) return weights->assign(links.size(), 1.0);
-    const double mean = sum / links.size();
+    const double mean = sum / own;
     double total = 0;
-    for (double& w : *weights) {
+    for (size_t i = 0; i < links.size(); ++i) {
+      double& w = (*weights)[i];
       const double link_noise = noise * mean / std::max(w, 0.2 * mean);
-      total += w = 1 / (kRigidMismatch * kRigidMismatch + link_noise * link_noise);
+      w = 1 / (kRigidMismatch * kRigidMismatch + link_noise * link_noise);
+      if (i < own) total += w;
     }
-    for (double& w : *weights) w *= links.size() / total;
+    for (double& w : *weights) w *= own / total;
   };
-  weigh(model.local_links, &options->local_link_weight);
-  weigh(model.global_links, &options->global_link_weight);
+  weigh(model.local_links, model.layout_local_links, &options->local_link_weight);
+  weigh(model.global_links, model.global_links.size(), &options->global_link_weight);
 }
 
 }  // namespace kinefit::internal

@@ -44,6 +44,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   // Per bone: its lengths' relative spread over the whole sequence, and its direction noise.
   std::vector<double> spreads, spread_noises;
   for (const SiteLink& link : model.local_links) {
+    if (link.bridge()) continue;  // measured on the bones it bridges
     std::vector<double> lengths, length_wiggles, direction_wiggles;
     Eigen::Vector3d v[5], d[5];
     for (int f = 0; f + kStepLag < frames; ++f) {
@@ -112,7 +113,7 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
     terms.lambda = 1e-3;  // too short to tell a jump from motion: weak and quadratic
     return terms;
   }
-  const double link_weight = 1.0 / std::max<size_t>(model.local_links.size(), 1);
+  const double link_weight = 1.0 / std::max<size_t>(model.layout_local_links, 1);
   const double sigma = stats.noise, step = stats.step;
   // Changes up to h are ordinary motion; the Cauchy penalty's scale, 3 h, puts the point where
   // a change stops costing more quadratically (its slope peaks at the scale) well past them.

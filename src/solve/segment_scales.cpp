@@ -229,6 +229,7 @@ ScaleEstimate estimateWith(const Model& model, const KeypointSequence& keypoints
   std::vector<LinkPath> paths;
   for (size_t i = 0; i < model.local_links.size(); ++i) {
     const SiteLink& link = model.local_links[i];
+    if (link.bridge()) continue;  // its length follows the bend it bridges
     // A link that points a model site at another keypoint's site (a layout override) has no
     // length in common with its keypoints.
     if (link.site_from != model.keypoint_site[link.keypoint_from] ||

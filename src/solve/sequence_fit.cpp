@@ -33,6 +33,7 @@ double estimateKeypointScale(const Model& model, Workspace& ws, const KeypointSe
   double model_sum = 0, keypoint_sum = 0;
   std::vector<double> lengths;
   for (const SiteLink& link : model.local_links) {
+    if (link.bridge()) continue;  // its length follows the bend it bridges
     // A link that points a model site at another keypoint's site (a layout override) has no
     // length in common with its keypoints.
     if (link.site_from != model.keypoint_site[link.keypoint_from] ||

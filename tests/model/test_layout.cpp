@@ -392,9 +392,9 @@ TEST_P(ShippedLayoutOnModelTest, LoadsWithEveryNameResolving) {
   }
   EXPECT_GE(mapped, 15);
   EXPECT_EQ(model->root_keypoint, layout.keypointIndex("pelvis"));
-  EXPECT_EQ(model->local_links.size(), model->mapping.local_links.size());
+  EXPECT_EQ(model->layout_local_links, model->mapping.local_links.size());
   EXPECT_EQ(model->global_links.size(), model->mapping.global_links.size());
-  EXPECT_GE(model->local_links.size(), 13u);
+  EXPECT_GE(model->layout_local_links, 13u);
   EXPECT_GE(model->global_links.size(), 7u);
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const SiteLink& link : *links) {

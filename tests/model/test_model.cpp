@@ -2,6 +2,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <iostream>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -73,9 +74,9 @@ TEST_F(ModelTest, Imvip22WithH36m17ResolvesItsOwnMapping) {
 
   const LayoutMapping& mapping = layout.mappings[1];
   ASSERT_EQ(mapping.model, "kinepose_imvip22");
-  EXPECT_EQ(model->local_links.size(), mapping.local_links.size());
+  EXPECT_EQ(model->layout_local_links, mapping.local_links.size());
   EXPECT_EQ(model->global_links.size(), mapping.global_links.size());
-  for (size_t i = 0; i < model->local_links.size(); ++i) {
+  for (size_t i = 0; i < model->layout_local_links; ++i) {
     EXPECT_EQ(model->siteName(model->local_links[i].site_from), mapping.local_links[i].site_from) << i;
     EXPECT_EQ(model->siteName(model->local_links[i].site_to), mapping.local_links[i].site_to) << i;
     EXPECT_EQ(model->local_links[i].keypoint_from, mapping.local_links[i].keypoint_from) << i;
@@ -92,6 +93,44 @@ TEST_F(ModelTest, Imvip22WithH36m17ResolvesItsOwnMapping) {
     for (const SiteLink& link : *links)
       for (int site : {link.site_from, link.site_to})
         EXPECT_NE(std::find(model->link_sites.begin(), model->link_sites.end(), site), model->link_sites.end());
+}
+
+// After the layout's local links come the bridges: every two keypoints two or three bones apart
+// in the keypoint tree that no link joins yet and whose sites lie along one chain of bodies, each
+// counting only where all between them are missing.
+TEST_F(ModelTest, BridgesJoinKeypointsTwoOrThreeBonesApart) {
+  const Layout layout = h36m17();
+  const auto model = loadModel(test::repoPath("mjcf/kinepose_imvip22.xml"), layout);
+  std::vector<std::string> bridges;
+  for (size_t i = model->layout_local_links; i < model->local_links.size(); ++i) {
+    const SiteLink& link = model->local_links[i];
+    ASSERT_TRUE(link.bridge()) << i;
+    EXPECT_FALSE(link.bone) << i;
+    EXPECT_EQ(link.site_from, model->keypoint_site[link.keypoint_from]);
+    EXPECT_EQ(link.site_to, model->keypoint_site[link.keypoint_to]);
+    std::string text = layout.keypoints[link.keypoint_from] + ">" + layout.keypoints[link.keypoint_to] + "/" +
+                       layout.keypoints[link.over[0]];
+    if (link.over[1] >= 0) text += "+" + layout.keypoints[link.over[1]];
+    bridges.push_back(text);
+  }
+  for (size_t i = 0; i < model->layout_local_links; ++i) EXPECT_FALSE(model->local_links[i].bridge()) << i;
+  std::sort(bridges.begin(), bridges.end());
+  std::string all;
+  for (const std::string& b : bridges) all += b + " ";
+  std::cout << bridges.size() << " bridges: " << all << "\n";
+  auto has = [&](const std::string& b) { return std::find(bridges.begin(), bridges.end(), b) != bridges.end(); };
+  EXPECT_TRUE(has("hip_r>ankle_r/knee_r"));            // over the knee
+  EXPECT_TRUE(has("pelvis>knee_l/hip_l"));             // over the hip
+  EXPECT_TRUE(has("shoulder_l>wrist_l/elbow_l"));      // over the elbow
+  EXPECT_TRUE(has("pelvis>ankle_l/hip_l+knee_l"));     // three bones apart
+  EXPECT_TRUE(has("spine>wrist_r/shoulder_r+elbow_r"));
+  EXPECT_TRUE(has("spine>head/thorax"));
+  EXPECT_FALSE(has("pelvis>thorax/spine"));            // a global link joins them already
+  EXPECT_FALSE(has("shoulder_l>shoulder_r/spine"));    // a local one does
+  EXPECT_FALSE(has("hip_r>hip_l/pelvis"));             // the two hips are two branches of the body tree
+  EXPECT_FALSE(has("knee_r>spine/hip_r+pelvis"));
+  EXPECT_EQ(bridges.size(), 13u);
+  for (const std::string& b : bridges) EXPECT_EQ(b.find("ankle_r>"), std::string::npos) << "the lower index first";
 }
 
 TEST_F(ModelTest, Imvip22QposNamesAreTheFreeJointThenTheHinges) {
@@ -235,7 +274,7 @@ TEST_F(ModelTest, AModelWhoseNameMatchesNoMappingUsesTheFirstMappingWhoseSitesFi
   EXPECT_EQ(model->name, "kinefit_scene");
   EXPECT_EQ(model->mapping.model, "kinefit_humanoid");
   EXPECT_EQ(model->siteName(model->root_site), "pelvis");
-  EXPECT_EQ(model->local_links.size(), 16u);
+  EXPECT_EQ(model->layout_local_links, 16u);
 }
 
 TEST_F(ModelTest, ARenamedModelWhoseSitesFitTheSecondMappingLoads) {

@@ -76,9 +76,13 @@ TEST_F(LinkLossTest, KeypointsOfAPoseGiveOneTargetPerLink) {
   const KeypointSequence kp = keypointsOf(*model, ws, randomPose(*model, rng));
   FrameTargets targets;
   observedTargets(*model, kp, 0, &targets);
-  EXPECT_EQ(targets.local_count, static_cast<int>(model->local_links.size()));
+  // Every keypoint is there: every link of the layout, no bridge.
+  EXPECT_EQ(targets.local_count, static_cast<int>(model->layout_local_links));
   EXPECT_EQ(targets.global_count, static_cast<int>(model->global_links.size()));
-  for (const Eigen::Vector3d& d : targets.local) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+  for (size_t i = 0; i < model->local_links.size(); ++i) {
+    EXPECT_EQ(targets.local_present[i], !model->local_links[i].bridge()) << i;
+    if (targets.local_present[i]) EXPECT_NEAR(targets.local[i].norm(), 1.0, 1e-12);
+  }
 }
 
 TEST_F(LinkLossTest, QuarterTurnOfEveryTargetCostsHalfPiPerTerm) {
@@ -101,6 +105,44 @@ TEST_F(LinkLossTest, QuarterTurnOfEveryTargetCostsHalfPiPerTerm) {
   EXPECT_NEAR(meanLinkAngle(*model, ws, targets), M_PI / 2, 1e-9);
 }
 
+// A bridge is a target only where every keypoint it spans is missing and its own two are there,
+// pointing from one to the other as the keypoints do; the model then matches it like any link.
+TEST_F(LinkLossTest, ABridgeCountsOnlyWhereEveryKeypointItSpansIsMissing) {
+  Workspace ws(*model);
+  std::mt19937_64 rng(8);
+  const Eigen::VectorXd pose = randomPose(*model, rng);
+  KeypointSequence kp = keypointsOf(*model, ws, pose);
+  const int pelvis = model->layout.keypointIndex("pelvis"), hip = model->layout.keypointIndex("hip_r"),
+            knee = model->layout.keypointIndex("knee_r"), ankle = model->layout.keypointIndex("ankle_r");
+  auto bridge = [&](int from, int to) {
+    for (size_t i = model->layout_local_links; i < model->local_links.size(); ++i) {
+      if (model->local_links[i].keypoint_from == from && model->local_links[i].keypoint_to == to) return i;
+    }
+    ADD_FAILURE() << "no bridge";
+    return size_t{0};
+  };
+  const size_t over_knee = bridge(hip, ankle), over_hip_and_knee = bridge(pelvis, ankle);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  FrameTargets targets;
+  kp.point(0, knee).setConstant(nan);
+  observedTargets(*model, kp, 0, &targets);
+  ASSERT_TRUE(targets.local_present[over_knee]);
+  EXPECT_FALSE(targets.local_present[over_hip_and_knee]);  // the hip is there
+  EXPECT_NEAR((targets.local[over_knee] - (kp.point(0, ankle) - kp.point(0, hip)).normalized()).norm(), 0, 1e-12);
+  // Two local links went, one bridge came; the pose the keypoints came from points it exactly.
+  EXPECT_EQ(targets.local_count, static_cast<int>(model->layout_local_links) - 2 + 1);
+  ws.qpos = pose;
+  updateKinematics(*model, ws);
+  Eigen::Vector3d unit;
+  double length = 0;
+  ASSERT_TRUE(modelLinkVector(ws, model->local_links[over_knee], &unit, &length));
+  EXPECT_NEAR((unit - targets.local[over_knee]).norm(), 0, 1e-9);
+  kp.point(0, hip).setConstant(nan);
+  observedTargets(*model, kp, 0, &targets);
+  EXPECT_FALSE(targets.local_present[over_knee]);  // its own start is missing
+  EXPECT_TRUE(targets.local_present[over_hip_and_knee]);
+}
+
 TEST_F(LinkLossTest, MissingKeypointDropsItsLinksOutOfTheMeans) {
   Workspace ws(*model);
   std::mt19937_64 rng(6);
@@ -109,7 +151,7 @@ TEST_F(LinkLossTest, MissingKeypointDropsItsLinksOutOfTheMeans) {
   kp.point(0, wrist).setConstant(std::numeric_limits<double>::quiet_NaN());
   FrameTargets targets;
   observedTargets(*model, kp, 0, &targets);
-  EXPECT_EQ(targets.local_count, static_cast<int>(model->local_links.size()) - 1);
+  EXPECT_EQ(targets.local_count, static_cast<int>(model->layout_local_links) - 1);
   EXPECT_EQ(targets.global_count, static_cast<int>(model->global_links.size()) - 1);
 }
 

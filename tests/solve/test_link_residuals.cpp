@@ -134,7 +134,7 @@ TEST_F(LinkResidualsTest, TheJointPriorWeighsSpringsAndRangesByTheKeypointNoise)
   ResidualOptions options;
   setJointPrior(*feet, 0.05, &options);
   ASSERT_EQ(options.prior_weight.size(), m->nq);
-  const double c = 1.0 / feet->local_links.size();
+  const double c = 1.0 / feet->layout_local_links;
   int springs = 0, ranges = 0, bends = 0;
   for (const ScalarJoint& joint : feet->scalar_joints) {
     const int j = joint.joint, a = joint.qpos;

@@ -37,7 +37,7 @@ TEST_F(MotionStatisticsTest, BonesAreTheLinksAlongTheKeypointTree) {
     for (const SiteLink& link : m->local_links) {
       const bool shoulders = m->layout.keypoints[link.keypoint_from] == "shoulder_l" &&
                              m->layout.keypoints[link.keypoint_to] == "shoulder_r";
-      EXPECT_EQ(link.bone, !shoulders) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
+      EXPECT_EQ(link.bone, !shoulders && !link.bridge()) << mjcf << ": " << m->layout.keypoints[link.keypoint_from] << " -> "
                                        << m->layout.keypoints[link.keypoint_to];
       across += shoulders;
     }
@@ -155,8 +155,8 @@ TEST_F(MotionStatisticsTest, UnsteadyLinksLoseWeightOnlyToWobble) {
 }
 
 TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
-  const double c = 1.0 / model->local_links.size();  // 1/16 for the humanoid's h36m17 mapping
-  ASSERT_EQ(model->local_links.size(), 16u);
+  const double c = 1.0 / model->layout_local_links;  // 1/16 for the humanoid's h36m17 mapping
+  ASSERT_EQ(model->layout_local_links, 16u);
   MotionStatistics s;
   s.samples = 100;
   // Clean and moving: no noise, so the weight is the floor; h is the step, and the Cauchy

@@ -35,7 +35,10 @@ std::vector<double> modelLinkLengths(const Model& model, const std::vector<SiteL
 
 TEST_F(NoisyPriorsTest, LinkWeightsAreAlikeForExactKeypointsAndFollowTheSquaredLengthUnderNoise) {
   const auto model = test::loadH36m17Model("mjcf/kinepose_imvip22.xml");
-  const std::vector<double> lengths = modelLinkLengths(*model, model->local_links);
+  // The layout's links; the bridges after them are weighed on the same scale, outside the mean.
+  const std::vector<SiteLink> layout_links(model->local_links.begin(),
+                                           model->local_links.begin() + model->layout_local_links);
+  const std::vector<double> lengths = modelLinkLengths(*model, layout_links);
   double mean = 0;
   for (double l : lengths) mean += l / lengths.size();
   Workspace ws(*model);

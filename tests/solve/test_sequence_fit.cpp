@@ -99,6 +99,31 @@ void setMissing(KeypointSequence& kp, int frame, int keypoint) {
   kp.point(frame, keypoint).setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
+// Without its hip keypoint the humanoid's left leg loses pelvis -> hip and hip -> knee; the
+// bridge pelvis -> knee comes in and, with the shin, decides the leg in each frame on its own
+// (frame mode: nothing carries it over from neighbouring frames).
+TEST_F(SequenceFitTest, ABridgeDecidesALegWhoseHipKeypointIsMissing) {
+  const auto model = load("mjcf/humanoid.xml");
+  SyntheticMotion motion = test::synthesize(*model, 40, 3);
+  const int hip = model->layout.keypointIndex("hip_l");
+  for (int f = 10; f < 30; ++f) setMissing(motion.keypoints, f, hip);
+  SequenceFitOptions options;
+  options.algorithm = Algorithm::FastFrames;
+  options.quiet = true;
+  std::ostringstream log;
+  const SequenceFit fit = fitSequence(*model, motion.keypoints, options, log);
+  for (const char* joint : {"hip_l_flexion", "hip_l_adduction", "knee_l_flexion"}) {
+    const int a = model->mj->jnt_qposadr[mj_name2id(model->mj.get(), mjOBJ_JOINT, joint)];
+    double worst = 0, moved = 0;
+    for (int f = 10; f < 30; ++f) {
+      worst = std::max(worst, std::abs(fit.qpos(f, a) - motion.qpos(f, a)));
+      moved = std::max(moved, std::abs(motion.qpos(f, a) - motion.qpos(10, a)));
+    }
+    EXPECT_LT(worst * 180 / M_PI, 0.5) << joint;
+    EXPECT_GT(moved * 180 / M_PI, 3.0) << joint << ": the truth moves in the gap";
+  }
+}
+
 // The windows stop once an iteration gains less than a share of the keypoints' squared noise
 // (windowStopCost): on noisy keypoints far fewer iterations, the same accuracy; on clean ones
 // the same fit to the bit.
@@ -184,7 +209,8 @@ TEST_F(SequenceFitTest, MissingKeypointsDropOutAndTheFitCarriesOn) {
   setMissing(motion.keypoints, 12, knee);
   const SequenceFit fit = quietFit(*model, motion.keypoints);
   EXPECT_TRUE(fit.empty_frames.empty());
-  EXPECT_EQ(fit.frames[6].links, static_cast<int>(model->local_links.size() + model->global_links.size()) - 3);
+  // Without the elbow: its two local links and pelvis -> elbow go, the bridge shoulder -> wrist comes.
+  EXPECT_EQ(fit.frames[6].links, static_cast<int>(model->layout_local_links + model->global_links.size()) - 3 + 1);
   for (const FrameReport& r : fit.frames) EXPECT_LT(r.fit.mean_angle * 180 / M_PI, 0.2);
   EXPECT_LT(mpjas(*model, fit.qpos, motion.qpos, rotatingBodies(*model)) * 180 / M_PI, 2.0);
 }
