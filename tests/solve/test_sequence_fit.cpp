@@ -294,18 +294,24 @@ TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheF
   EXPECT_LE(ankle_held, ankle_free + 0.25);
 }
 
+// The protocol's middle speed (pi/200 per frame at most) with 2 cm of keypoint noise.
+SyntheticMotion slowMotionUnderNoise(const Model& model, int frames, uint64_t seed, uint64_t noise_seed) {
+  SyntheticOptions synth;
+  synth.frames = frames;
+  synth.seed = seed;
+  synth.max_step = M_PI / 200;
+  SyntheticMotion motion = synthesizeMotion(model, synth);
+  addKeypointNoise(motion.keypoints, 0.02, noise_seed);
+  return motion;
+}
+
 // The paper's model lets its spine turn +-3 deg per joint, which the keypoints barely see: under
 // 2 cm of noise the spine joints took up the noise's pull and sat at a limit for whole sequences.
 // The range prior (weighed by the measured noise) holds them near rest and lowers the error of
 // every body.
 TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticOptions synth;
-  synth.frames = 60;
-  synth.seed = 4;
-  synth.max_step = M_PI / 200;
-  SyntheticMotion motion = synthesizeMotion(*model, synth);
-  addKeypointNoise(motion.keypoints, 0.02, 9);
+  const SyntheticMotion motion = slowMotionUnderNoise(*model, 60, 4, 9);
   const SequenceFit held = fitWithPrior(*model, motion.keypoints, true);
   const SequenceFit free = fitWithPrior(*model, motion.keypoints, false);
   // Mean share of their half range by which the spine joints miss the truth.
@@ -337,12 +343,7 @@ TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
 // only near straight limbs) is the comparison.
 TEST_F(SequenceFitTest, UnderNoiseTheSecondDifferencesSmoothEveryWindow) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  SyntheticOptions synth;
-  synth.frames = 120;
-  synth.seed = 12;
-  synth.max_step = M_PI / 200;
-  SyntheticMotion motion = synthesizeMotion(*model, synth);
-  addKeypointNoise(motion.keypoints, 0.02, 5);
+  const SyntheticMotion motion = slowMotionUnderNoise(*model, 120, 12, 5);
   auto fitWith = [&](double acceleration) {
     SequenceFitOptions options;
     options.algorithm = Algorithm::FastSequence;
