@@ -33,9 +33,9 @@ struct SiteLink {
   bool bone = false;
   // A bridge over these keypoints (-1: none; a link of the layout has none): it joins two
   // keypoints two or three bones apart in the keypoint tree whose sites lie along one chain of
-  // bodies (hip to ankle over the knee; the right hip to the left knee over the pelvis and the
-  // left hip) and counts only in frames that miss every keypoint between them, where it still
-  // shows where the limb points.
+  // bodies (hip to ankle over the knee; pelvis to ankle over the hip and the knee) and counts
+  // only in frames that miss every keypoint between them, where it still shows where the limb
+  // points.
   std::array<int, 2> over = {-1, -1};
   bool bridge() const { return over[0] >= 0; }
 };
