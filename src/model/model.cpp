@@ -104,15 +104,9 @@ const LayoutMapping& chooseMapping(const mjModel* m, const std::string& model_na
 // every frame's system its tree-sparse factorisation (FastScratch::tree_sparse).
 void addBridges(const std::vector<int>& bone_parent, Model* model) {
   const mjModel* m = model->mj.get();
-  auto ancestorOrSelf = [m](int body, int of) {
-    for (int b = of; b >= 0; b = b > 0 ? m->body_parentid[b] : -1) {
-      if (b == body) return true;
-    }
-    return false;
-  };
-  auto oneChain = [&](int site_a, int site_b) {
+  auto oneChain = [m](int site_a, int site_b) {
     const int a = m->site_bodyid[site_a], b = m->site_bodyid[site_b];
-    return ancestorOrSelf(a, b) || ancestorOrSelf(b, a);
+    return inBodySubtree(m, b, a) || inBodySubtree(m, a, b);
   };
   const int count = static_cast<int>(bone_parent.size());
   std::vector<std::vector<int>> neighbours(count);
@@ -316,6 +310,13 @@ std::shared_ptr<const Model> modelWithLayout(std::shared_ptr<const mjModel> mj, 
   model->observable_joints = observableJoints(*model);
   model->link_kinematics = supportsLinkKinematics(model->mj.get());
   return model;
+}
+
+bool inBodySubtree(const mjModel* m, int body, int top) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == top) return true;
+  }
+  return top == 0;
 }
 
 }  // namespace kinefit::internal

@@ -119,4 +119,7 @@ std::shared_ptr<const mjModel> loadMjcf(const std::string& mjcf_path);
 // model without keypoints.
 std::shared_ptr<const Model> modelWithoutLayout(std::shared_ptr<const mjModel> mj, const std::string& mjcf_path);
 
+// Whether body lies in the subtree of top (top itself included; every body is in the world's).
+bool inBodySubtree(const mjModel* m, int body, int top);
+
 }  // namespace kinefit::internal

@@ -128,12 +128,6 @@ std::vector<std::vector<int>> patchVariableBlocks(const Model& model) {
   const int n = model.variableCount();
   std::vector<int> body(n, model.root_body);
   for (size_t j = 0; j < model.scalar_joints.size(); ++j) body[3 + j] = m->jnt_bodyid[model.scalar_joints[j].joint];
-  auto inSubtree = [&](int b, int top) {
-    for (; b > 0; b = m->body_parentid[b]) {
-      if (b == top) return true;
-    }
-    return top == 0;
-  };
   // Leaf bodies below each body: a subtree with more than one leaf branches.
   std::vector<int> children(m->nbody, 0), leaves(m->nbody, 0);
   for (int b = 1; b < m->nbody; ++b) ++children[m->body_parentid[b]];
@@ -156,7 +150,8 @@ std::vector<std::vector<int>> patchVariableBlocks(const Model& model) {
       int first = -1;
       for (int i = 0; i < n; ++i) {
         if (trunk[i]) continue;
-        if (!inSubtree(m->site_bodyid[link.site_from], body[i]) && !inSubtree(m->site_bodyid[link.site_to], body[i])) {
+        if (!inBodySubtree(m, m->site_bodyid[link.site_from], body[i]) &&
+            !inBodySubtree(m, m->site_bodyid[link.site_to], body[i])) {
           continue;
         }
         if (first < 0) first = i;
