@@ -153,6 +153,10 @@ int main(int argc, char** argv) {
   std::string protocol;
   synth_app->add_option("--protocol", protocol,
                         "Generate a whole evaluation protocol instead: kinepose (24 sequences + boundary cases)");
+  int protocol_opening_frames = 3;
+  synth_app->add_option("--opening-frames", protocol_opening_frames,
+                        "--protocol: extended frames opening each extended-and-bent sequence, of 30 (paper: 3; 1-11)")
+      ->capture_default_str();
 
   kinefit::ScoreCommand score;
   CLI::App* score_app = app.add_subcommand("score", "Score a fitted qpos trajectory against a ground truth (MPJAS, PA-MPJPE)");
@@ -339,10 +343,14 @@ int main(int argc, char** argv) {
       command.out = synth.out;
       command.format = synth.format;
       command.seed = synth.seed;
+      command.opening_frames = protocol_opening_frames;
       command.quiet = synth.quiet;
       if (synth_app->count("--model")) command.model = synth.model;
       if (synth_app->count("--layout")) command.layout = synth.layout;
       return kinefit::runProtocolSynth(command, std::cout, std::cerr);
+    }
+    if (*synth_app && synth_app->count("--opening-frames")) {
+      throw kinefit::Error("synth: --opening-frames shapes a protocol; give it with --protocol kinepose");
     }
     if (*synth_app) return kinefit::runSynth(synth, std::cout, std::cerr);
     if (*score_app) return kinefit::runScore(score, std::cout, std::cerr);

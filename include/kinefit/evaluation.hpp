@@ -35,6 +35,7 @@ struct ProtocolSynthCommand {
   std::string layout = "h36m17";
   std::string format = "csv";                      // keypoint file format: csv | npy | txt
   uint64_t seed = 1;
+  int opening_frames = 3;                          // extended frames opening each extended-and-bent sequence (1-11)
   bool quiet = false;
 };
 

@@ -83,6 +83,7 @@ int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std
   const auto model = loadModelAndLayout(command.model, command.layout);
   ProtocolOptions options;
   options.seed = command.seed;
+  options.opening_frames = command.opening_frames;
   if (!command.quiet) err << "synth: generating the KinePose protocol on " << model->name << "\n";
   const std::vector<ProtocolSequence> sequences = kineposeProtocol(*model, options);
   writeProtocol(command.out, *model, sequences, command.format);
@@ -91,7 +92,8 @@ int runProtocolSynth(const ProtocolSynthCommand& command, std::ostream& out, std
   out << "wrote " << sequences.size() << " sequences of model " << model->name << " (layout " << model->layout.name
       << ", seed " << command.seed << "): " << 6 * options.sequences_per_speed << " of " << options.frames
       << " frames at speeds a, b, c (largest joint change pi/500, pi/200, pi/70 rad per frame), half bent only and"
-      << " half with extended knees and elbows, and 6 boundary cases of " << options.boundary_frames << " frames\n"
+      << " half with extended knees and elbows (opening with " << options.opening_frames
+      << " extended frames of " << options.frames << "), and 6 boundary cases of " << options.boundary_frames << " frames\n"
       << "  keypoints (z up, metres): " << (base / "keypoints").string() << "/<name>." << command.format << "\n"
       << "  hidden truth: " << (base / "truth").string() << "/<name>_qpos.npy and <name>_rotations.npy\n"
       << "  manifest: " << (base / "manifest.json").string() << "\n";

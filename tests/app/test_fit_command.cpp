@@ -133,6 +133,15 @@ TEST(CommandsTest, ThePose2SimTrialStandsOnTheLabFloorInEveryWorkflow) {
   }
 }
 
+TEST(CommandsTest, SynthOpeningFramesNeedsTheProtocol) {
+  const std::string dir = test::makeTempDir() + "/synth";
+  const CliRun synth = kinefit("synth --out " + q(dir) + " --opening-frames 9 --quiet");
+  EXPECT_EQ(synth.status, 2) << synth.output;
+  EXPECT_NE(synth.output.find("--opening-frames shapes a protocol; give it with --protocol kinepose"), std::string::npos)
+      << synth.output;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 TEST(CommandsTest, QuietFitPrintsNoProgress) {
   const std::string dir = test::makeTempDir();
   ASSERT_EQ(kinefit("synth --out " + q(dir) + " --frames 5 --format npy --quiet").status, 0);

@@ -117,6 +117,33 @@ TEST_F(EvaluationCommandsTest, SynthNoiseMovesTheKeypointsAndNotTheTruth) {
   EXPECT_THROW(runSynth(above_nyquist, out, err), Error);
 }
 
+// --opening-frames 9: every extended-and-bent sequence opens with frames 0-8 extended (then 3
+// bent... as extendedPhasePattern has it); outside 1-11 it is refused before anything is written.
+TEST_F(EvaluationCommandsTest, ProtocolSynthOpensTheExtendedSequencesWithTheGivenFrames) {
+  ProtocolSynthCommand command;
+  command.out = test::makeTempDir() + "/opening";
+  command.model = test::repoPath("mjcf/kinepose_imvip22.xml");
+  command.opening_frames = 9;
+  command.quiet = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(runProtocolSynth(command, out, err), 0) << err.str();
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(command.out + "/manifest.json"));
+  int extbent = 0;
+  for (const auto& s : manifest["sequences"]) {
+    if (s["boundary_case"].get<int>() != 0 || !s["extended_phases"].get<bool>()) continue;
+    ++extbent;
+    const std::vector<int> frames = s["extended_frames"].get<std::vector<int>>();
+    ASSERT_GE(frames.size(), 10u) << s["name"];
+    for (int f = 0; f < 9; ++f) EXPECT_EQ(frames[f], f) << s["name"];
+    EXPECT_GT(frames[9], 9) << s["name"];  // frame 9 is bent
+  }
+  EXPECT_EQ(extbent, 12);
+  command.out = test::makeTempDir() + "/too_long";
+  command.opening_frames = 12;
+  EXPECT_TRUE(contains(errorOf([&] { runProtocolSynth(command, out, err); }), "must be 1-11 frames"));
+  EXPECT_FALSE(fs::exists(command.out + "/manifest.json"));
+}
+
 TEST_F(EvaluationCommandsTest, ProtocolSynthRejectsAnUnknownFormatAndMissingOut) {
   ProtocolSynthCommand command;
   const std::string dir = test::makeTempDir();
