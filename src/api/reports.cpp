@@ -54,6 +54,8 @@ void FitTotals::takeWeights(const SequenceFit& fit) {
   temporal_penalty = fit.temporal_penalty;
   temporal_acceleration = fit.temporal_acceleration;
   unsteady_link_weight = fit.unsteady_link_weight;
+  keypoint_noise = fit.keypoint_noise;
+  bridges_every_frame = fit.bridges_every_frame;
 }
 
 FitTotals fitTotals(const SequenceFit& fit) {
@@ -102,6 +104,11 @@ nlohmann::json fitReport(const Model& model, const KeypointSequence& keypoints, 
       {"temporal_acceleration", t.temporal_acceleration},
       // frame and sequence: the weight of the links that are not bones (unsteadyLinkWeight).
       {"unsteady_link_weight", t.unsteady_link_weight},
+      // frame and sequence: the keypoints' direction noise the weights were measured from
+      // (fourth differences of the link directions, per tangent component) and where the bridges
+      // over missing keypoints were targets: "missing" (only there) or "every_frame" (under noise).
+      {"keypoint_noise_rad", t.keypoint_noise},
+      {"bridges", t.bridges_every_frame ? "every_frame" : "missing"},
       // frame and sequence: keypoints dropped as single-frame spikes (spike_filter.hpp).
       {"spikes_dropped", t.spikes.size()},
   };

@@ -35,6 +35,8 @@ struct FitTotals {
   double scale = 1;
   Eigen::Vector3d root_shift = Eigen::Vector3d::Zero();
   double lambda = 0, temporal_threshold = 0, temporal_acceleration = 0, unsteady_link_weight = 1;
+  double keypoint_noise = 0;
+  bool bridges_every_frame = false;
   std::string temporal_penalty;  // sequence: "huber" or "cauchy"
   int limb_restarts = 0;
 

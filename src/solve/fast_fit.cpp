@@ -453,7 +453,9 @@ int refineSequenceFast(const Model& model, Workspace& ws, const KeypointSequence
     const int end = std::min(total, start + window);
     const int frames = end - start;
     const int keep = end == total ? frames : std::max(1, frames - lookahead);
-    for (int k = 0; k < frames; ++k) observedTargets(model, keypoints, start + k, &scratch.targets[k]);
+    for (int k = 0; k < frames; ++k) {
+      observedTargets(model, keypoints, start + k, &scratch.targets[k], options.bridges);
+    }
     block = qpos->middleRows(start, frames);
     FixedFrames fixed;
     if (start > 0) fixed.previous = previous.data();

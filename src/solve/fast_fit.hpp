@@ -97,6 +97,9 @@ struct FastFitOptions {
   // strong prior leaves the gradients' preconditioner far from the system, and their inexact
   // steps cost the windows five times the iterations.
   bool exact_acceleration_solve = false;
+  // Where the frame, backward and window passes take a bridge as a target (link_loss.hpp); the
+  // sequence mode chooses EveryFrame under noise (bridgesEveryFrame, motion_statistics.hpp).
+  BridgeUse bridges = BridgeUse::OverMissing;
 };
 
 // Everything the solver writes while it works, allocated once for a model.

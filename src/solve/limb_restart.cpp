@@ -94,7 +94,7 @@ void resolveBackwards(const Model& model, Workspace& ws, const KeypointSequence&
   Eigen::VectorXd solved, old;
   for (int g = f - 1; g >= first; --g) {
     if (progress) progress->update(f - g);
-    observedTargets(model, keypoints, g, &targets);
+    observedTargets(model, keypoints, g, &targets, options.bridges);
     if (targets.empty()) {
       if (stop_when_agreeing) break;
       continue;

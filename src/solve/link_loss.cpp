@@ -5,7 +5,7 @@
 namespace kinefit::internal {
 namespace {
 
-void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& keypoints, int frame,
+void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& keypoints, int frame, BridgeUse bridges,
                  std::vector<Eigen::Vector3d>* directions, std::vector<char>* present, int* count) {
   directions->assign(links.size(), Eigen::Vector3d::Zero());
   present->assign(links.size(), 0);
@@ -13,17 +13,16 @@ void fillTargets(const std::vector<SiteLink>& links, const KeypointSequence& key
   for (size_t i = 0; i < links.size(); ++i) {
     const SiteLink& link = links[i];
     if (!keypoints.present(frame, link.keypoint_from) || !keypoints.present(frame, link.keypoint_to)) continue;
-    // A bridge only where every keypoint it spans is missing: the bones it spans say more.
-    if (link.bridge() && (keypoints.present(frame, link.over[0]) ||
-                          (link.over[1] >= 0 && keypoints.present(frame, link.over[1])))) {
-      continue;
-    }
+    // A bridge beside a keypoint it spans: the bones it spans say more (BridgeUse).
+    const bool beside_bones = link.bridge() && (keypoints.present(frame, link.over[0]) ||
+                                                (link.over[1] >= 0 && keypoints.present(frame, link.over[1])));
+    if (beside_bones && bridges == BridgeUse::OverMissing) continue;
     const Eigen::Vector3d v = keypoints.point(frame, link.keypoint_to) - keypoints.point(frame, link.keypoint_from);
     const double length = v.norm();
     if (!(length > 1e-9)) continue;  // coincident keypoints carry no direction
     (*directions)[i] = v / length;
     (*present)[i] = 1;
-    ++*count;
+    if (!beside_bones) ++*count;
   }
 }
 
@@ -68,11 +67,11 @@ bool modelLinkVector(const Workspace& ws, const SiteLink& link, Eigen::Vector3d*
   return true;
 }
 
-void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame,
-                     FrameTargets* targets) {
-  fillTargets(model.local_links, keypoints, frame, &targets->local, &targets->local_present,
+void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame, FrameTargets* targets,
+                     BridgeUse bridges) {
+  fillTargets(model.local_links, keypoints, frame, bridges, &targets->local, &targets->local_present,
               &targets->local_count);
-  fillTargets(model.global_links, keypoints, frame, &targets->global, &targets->global_present,
+  fillTargets(model.global_links, keypoints, frame, bridges, &targets->global, &targets->global_present,
               &targets->global_count);
 }
 

@@ -13,12 +13,19 @@
 
 namespace kinefit::internal {
 
+// Where a bridge (SiteLink::over) is a target. OverMissing: only in frames that miss every
+// keypoint it spans, where it stands in for the bones. EveryFrame: wherever its two keypoints are
+// seen, as well; under noise its longer baseline points more steadily than the bones it spans.
+// There it adds to the frame's mean instead of sharing it (FrameTargets::local_count counts it
+// only where it stands in for bones): the bones keep their weight against the temporal terms.
+enum class BridgeUse { OverMissing, EveryFrame };
+
 // Observed unit link vectors of one frame; a link whose keypoints are missing (or coincide) is
 // absent and drops out of the means.
 struct FrameTargets {
   std::vector<Eigen::Vector3d> local, global;  // unit vectors, zero where absent
   std::vector<char> local_present, global_present;
-  int local_count = 0;
+  int local_count = 0;   // the local links the frame's mean divides by
   int global_count = 0;
   bool empty() const { return local_count + global_count == 0; }
 };
@@ -28,8 +35,8 @@ struct FrameTargets {
 bool modelLinkVector(const Workspace& ws, const SiteLink& link, Eigen::Vector3d* unit, double* length);
 
 // Fills targets for one frame (reuses the vectors' storage).
-void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame,
-                     FrameTargets* targets);
+void observedTargets(const Model& model, const KeypointSequence& keypoints, int frame, FrameTargets* targets,
+                     BridgeUse bridges = BridgeUse::OverMissing);
 
 // L_frame = mean local angle + mean global angle [rad], at ws's current kinematics. With
 // grad_dof non-null, adds dL/dv (nv, MuJoCo tangent coordinates) into it; needs
@@ -42,7 +49,8 @@ void observedTargets(const Model& model, const KeypointSequence& keypoints, int 
 double linkDirectionLoss(const Model& model, Workspace& ws, const FrameTargets& targets, double smoothing,
                          Eigen::VectorXd* grad_dof);
 
-// Mean angle over every present link (local and global together) [rad].
+// Mean angle over every present link (local and global together) [rad], of targets filled with
+// BridgeUse::OverMissing (each present link counted once).
 double meanLinkAngle(const Model& model, const Workspace& ws, const FrameTargets& targets);
 
 }  // namespace kinefit::internal

@@ -143,6 +143,8 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
   return terms;
 }
 
+bool bridgesEveryFrame(const MotionStatistics& stats) { return stats.noise >= kRigidMismatch; }
+
 double unsteadyLinkWeight(const MotionStatistics& stats) {
   // The relative length error below which these links still split the trunk's twist right.
   const double trusted = 0.001;

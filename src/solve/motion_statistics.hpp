@@ -63,6 +63,12 @@ TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stat
 // keeps weight 1 (docs/decisions/2026-12-15-unsteady-link-weight.md).
 double unsteadyLinkWeight(const MotionStatistics& stats);
 
+// Whether the bridges over missing keypoints are targets in every frame (BridgeUse::EveryFrame):
+// where white noise explains at least half of the links' misfit (noise >= kRigidMismatch, the
+// rigid model's share), their longer baselines point more steadily than the bones they span. On
+// a lifter's smooth output they would only repeat the bones' directions, at twice the cost.
+bool bridgesEveryFrame(const MotionStatistics& stats);
+
 // The jitter cap the fit applies unless told otherwise (SequenceFitOptions::jitter_cap): 1 (no
 // jitter the keypoints lack) where the bones' lengths spread over the sequence more than 1%
 // and more than twice their direction noise, which white position noise alone would make about

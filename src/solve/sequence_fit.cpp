@@ -189,7 +189,7 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
   int first_fitted = -1;
   Progress progress("fit frames", keypoints.frames, options.quiet, log);
   for (int f = 0; f < keypoints.frames; ++f) {
-    observedTargets(model, keypoints, f, &targets);
+    observedTargets(model, keypoints, f, &targets, frames_fast.bridges);
     if (from_rest && !aligned && !targets.empty()) {
       if (options.multi_start) {
         qpos = bestFirstFrameStart(model, ws, keypoints, f, [&](Eigen::VectorXd* q) {
@@ -313,6 +313,11 @@ SequenceFit fitSequence(const Model& model, const KeypointSequence& given, const
     SequenceFitOptions weighed = options;
     fit.length_spread = motion.length_spread;
     fit.length_spread_noise = motion.length_spread_noise;
+    fit.keypoint_noise = motion.noise;
+    if (options.bridges_under_noise && bridgesEveryFrame(motion)) {
+      weighed.fast.bridges = BridgeUse::EveryFrame;
+      fit.bridges_every_frame = true;
+    }
     if (options.weigh_unsteady_links) weighed.fast.residual.unsteady_link_weight = unsteadyLinkWeight(motion);
     fit.unsteady_link_weight = weighed.fast.residual.unsteady_link_weight;
     if (options.weigh_links_by_length && weighed.fast.residual.local_link_weight.empty()) {

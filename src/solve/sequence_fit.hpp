@@ -54,6 +54,10 @@ struct SequenceFitOptions {
   // noise leaves them undecided (setJointPrior, link_residuals.hpp), unless fast.residual already
   // has a prior.
   bool joint_prior = true;
+  // frame and sequence: under noise, take the bridges (SiteLink::over) as targets in every frame where
+  // their keypoints are seen (bridgesEveryFrame, motion_statistics.hpp); false: only over missing
+  // keypoints.
+  bool bridges_under_noise = true;
   // sequence: when > 0, the fitted sites may accelerate at most this many times as much as the
   // keypoints (both at model scale; the keypoints' counted as at least jitter_floor [model
   // m/frame^2] per frame): a rougher result is refined again with a stronger acceleration prior,
@@ -89,6 +93,10 @@ struct SequenceFit {
   // sequence and frame: the keypoints' bone-length spread and its noise (MotionStatistics), which
   // decide the automatic jitter cap
   double length_spread = 0, length_spread_noise = 0;
+  // sequence and frame: the keypoints' measured direction noise (MotionStatistics::noise) [rad],
+  // and whether the bridges were targets in every frame (BridgeUse::EveryFrame) for it
+  double keypoint_noise = 0;
+  bool bridges_every_frame = false;
 };
 
 // Model size over keypoint size: the sum of the model's local link lengths at qpos0 divided by

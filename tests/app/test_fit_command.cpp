@@ -174,6 +174,9 @@ TEST(CommandsTest, SingleEmptyFrameIsReportedNotAnError) {
   EXPECT_EQ(json["totals"]["temporal_penalty"], "quadratic");
   EXPECT_EQ(json["totals"]["temporal_acceleration"].get<double>(), 0.0);
   EXPECT_EQ(json["totals"]["unsteady_link_weight"].get<double>(), 1.0);
+  // No noise measured either, so the bridges stay over missing keypoints.
+  EXPECT_EQ(json["totals"]["keypoint_noise_rad"].get<double>(), 0.0);
+  EXPECT_EQ(json["totals"]["bridges"], "missing");
   EXPECT_EQ(json["totals"]["limb_restarts"], 0);
 }
 

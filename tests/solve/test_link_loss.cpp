@@ -143,6 +143,47 @@ TEST_F(LinkLossTest, ABridgeCountsOnlyWhereEveryKeypointItSpansIsMissing) {
   EXPECT_TRUE(targets.local_present[over_hip_and_knee]);
 }
 
+// With BridgeUse::EveryFrame a bridge is a target wherever its own two keypoints are seen, and it
+// adds to the frame's mean without sharing it: the count divides by the bones (and a bridge only
+// where it stands in for them).
+TEST_F(LinkLossTest, EveryFrameBridgesAddToTheMeanWithoutSharingIt) {
+  Workspace ws(*model);
+  std::mt19937_64 rng(9);
+  const Eigen::VectorXd pose = randomPose(*model, rng);
+  KeypointSequence kp = keypointsOf(*model, ws, pose);
+  const size_t own = model->layout_local_links, all = model->local_links.size();
+  ASSERT_GT(all, own);
+  FrameTargets over_missing, every_frame;
+  observedTargets(*model, kp, 0, &over_missing);
+  observedTargets(*model, kp, 0, &every_frame, BridgeUse::EveryFrame);
+  EXPECT_EQ(over_missing.local_count, static_cast<int>(own));
+  EXPECT_EQ(every_frame.local_count, static_cast<int>(own));
+  for (size_t i = own; i < all; ++i) {
+    const SiteLink& link = model->local_links[i];
+    EXPECT_FALSE(over_missing.local_present[i]);
+    ASSERT_TRUE(every_frame.local_present[i]);
+    const Eigen::Vector3d seen = (kp.point(0, link.keypoint_to) - kp.point(0, link.keypoint_from)).normalized();
+    EXPECT_NEAR((every_frame.local[i] - seen).norm(), 0, 1e-12);
+  }
+  // The pose the keypoints came from fits every bridge: they add nothing to its loss (which is
+  // not zero: the paper's chain points one pelvis-to-spine link at another site than the spine
+  // keypoint's), and to another pose's they add.
+  ws.qpos = pose;
+  updateKinematics(*model, ws);
+  EXPECT_NEAR(linkDirectionLoss(*model, ws, every_frame, 0, nullptr),
+              linkDirectionLoss(*model, ws, over_missing, 0, nullptr), 1e-12);
+  ws.qpos = randomPose(*model, rng);
+  updateKinematics(*model, ws);
+  EXPECT_GT(linkDirectionLoss(*model, ws, every_frame, 0, nullptr),
+            linkDirectionLoss(*model, ws, over_missing, 0, nullptr));
+  // Without the right knee: the bridge over it stands in for its two bones and counts; the one
+  // from the pelvis, over the hip that is still there, only adds.
+  const int knee = model->layout.keypointIndex("knee_r");
+  kp.point(0, knee).setConstant(std::numeric_limits<double>::quiet_NaN());
+  observedTargets(*model, kp, 0, &every_frame, BridgeUse::EveryFrame);
+  EXPECT_EQ(every_frame.local_count, static_cast<int>(own) - 2 + 1);
+}
+
 TEST_F(LinkLossTest, MissingKeypointDropsItsLinksOutOfTheMeans) {
   Workspace ws(*model);
   std::mt19937_64 rng(6);

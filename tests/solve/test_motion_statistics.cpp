@@ -212,6 +212,20 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
   EXPECT_NEAR(t.threshold, 0.06, 1e-15);
 }
 
+// The bridges point in every frame once white noise explains half of the links' misfit.
+TEST_F(MotionStatisticsTest, BridgesPointInEveryFrameFromHalfTheMisfitOn) {
+  MotionStatistics s;
+  EXPECT_FALSE(bridgesEveryFrame(s));  // clean
+  s.noise = 0.0013;                    // a lifter's smooth output (the MotionBERT swing)
+  EXPECT_FALSE(bridgesEveryFrame(s));
+  s.noise = 0.9999 * kRigidMismatch;
+  EXPECT_FALSE(bridgesEveryFrame(s));
+  s.noise = kRigidMismatch;
+  EXPECT_TRUE(bridgesEveryFrame(s));
+  s.noise = 0.11;  // 2 cm of noise on the paper's chain
+  EXPECT_TRUE(bridgesEveryFrame(s));
+}
+
 TEST_F(MotionStatisticsTest, WindowStopCostIsAShareOfTheSquaredNoiseUpToTheCap) {
   MotionStatistics s;
   EXPECT_EQ(windowStopCost(s, 1e-12, 0.1, 1e-6), 1e-12);  // clean: the given tolerance

@@ -9,6 +9,7 @@
 #include "model/layout.hpp"
 #include "eval/metrics.hpp"
 #include "util/paths.hpp"
+#include "solve/link_residuals.hpp"
 #include "solve/sequence_fit.hpp"
 #include "eval/corruption.hpp"
 #include "eval/synthetic.hpp"
@@ -294,12 +295,14 @@ TEST_F(SequenceFitTest, ToesStayAtTheirSpringrefWhenTheToeKeypointsAgreeWithTheF
   EXPECT_LE(ankle_held, ankle_free + 0.25);
 }
 
-// The protocol's middle speed (pi/200 per frame at most) with 2 cm of keypoint noise.
-SyntheticMotion slowMotionUnderNoise(const Model& model, int frames, uint64_t seed, uint64_t noise_seed) {
+// Motion at one of the protocol's speeds (by default its middle one, pi/200 per frame at most)
+// with 2 cm of keypoint noise.
+SyntheticMotion motionUnderNoise(const Model& model, int frames, uint64_t seed, uint64_t noise_seed,
+                                 double max_step = M_PI / 200) {
   SyntheticOptions synth;
   synth.frames = frames;
   synth.seed = seed;
-  synth.max_step = M_PI / 200;
+  synth.max_step = max_step;
   SyntheticMotion motion = synthesizeMotion(model, synth);
   addKeypointNoise(motion.keypoints, 0.02, noise_seed);
   return motion;
@@ -311,7 +314,7 @@ SyntheticMotion slowMotionUnderNoise(const Model& model, int frames, uint64_t se
 // every body.
 TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  const SyntheticMotion motion = slowMotionUnderNoise(*model, 60, 4, 9);
+  const SyntheticMotion motion = motionUnderNoise(*model, 60, 4, 9);
   const SequenceFit held = fitWithPrior(*model, motion.keypoints, true);
   const SequenceFit free = fitWithPrior(*model, motion.keypoints, false);
   // Mean share of their half range by which the spine joints miss the truth.
@@ -343,7 +346,7 @@ TEST_F(SequenceFitTest, UnderNoiseTheNarrowSpineJointsStayOffTheirLimits) {
 // only near straight limbs) is the comparison.
 TEST_F(SequenceFitTest, UnderNoiseTheSecondDifferencesSmoothEveryWindow) {
   const auto model = load("mjcf/kinepose_imvip22.xml");
-  const SyntheticMotion motion = slowMotionUnderNoise(*model, 120, 12, 5);
+  const SyntheticMotion motion = motionUnderNoise(*model, 120, 12, 5);
   auto fitWith = [&](double acceleration) {
     SequenceFitOptions options;
     options.algorithm = Algorithm::FastSequence;
@@ -360,6 +363,38 @@ TEST_F(SequenceFitTest, UnderNoiseTheSecondDifferencesSmoothEveryWindow) {
             << " in every window, " << error_near_straight << " with 1e-3 near straight limbs\n";
   EXPECT_GT(automatic.temporal_acceleration, 0.01);
   EXPECT_LT(error_automatic, 0.95 * error_near_straight);
+}
+
+// Under 2 cm of noise the fit takes the bridges as targets in every frame (bridgesEveryFrame):
+// pelvis to ankle and hip to ankle point more steadily than the thigh and the shin, and the
+// error falls; on clean keypoints they stay over missing keypoints only.
+TEST_F(SequenceFitTest, UnderNoiseTheBridgesPointInEveryFrame) {
+  const auto model = load("mjcf/kinepose_imvip22.xml");
+  auto fitWith = [&](const KeypointSequence& keypoints, bool bridges) {
+    SequenceFitOptions options;
+    options.algorithm = Algorithm::FastSequence;
+    options.quiet = true;
+    options.bridges_under_noise = bridges;
+    std::ostringstream log;
+    return fitSequence(*model, keypoints, options, log);
+  };
+  // Two sequences at the protocol's fastest speed (pi/70 per frame), where the gain is largest.
+  const std::vector<int> bodies = rotatingBodies(*model);
+  double error_with = 0, error_without = 0;
+  for (uint64_t seed : {13, 14}) {
+    const SyntheticMotion motion = motionUnderNoise(*model, 60, seed, seed + 1, M_PI / 70);
+    const SequenceFit with = fitWith(motion.keypoints, true), without = fitWith(motion.keypoints, false);
+    EXPECT_TRUE(with.bridges_every_frame);
+    EXPECT_FALSE(without.bridges_every_frame);
+    EXPECT_GT(with.keypoint_noise, kRigidMismatch);
+    error_with += mpjas(*model, with.qpos, motion.qpos, bodies) / 2;
+    error_without += mpjas(*model, without.qpos, motion.qpos, bodies) / 2;
+  }
+  std::cout << "2 cm noise: MPJAS " << error_with << " rad with the bridges in every frame, " << error_without
+            << " over missing keypoints only\n";
+  EXPECT_LT(error_with, 0.97 * error_without);
+  const SyntheticMotion clean = test::synthesize(*model, 30, 13);
+  EXPECT_FALSE(fitWith(clean.keypoints, true).bridges_every_frame);
 }
 
 // Under noise the sequence mode's frame and backward passes stop within a small share of it
