@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "solve/link_residuals.hpp"
+#include "model/workspace.hpp"
+#include "solve/link_loss.hpp"
 #include "util/median.hpp"
 
 namespace kinefit::internal {
@@ -33,17 +35,69 @@ bool linkVector(const KeypointSequence& keypoints, const SiteLink& link, int f, 
 
 double fourthDifference(const double* x) { return x[0] - 4 * x[1] + 6 * x[2] - 4 * x[3] + x[4]; }
 
+// Per local link, whether a bend joint (a knee, an elbow) turns it: the shin and the forearm,
+// whose directions jump where the limb snaps straight. Read from the kinematics at qpos0 with
+// each bend joint moved by 0.1 rad.
+std::vector<char> linksTurnedByBends(const Model& model) {
+  const mjModel* m = model.mj.get();
+  Workspace ws(model);
+  const Eigen::VectorXd rest = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
+  auto directions = [&](const Eigen::VectorXd& qpos) {
+    ws.qpos = qpos;
+    updateSitePositions(model, ws);
+    std::vector<Eigen::Vector3d> units(model.local_links.size(), Eigen::Vector3d::Zero());
+    double length = 0;
+    for (size_t i = 0; i < units.size(); ++i) modelLinkVector(ws, model.local_links[i], &units[i], &length);
+    return units;
+  };
+  const std::vector<Eigen::Vector3d> at_rest = directions(rest);
+  std::vector<char> turned(model.local_links.size(), 0);
+  for (const ScalarJoint& joint : model.scalar_joints) {
+    if (!joint.bend) continue;
+    Eigen::VectorXd bent = rest;
+    bent[joint.qpos] += joint.upper > rest[joint.qpos] + 0.1 ? 0.1 : -0.1;
+    const std::vector<Eigen::Vector3d> moved = directions(bent);
+    for (size_t i = 0; i < turned.size(); ++i) turned[i] |= (moved[i] - at_rest[i]).norm() > 1e-6;
+  }
+  return turned;
+}
+
+// The fourth divided difference of a link's directions at five present frames t[0] < ... < t[4]
+// (gaps allowed), scaled to unit noise gain: |sum c_i d_i| / |c| with c_i = 1 / prod_{j != i}
+// (t_i - t_j). It cancels motion up to a cubic and, for white noise of sigma per tangent
+// component, is Rayleigh-distributed with scale sigma; on consecutive frames it is the plain
+// fourth difference over sqrt(70).
+double gappedFourthDifference(const int* t, const Eigen::Vector3d* d) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double norm2 = 0;
+  for (int i = 0; i < 5; ++i) {
+    double c = 1;
+    for (int j = 0; j < 5; ++j) {
+      if (j != i) c /= t[i] - t[j];
+    }
+    sum += c * d[i];
+    norm2 += c * c;
+  }
+  return sum.norm() / std::sqrt(norm2);
+}
+
+// The longest span of five present frames that gappedFourthDifference reads: a cubic follows
+// ordinary motion over a third of a second at 30 frames/s.
+constexpr int kNoiseSpan = 8;
+
 }  // namespace
 
 MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints) {
   const int frames = keypoints.frames;
   MotionStatistics stats;
-  std::vector<double> lagged, wiggles;
+  std::vector<double> lagged, wiggles, steady_wiggles;
   // Per bone: the square of its length wobble minus that of its direction noise.
   std::vector<double> excess;
   // Per bone: its lengths' relative spread over the whole sequence, and its direction noise.
   std::vector<double> spreads, spread_noises;
-  for (const SiteLink& link : model.local_links) {
+  const std::vector<char> turned_by_bends = linksTurnedByBends(model);
+  for (size_t i = 0; i < model.local_links.size(); ++i) {
+    const SiteLink& link = model.local_links[i];
     if (link.bridge()) continue;  // measured on the bones it bridges
     std::vector<double> lengths, length_wiggles, direction_wiggles;
     Eigen::Vector3d v[5], d[5];
@@ -70,6 +124,21 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
       direction_wiggles.push_back(wiggle);
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
+    // The noise: on the links no bend joint turns (a shin's direction jumps where the knee snaps
+    // straight, which fourth differences read as noise), over any five present frames close
+    // enough, so that missing keypoints leave samples.
+    if (!turned_by_bends[i]) {
+      std::vector<int> seen;
+      std::vector<Eigen::Vector3d> units;
+      for (int f = 0; f < frames; ++f) {
+        if (!linkVector(keypoints, link, f, &v[0])) continue;
+        seen.push_back(f);
+        units.push_back(v[0].normalized());
+      }
+      for (size_t k = 0; k + 4 < seen.size(); ++k) {
+        if (seen[k + 4] - seen[k] <= kNoiseSpan) steady_wiggles.push_back(gappedFourthDifference(&seen[k], &units[k]));
+      }
+    }
     // A bone's direction noise, where it has enough fourth differences (-1: not measured).
     const double direction_noise = direction_wiggles.size() >= 3
                                        ? upperMedian(direction_wiggles) / (kMedianNorm2 * std::sqrt(70.0))
@@ -88,9 +157,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   }
   stats.samples = wiggles.size();
   if (wiggles.empty()) return stats;
-  if (stats.samples >= MotionStatistics::kNoiseSamples) {
-    stats.noise = upperMedian(wiggles) / (kMedianNorm2 * std::sqrt(70.0));
-  }
+  if (steady_wiggles.size() >= MotionStatistics::kNoiseSamples) stats.noise = upperMedian(steady_wiggles) / kMedianNorm2;
   if (!spreads.empty()) {
     for (double& noise : spread_noises) noise = noise < 0 ? stats.noise : noise;
     stats.length_spread = upperMedian(spreads);

@@ -19,9 +19,12 @@ struct MotionStatistics {
   // three frames with the noise's share taken out, so that noise alone does not pass for motion.
   double step = 0;
   // Deviation of one link direction's noise per tangent component [rad], from fourth
-  // differences: white noise has 70 times its variance there, smooth motion almost nothing. 0
-  // (not measured) from fewer than kNoiseSamples of them: one or two may span a knee snapping
-  // straight and read as 0.36 rad of noise, which would weigh the joint priors and links as such.
+  // differences: white noise has 70 times its variance there, smooth motion almost nothing.
+  // Only on the links that no bend joint turns: a shin's or a forearm's direction jumps where its
+  // limb snaps straight, and with keypoints missing the few stretches left may all span such
+  // jumps (a clean sequence with 30% of its keypoints dropped read 0.45 rad). Over any five
+  // frames that show the link within kNoiseSpan frames (divided differences), so that gaps
+  // leave samples. 0 (not measured) from fewer than kNoiseSamples of them.
   double noise = 0;
   size_t samples = 0;  // 5-frame stretches in which a local link was seen
   static constexpr size_t kNoiseSamples = 3;

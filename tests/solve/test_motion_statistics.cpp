@@ -93,6 +93,38 @@ TEST_F(MotionStatisticsTest, TooFewFourthDifferencesMeasureNoNoise) {
   EXPECT_EQ(few.noise, 0.0);
 }
 
+// Knees and elbows that snap straight and back every 3 frames (as the protocol's extended phases
+// do), and every third frame without the trunk, hip and shoulder keypoints: only the shins and
+// the forearms keep unbroken 5-frame stretches, and each spans a jump, which is not noise. The
+// noise is read from the links no bend joint turns, across the gaps; under 2 cm of noise random
+// gaps leave it where it was.
+TEST_F(MotionStatisticsTest, SnappingLimbsAreNotNoiseAndGapsLeaveItMeasured) {
+  SyntheticMotion snapping = motion(1, 30);
+  Workspace ws(*model);
+  for (int f = 0; f < snapping.keypoints.frames; ++f) {
+    for (const ScalarJoint& joint : model->scalar_joints) {
+      if (joint.bend) snapping.qpos(f, joint.qpos) = (f / 3) % 2 == 0 ? 0.0 : 0.5 * (joint.lower + joint.upper);
+    }
+    const Eigen::VectorXd qpos = snapping.qpos.row(f).transpose();
+    keypointsAt(*model, ws, qpos, &snapping.keypoints.xyz[static_cast<size_t>(f) * snapping.keypoints.keypoints * 3]);
+  }
+  KeypointSequence gaps = snapping.keypoints;
+  for (int f = 0; f < gaps.frames; f += 3) {
+    for (const char* name : {"pelvis", "hip_r", "hip_l", "spine", "thorax", "nose", "head", "shoulder_l", "shoulder_r"}) {
+      gaps.point(f, model->layout.keypointIndex(name)).setConstant(std::nan(""));
+    }
+  }
+  const MotionStatistics clean = measureMotion(*model, gaps);
+  EXPECT_GT(clean.samples, 10u);  // the shins' and forearms' stretches
+  EXPECT_LT(clean.noise, 1e-3);
+  KeypointSequence noisy = snapping.keypoints;
+  addKeypointNoise(noisy, 0.02, 4);
+  const double full = measureMotion(*model, noisy).noise;
+  EXPECT_GT(full, 0.05);
+  dropKeypoints(noisy, 0.3, 5);
+  EXPECT_NEAR(measureMotion(*model, noisy).noise / full, 1.0, 0.25);
+}
+
 TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
   const SyntheticMotion clean = motion();
   KeypointSequence wobbly = clean.keypoints;
