@@ -248,7 +248,7 @@ TEST_F(MotionStatisticsTest, TemporalTermsKnownAnswers) {
 TEST_F(MotionStatisticsTest, BridgesPointInEveryFrameFromHalfTheMisfitOn) {
   MotionStatistics s;
   EXPECT_FALSE(bridgesEveryFrame(s));  // clean
-  s.noise = 0.0013;                    // a lifter's smooth output (the MotionBERT swing)
+  s.noise = 0.0012;                    // a lifter's smooth output (the MotionBERT swing)
   EXPECT_FALSE(bridgesEveryFrame(s));
   s.noise = 0.9999 * kRigidMismatch;
   EXPECT_FALSE(bridgesEveryFrame(s));
