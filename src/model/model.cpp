@@ -192,6 +192,33 @@ void findRootJoint(const mjModel* m, const std::string& mjcf_path, Model& model)
 
 // The bend joints (ScalarJoint::bend), from the rest pose's geometry. Once per model:
 // an mjData costs megabytes to clear, and the fits ask for every joint of every sequence.
+void markLinksTurnedByBends(Model* model) {
+  const mjModel* m = model->mj.get();
+  mjData* d = mj_makeData(m);
+  auto directions = [&]() {
+    mj_kinematics(m, d);
+    std::vector<Eigen::Vector3d> units;
+    for (const SiteLink& link : model->local_links) {
+      const Eigen::Vector3d v = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * link.site_to) -
+                                Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * link.site_from);
+      units.push_back(v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero());
+    }
+    return units;
+  };
+  const std::vector<Eigen::Vector3d> at_rest = directions();
+  for (const ScalarJoint& joint : model->scalar_joints) {
+    if (!joint.bend) continue;
+    const double rest = m->qpos0[joint.qpos];
+    d->qpos[joint.qpos] = rest + (joint.upper > rest + 0.1 ? 0.1 : -0.1);
+    const std::vector<Eigen::Vector3d> moved = directions();
+    d->qpos[joint.qpos] = rest;
+    for (size_t i = 0; i < moved.size(); ++i) {
+      if ((moved[i] - at_rest[i]).norm() > 1e-6) model->local_links[i].turned_by_bend = true;
+    }
+  }
+  mj_deleteData(d);
+}
+
 void markBendJoints(Model* model) {
   const mjModel* m = model->mj.get();
   mjData* d = mj_makeData(m);
@@ -297,6 +324,7 @@ std::shared_ptr<const Model> modelWithLayout(std::shared_ptr<const mjModel> mj, 
   }
   model->layout_local_links = model->local_links.size();
   addBridges(bone_parent, model.get());
+  markLinksTurnedByBends(model.get());
   for (const auto* links : {&model->local_links, &model->global_links}) {
     for (const auto& link : *links) {
       for (int site : {link.site_from, link.site_to}) {

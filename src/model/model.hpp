@@ -31,6 +31,10 @@ struct SiteLink {
   // bone longer or shorter (ResidualOptions::unsteady_link_weight). Only the first one makes
   // the keypoint tree (keypointTree).
   bool bone = false;
+  // Whether a bend joint (ScalarJoint::bend: a knee, an elbow) turns this link, as it turns the
+  // shin and the forearm: its direction jumps where the limb snaps straight. From the kinematics
+  // at qpos0 with each bend joint moved by 0.1 rad, when the model is loaded.
+  bool turned_by_bend = false;
   // A bridge over these keypoints (-1: none; a link of the layout has none): it joins two
   // keypoints two or three bones apart in the keypoint tree whose sites lie along one chain of
   // bodies (hip to ankle over the knee; pelvis to ankle over the hip and the knee) and counts

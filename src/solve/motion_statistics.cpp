@@ -7,8 +7,6 @@
 #include <vector>
 
 #include "solve/link_residuals.hpp"
-#include "model/workspace.hpp"
-#include "solve/link_loss.hpp"
 #include "util/median.hpp"
 
 namespace kinefit::internal {
@@ -34,33 +32,6 @@ bool linkVector(const KeypointSequence& keypoints, const SiteLink& link, int f, 
 }
 
 double fourthDifference(const double* x) { return x[0] - 4 * x[1] + 6 * x[2] - 4 * x[3] + x[4]; }
-
-// Per local link, whether a bend joint (a knee, an elbow) turns it: the shin and the forearm,
-// whose directions jump where the limb snaps straight. Read from the kinematics at qpos0 with
-// each bend joint moved by 0.1 rad.
-std::vector<char> linksTurnedByBends(const Model& model) {
-  const mjModel* m = model.mj.get();
-  Workspace ws(model);
-  const Eigen::VectorXd rest = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
-  auto directions = [&](const Eigen::VectorXd& qpos) {
-    ws.qpos = qpos;
-    updateSitePositions(model, ws);
-    std::vector<Eigen::Vector3d> units(model.local_links.size(), Eigen::Vector3d::Zero());
-    double length = 0;
-    for (size_t i = 0; i < units.size(); ++i) modelLinkVector(ws, model.local_links[i], &units[i], &length);
-    return units;
-  };
-  const std::vector<Eigen::Vector3d> at_rest = directions(rest);
-  std::vector<char> turned(model.local_links.size(), 0);
-  for (const ScalarJoint& joint : model.scalar_joints) {
-    if (!joint.bend) continue;
-    Eigen::VectorXd bent = rest;
-    bent[joint.qpos] += joint.upper > rest[joint.qpos] + 0.1 ? 0.1 : -0.1;
-    const std::vector<Eigen::Vector3d> moved = directions(bent);
-    for (size_t i = 0; i < turned.size(); ++i) turned[i] |= (moved[i] - at_rest[i]).norm() > 1e-6;
-  }
-  return turned;
-}
 
 // The fourth divided difference of a link's directions at five present frames t[0] < ... < t[4]
 // (gaps allowed), scaled to unit noise gain: |sum c_i d_i| / |c| with c_i = 1 / prod_{j != i}
@@ -90,14 +61,13 @@ constexpr int kNoiseSpan = 8;
 MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypoints) {
   const int frames = keypoints.frames;
   MotionStatistics stats;
-  std::vector<double> lagged, wiggles, steady_wiggles;
+  std::vector<double> lagged, steady_wiggles;
+  size_t stretches = 0;  // 5-frame stretches in which a local link was seen
   // Per bone: the square of its length wobble minus that of its direction noise.
   std::vector<double> excess;
   // Per bone: its lengths' relative spread over the whole sequence, and its direction noise.
   std::vector<double> spreads, spread_noises;
-  const std::vector<char> turned_by_bends = linksTurnedByBends(model);
-  for (size_t i = 0; i < model.local_links.size(); ++i) {
-    const SiteLink& link = model.local_links[i];
+  for (const SiteLink& link : model.local_links) {
     if (link.bridge()) continue;  // measured on the bones it bridges
     std::vector<double> lengths, length_wiggles, direction_wiggles;
     Eigen::Vector3d v[5], d[5];
@@ -118,16 +88,15 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
         l[k] = v[k].norm();
         d[k] = v[k] / l[k];
       }
-      const double wiggle = (d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm();
-      wiggles.push_back(wiggle);
+      ++stretches;
       if (!link.bone) continue;
-      direction_wiggles.push_back(wiggle);
+      direction_wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
     // The noise: on the links no bend joint turns (a shin's direction jumps where the knee snaps
     // straight, which fourth differences read as noise), over any five present frames close
     // enough, so that missing keypoints leave samples.
-    if (!turned_by_bends[i]) {
+    if (!link.turned_by_bend) {
       std::vector<int> seen;
       std::vector<Eigen::Vector3d> units;
       for (int f = 0; f < frames; ++f) {
@@ -155,8 +124,8 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
     const double length_noise = upperMedian(length_wiggles) / (kMedianAbs1 * std::sqrt(70.0));
     excess.push_back(length_noise * length_noise - direction_noise * direction_noise);
   }
-  stats.samples = wiggles.size();
-  if (wiggles.empty()) return stats;
+  stats.samples = stretches;
+  if (stretches == 0) return stats;
   if (steady_wiggles.size() >= MotionStatistics::kNoiseSamples) stats.noise = upperMedian(steady_wiggles) / kMedianNorm2;
   if (!spreads.empty()) {
     for (double& noise : spread_noises) noise = noise < 0 ? stats.noise : noise;
