@@ -62,7 +62,7 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   const int frames = keypoints.frames;
   MotionStatistics stats;
   std::vector<double> lagged, steady_wiggles;
-  size_t stretches = 0;  // 5-frame stretches in which a local link was seen
+  size_t stretches = 0;  // spans of five frames within kNoiseSpan in which a local link was seen
   // Per bone: the square of its length wobble minus that of its direction noise.
   std::vector<double> excess;
   // Per bone: its lengths' relative spread over the whole sequence, and its direction noise.
@@ -88,25 +88,24 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
         l[k] = v[k].norm();
         d[k] = v[k] / l[k];
       }
-      ++stretches;
       if (!link.bone) continue;
       direction_wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
-    // The noise: on the links no bend joint turns (a shin's direction jumps where the knee snaps
-    // straight, which fourth differences read as noise), over any five present frames close
-    // enough, so that missing keypoints leave samples.
-    if (!link.turned_by_bend) {
-      std::vector<int> seen;
-      std::vector<Eigen::Vector3d> units;
-      for (int f = 0; f < frames; ++f) {
-        if (!linkVector(keypoints, link, f, &v[0])) continue;
-        seen.push_back(f);
-        units.push_back(v[0].normalized());
-      }
-      for (size_t k = 0; k + 4 < seen.size(); ++k) {
-        if (seen[k + 4] - seen[k] <= kNoiseSpan) steady_wiggles.push_back(gappedFourthDifference(&seen[k], &units[k]));
-      }
+    // Five present frames close enough count as a stretch, so that missing keypoints leave
+    // samples. The noise: on the links no bend joint turns (a shin's direction jumps where the
+    // knee snaps straight, which fourth differences read as noise).
+    std::vector<int> seen;
+    std::vector<Eigen::Vector3d> units;
+    for (int f = 0; f < frames; ++f) {
+      if (!linkVector(keypoints, link, f, &v[0])) continue;
+      seen.push_back(f);
+      units.push_back(v[0].normalized());
+    }
+    for (size_t k = 0; k + 4 < seen.size(); ++k) {
+      if (seen[k + 4] - seen[k] > kNoiseSpan) continue;
+      ++stretches;
+      if (!link.turned_by_bend) steady_wiggles.push_back(gappedFourthDifference(&seen[k], &units[k]));
     }
     // A bone's direction noise, where it has enough fourth differences (-1: not measured).
     const double direction_noise = direction_wiggles.size() >= 3

@@ -26,7 +26,9 @@ struct MotionStatistics {
   // frames that show the link within kNoiseSpan frames (divided differences), so that gaps
   // leave samples. 0 (not measured) from fewer than kNoiseSamples of them.
   double noise = 0;
-  size_t samples = 0;  // 5-frame stretches in which a local link was seen
+  // Stretches in which a local link was seen: five frames that show it within kNoiseSpan (gaps
+  // allowed; with 30% of the keypoints missing few links stay seen five frames in a row).
+  size_t samples = 0;
   static constexpr size_t kNoiseSamples = 3;
   // Relative frame-to-frame wobble of the bones' lengths (SiteLink::bone) beyond what the noise
   // explains (fourth differences, the same way): a monocular lifter's bone lengths, not noise.
@@ -51,8 +53,8 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
 //   noise: when the noise swamps the motion, s is a small difference of two large numbers, and
 //   trusting it would freeze every jump;
 // - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and the same penalty.
-// An input without a 5-frame stretch of any link gets a weak quadratic first-order term (lambda
-// 1e-3, threshold 0) and no acceleration term. With only one or two the noise is unmeasured
+// An input without a stretch of any link (MotionStatistics::samples) gets a weak quadratic
+// first-order term (lambda 1e-3, threshold 0) and no acceleration term. With only one or two the noise is unmeasured
 // (0) and the rule above applies: a quadratic term there turned a knee that snaps straight in
 // frames missing its keypoints into a ramp.
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);

@@ -125,6 +125,35 @@ TEST_F(MotionStatisticsTest, SnappingLimbsAreNotNoiseAndGapsLeaveItMeasured) {
   EXPECT_NEAR(measureMotion(*model, noisy).noise / full, 1.0, 0.25);
 }
 
+// Gaps that leave no link seen five frames in a row still leave stretches: every fourth frame
+// empty, the motion's step is measured and the sequence gets the measured terms, not the weak
+// quadratic term of an input too short to measure (which let a knee unseen for five frames
+// swing about its hip-to-ankle line). Four frames are still too short.
+TEST_F(MotionStatisticsTest, GapsInEveryStretchStillMeasureTheMotion) {
+  const SyntheticMotion clean = motion(1, 30);
+  const MotionStatistics full = measureMotion(*model, clean.keypoints);
+  KeypointSequence gaps = clean.keypoints;
+  for (int f = 3; f < gaps.frames; f += 4) {
+    for (int k = 0; k < gaps.keypoints; ++k) gaps.point(f, k).setConstant(std::nan(""));
+  }
+  const MotionStatistics gapped = measureMotion(*model, gaps);
+  EXPECT_GT(gapped.samples, 10u);
+  EXPECT_NEAR(gapped.step / full.step, 1.0, 0.2);
+  EXPECT_LT(gapped.noise, 1e-3);
+  const TemporalTerms terms = autoTemporalTerms(*model, gapped);
+  EXPECT_EQ(terms.penalty, TemporalPenalty::Cauchy);
+  EXPECT_GT(terms.threshold, 0.0);
+  EXPECT_EQ(terms.lambda, autoTemporalTerms(*model, full).lambda);
+
+  KeypointSequence four = clean.keypoints;
+  for (int f = 4; f < four.frames; ++f) {
+    for (int k = 0; k < four.keypoints; ++k) four.point(f, k).setConstant(std::nan(""));
+  }
+  const MotionStatistics short_input = measureMotion(*model, four);
+  EXPECT_EQ(short_input.samples, 0u);
+  EXPECT_EQ(autoTemporalTerms(*model, short_input).threshold, 0.0);
+}
+
 TEST_F(MotionStatisticsTest, LengthWobbleIsTheBonesOwnNotTheNoise) {
   const SyntheticMotion clean = motion();
   KeypointSequence wobbly = clean.keypoints;
