@@ -226,7 +226,9 @@ void fitFast(const Model& model, const KeypointSequence& keypoints, const Motion
     // A backward pass: twist the opening frames could not see comes from the first frames that
     // show it, before the windows refine (SPEC.md, boundary case 2).
     Progress backward("fit backwards", keypoints.frames - 1, options.quiet, log);
-    resolveBackwards(model, ws, keypoints, columns, frames_fast, scratch, watch, keypoints.frames - 1, 0, false,
+    FastFitOptions backward_fast = frames_fast;
+    backward_fast.tolerance = std::max(frames_fast.tolerance, options.fast.backward_tolerance);
+    resolveBackwards(model, ws, keypoints, columns, backward_fast, scratch, watch, keypoints.frames - 1, 0, false,
                      &fit->qpos, &backward);
     backward.finish();
     // The automatic terms, each replaced by the options' value where that is set.
