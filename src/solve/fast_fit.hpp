@@ -55,12 +55,12 @@ struct FastFitOptions {
   // pass is its result, keeps cost_tolerance.
   double noise_stop_share = 0.1;
   double frame_noise_stop_share = 0.001;
+  double noise_stop_cap = 1e-6;
   // The sequence mode's backward pass stops once an iteration gains less than this share of the
   // cost (in place of tolerance): it keeps a new solution only where it fits within 5% of the
   // old one, so a solve within 1e-4 of its minimum decides as well as a converged one, and on
   // a lifter's output (misfit far above its noise) the last iterations creep at 1e-6 of the cost.
   double backward_tolerance = 1e-4;
-  double noise_stop_cap = 1e-6;
   // Frame by frame: weight (per squared radian) of a pull towards the frame's start, the
   // previous frame's result. It holds what the keypoints cannot see (an extended limb's twist)
   // where the last frame left it instead of leaving it to the Levenberg-Marquardt damping, whose

@@ -54,9 +54,9 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
 //   trusting it would freeze every jump;
 // - lambda stays within [3e-5, 10]; the acceleration term has weight 1e-3 and the same penalty.
 // An input without a stretch of any link (MotionStatistics::samples) gets a weak quadratic
-// first-order term (lambda 1e-3, threshold 0) and no acceleration term. With only one or two the noise is unmeasured
-// (0) and the rule above applies: a quadratic term there turned a knee that snaps straight in
-// frames missing its keypoints into a ramp.
+// first-order term (lambda 1e-3, threshold 0) and no acceleration term. With only one or two
+// the noise is unmeasured (0) and the rule above applies: a quadratic term there turned a knee
+// that snaps straight in frames missing its keypoints into a ramp.
 TemporalTerms autoTemporalTerms(const Model& model, const MotionStatistics& stats);
 
 // ResidualOptions::unsteady_link_weight: a link that is not a bone tilts when bone lengths
