@@ -190,8 +190,8 @@ void findRootJoint(const mjModel* m, const std::string& mjcf_path, Model& model)
   }
 }
 
-// The bend joints (ScalarJoint::bend), from the rest pose's geometry. Once per model:
-// an mjData costs megabytes to clear, and the fits ask for every joint of every sequence.
+// SiteLink::turned_by_bend: the local links whose direction changes when one bend joint moves
+// by 0.1 rad from qpos0 (after markBendJoints).
 void markLinksTurnedByBends(Model* model) {
   const mjModel* m = model->mj.get();
   mjData* d = mj_makeData(m);
@@ -219,6 +219,8 @@ void markLinksTurnedByBends(Model* model) {
   mj_deleteData(d);
 }
 
+// The bend joints (ScalarJoint::bend), from the rest pose's geometry. Once per model:
+// an mjData costs megabytes to clear, and the fits ask for every joint of every sequence.
 void markBendJoints(Model* model) {
   const mjModel* m = model->mj.get();
   mjData* d = mj_makeData(m);

@@ -69,39 +69,41 @@ MotionStatistics measureMotion(const Model& model, const KeypointSequence& keypo
   std::vector<double> spreads, spread_noises;
   for (const SiteLink& link : model.local_links) {
     if (link.bridge()) continue;  // measured on the bones it bridges
-    std::vector<double> lengths, length_wiggles, direction_wiggles;
-    Eigen::Vector3d v[5], d[5];
-    for (int f = 0; f + kStepLag < frames; ++f) {
-      if (!linkVector(keypoints, link, f, &v[0]) || !linkVector(keypoints, link, f + kStepLag, &v[1])) continue;
-      lagged.push_back((v[1].normalized() - v[0].normalized()).norm());
-    }
+    // The link's vector in every frame that shows it.
+    std::vector<char> present(frames, 0);
+    std::vector<Eigen::Vector3d> vectors(frames);
+    std::vector<int> seen;
     for (int f = 0; f < frames; ++f) {
-      if (linkVector(keypoints, link, f, &v[0])) lengths.push_back(v[0].norm());
+      present[f] = linkVector(keypoints, link, f, &vectors[f]);
+      if (present[f]) seen.push_back(f);
     }
+    for (int f = 0; f + kStepLag < frames; ++f) {
+      if (present[f] && present[f + kStepLag]) {
+        lagged.push_back((vectors[f + kStepLag].normalized() - vectors[f].normalized()).norm());
+      }
+    }
+    std::vector<double> lengths, length_wiggles, direction_wiggles;
+    for (int f : seen) lengths.push_back(vectors[f].norm());
     const double typical = lengths.empty() ? 0.0 : upperMedian(lengths);
-    for (int f = 2; f + 2 < frames; ++f) {
+    // A bone's wiggles over five frames in a row.
+    for (int f = 2; link.bone && f + 2 < frames; ++f) {
       bool ok = true;
-      for (int k = 0; k < 5 && ok; ++k) ok = linkVector(keypoints, link, f - 2 + k, &v[k]);
+      for (int k = 0; k < 5 && ok; ++k) ok = present[f - 2 + k];
       if (!ok) continue;
       double l[5];
+      Eigen::Vector3d d[5];
       for (int k = 0; k < 5; ++k) {
-        l[k] = v[k].norm();
-        d[k] = v[k] / l[k];
+        l[k] = vectors[f - 2 + k].norm();
+        d[k] = vectors[f - 2 + k] / l[k];
       }
-      if (!link.bone) continue;
       direction_wiggles.push_back((d[0] - 4 * d[1] + 6 * d[2] - 4 * d[3] + d[4]).norm());
       length_wiggles.push_back(std::abs(fourthDifference(l)) / typical);
     }
     // Five present frames close enough count as a stretch, so that missing keypoints leave
     // samples. The noise: on the links no bend joint turns (a shin's direction jumps where the
     // knee snaps straight, which fourth differences read as noise).
-    std::vector<int> seen;
     std::vector<Eigen::Vector3d> units;
-    for (int f = 0; f < frames; ++f) {
-      if (!linkVector(keypoints, link, f, &v[0])) continue;
-      seen.push_back(f);
-      units.push_back(v[0].normalized());
-    }
+    for (int f : seen) units.push_back(vectors[f].normalized());
     for (size_t k = 0; k + 4 < seen.size(); ++k) {
       if (seen[k + 4] - seen[k] > kNoiseSpan) continue;
       ++stretches;
